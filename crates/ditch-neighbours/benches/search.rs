@@ -1,0 +1,3 @@
+//! Criterion benchmarks of the neighbour search (filled in next).
+
+fn main() {}
