@@ -4,6 +4,61 @@ use glam::{DVec2, DVec3};
 
 use crate::Vector;
 
+/// A flat boundary face (segment in 2D, triangle in 3D), what contact and walls need of it.
+pub trait Face<V>: Copy + Send + Sync + std::fmt::Debug + 'static {
+    /// Number of vertices.
+    const NV: usize;
+    /// Vertex `k`.
+    fn vertex(&self, k: usize) -> V;
+    /// Unit normal.
+    fn normal(&self) -> V;
+    /// Length (2D) or area (3D).
+    fn measure(&self) -> f64;
+    /// Closest point to `p` and its vertex weights (the unused third is 0 for a segment).
+    fn closest(&self, p: V) -> (V, [f64; 3]);
+    /// The face moved by `d`.
+    fn translated(&self, d: V) -> Self;
+}
+
+impl Face<DVec2> for Segment {
+    const NV: usize = 2;
+    fn vertex(&self, k: usize) -> DVec2 {
+        if k == 0 { self.a } else { self.b }
+    }
+    fn normal(&self) -> DVec2 {
+        Segment::normal(self)
+    }
+    fn measure(&self) -> f64 {
+        self.length()
+    }
+    fn closest(&self, p: DVec2) -> (DVec2, [f64; 3]) {
+        let (c, t) = self.closest_point(p);
+        (c, [1.0 - t, t, 0.0])
+    }
+    fn translated(&self, d: DVec2) -> Self {
+        Self::new(self.a + d, self.b + d)
+    }
+}
+
+impl Face<DVec3> for Triangle {
+    const NV: usize = 3;
+    fn vertex(&self, k: usize) -> DVec3 {
+        self.v[k]
+    }
+    fn normal(&self) -> DVec3 {
+        Triangle::normal(self)
+    }
+    fn measure(&self) -> f64 {
+        self.area()
+    }
+    fn closest(&self, p: DVec3) -> (DVec3, [f64; 3]) {
+        self.closest_point(p)
+    }
+    fn translated(&self, d: DVec3) -> Self {
+        Self::new(self.v[0] + d, self.v[1] + d, self.v[2] + d)
+    }
+}
+
 /// A 2D segment from `a` to `b` in the x-z plane; its normal is [`Segment::normal`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment {

@@ -21,6 +21,6 @@
 mod geometry;
 mod vector;
 
-pub use geometry::{Aabb, Segment, Triangle};
+pub use geometry::{Aabb, Face, Segment, Triangle};
 pub use glam::{DMat2, DMat3, DVec2, DVec3};
 pub use vector::{Matrix, Vector};

@@ -5,6 +5,8 @@ use std::ops::{Add, AddAssign, Div, Index, IndexMut, Mul, Neg, Sub, SubAssign};
 
 use glam::{DMat2, DMat3, DVec2, DVec3};
 
+use crate::Face;
+
 /// A small square matrix matching a [`Vector`] (for renormalised gradients).
 pub trait Matrix<V>:
     Copy + Send + Sync + Debug + Add<Output = Self> + Mul<f64, Output = Self>
@@ -48,6 +50,8 @@ pub trait Vector:
     const ZERO: Self;
     /// The matching square matrix.
     type Mat: Matrix<Self>;
+    /// The flat boundary face of this dimension: a segment in 2D, a triangle in 3D.
+    type Face: Face<Self>;
     /// Unit vector along axis `a`.
     fn unit(a: usize) -> Self;
     /// Dot product.
@@ -114,6 +118,7 @@ impl Vector for DVec2 {
     const DIM: usize = 2;
     const ZERO: Self = DVec2::ZERO;
     type Mat = DMat2;
+    type Face = crate::Segment;
     fn unit(a: usize) -> Self {
         let mut v = DVec2::ZERO;
         v[a] = 1.0;
@@ -143,6 +148,7 @@ impl Vector for DVec3 {
     const DIM: usize = 3;
     const ZERO: Self = DVec3::ZERO;
     type Mat = DMat3;
+    type Face = crate::Triangle;
     fn unit(a: usize) -> Self {
         let mut v = DVec3::ZERO;
         v[a] = 1.0;
