@@ -1,0 +1,5 @@
+//! Output of the ditch SPH-FE solver: VTU frames, PVD series, CSV histories, PNG plots.
+mod atomic;
+pub mod error;
+pub mod vtu;
+pub use error::{Error, Result};
