@@ -73,9 +73,9 @@ pub enum Error {
         /// vtkio's message.
         message: String,
     },
-    /// A CSV file that cannot be parsed.
+    /// A text file (CSV, PVD) that cannot be parsed.
     #[error("{path}:{line}: {message}")]
-    Csv {
+    Parse {
         /// The file concerned.
         path: PathBuf,
         /// 1-based line number.

@@ -1,5 +1,7 @@
 //! Output of the ditch SPH-FE solver: VTU frames, PVD series, CSV histories, PNG plots.
 mod atomic;
 pub mod error;
+pub mod history;
+pub mod pvd;
 pub mod vtu;
 pub use error::{Error, Result};
