@@ -2,6 +2,7 @@
 mod atomic;
 pub mod error;
 pub mod history;
+pub mod plot;
 pub mod pvd;
 pub mod vtu;
 pub use error::{Error, Result};
