@@ -1,0 +1,439 @@
+//! The fluid part: particles, neighbours, ghosts and the leap-frog update.
+
+use ditch_kernels::{EquationOfState, Kernel};
+use ditch_math::Vector;
+use ditch_neighbours::{VerletSearch, cell_sort_permutation};
+use ditch_particles::Particles;
+use rayon::prelude::*;
+
+use crate::correction::{
+    DeltaSph, MolteniColagrossi, Rusanov, renormalised_gradient, shepard_density,
+};
+use crate::ghost::{Ghosts, MirrorPlane, mirror};
+use crate::params::{Correction, FluidParams, Shepard};
+use crate::rates::{Fields, NoDiffusion, Viscosity, fluid_rates};
+
+/// Why a fluid run stopped.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum FluidError {
+    /// A particle's density left the allowed range or a field stopped being finite.
+    #[error(
+        "particle {id} at {pos:?} has density {rho:.6e} kg/m^3 (allowed {lo:.1}..{hi:.1}) at step {step}"
+    )]
+    Density {
+        /// Stable particle id.
+        id: u32,
+        /// Its position (x, y, z) [m].
+        pos: [f64; 3],
+        /// Its density.
+        rho: f64,
+        /// Lower bound.
+        lo: f64,
+        /// Upper bound.
+        hi: f64,
+        /// Step number.
+        step: u64,
+    },
+    /// Position or velocity not finite.
+    #[error("particle {id} has a non-finite {what} at step {step} (last position {pos:?})")]
+    NonFinite {
+        /// Stable particle id.
+        id: u32,
+        /// Which field.
+        what: &'static str,
+        /// Last position.
+        pos: [f64; 3],
+        /// Step.
+        step: u64,
+    },
+}
+
+/// Weakly-compressible SPH fluid of one equation of state.
+pub struct Fluid<V: Vector, K: Kernel, E: EquationOfState> {
+    /// Particles: fluid first, then ghosts.
+    pub parts: Particles<V>,
+    /// Equation of state.
+    pub eos: E,
+    /// Numerics.
+    pub params: FluidParams,
+    /// Gravity vector [m/s^2].
+    pub gravity: V,
+    /// Mirror planes (symmetry planes and ghost walls).
+    pub planes: Vec<MirrorPlane>,
+    ghosts: Ghosts,
+    search: VerletSearch<V>,
+    radius: Vec<f64>,
+    vol: Vec<f64>,
+    grad: Vec<V>,
+    scratch: Vec<f64>,
+    perm: Vec<u32>,
+    rebuilds: usize,
+    dt_prev: f64,
+    last_shepard: f64,
+    _k: std::marker::PhantomData<K>,
+}
+
+impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
+    /// A fluid from particles at their initial state (velocity, density, mass, h).
+    pub fn new(
+        parts: Particles<V>,
+        eos: E,
+        params: FluidParams,
+        gravity: V,
+        planes: Vec<MirrorPlane>,
+    ) -> Self {
+        let hmax = parts.h.iter().cloned().fold(0.0, f64::max);
+        let mut f = Self {
+            search: VerletSearch::new(params.skin * hmax),
+            parts,
+            eos,
+            params,
+            gravity,
+            planes,
+            ghosts: Ghosts::default(),
+            radius: Vec::new(),
+            vol: Vec::new(),
+            grad: Vec::new(),
+            scratch: Vec::new(),
+            perm: Vec::new(),
+            rebuilds: 0,
+            dt_prev: 0.0,
+            last_shepard: 0.0,
+            _k: std::marker::PhantomData,
+        };
+        f.predict();
+        f.refresh_neighbours(true);
+        f
+    }
+
+    /// Number of fluid particles.
+    pub fn n_fluid(&self) -> usize {
+        self.parts.n_fluid
+    }
+
+    /// Neighbour rebuilds so far.
+    pub fn n_rebuilds(&self) -> usize {
+        self.rebuilds
+    }
+
+    /// Neighbour pairs in the current list.
+    pub fn n_pairs(&self) -> usize {
+        self.search.list().n_pairs()
+    }
+
+    /// Full-step velocity and density from the half-step ones (leap-frog predictor,
+    /// Monaghan 2005, section 9), then pressure and sound speed from the EOS.
+    pub fn predict(&mut self) {
+        let half = 0.5 * self.dt_prev;
+        let n = self.parts.n_fluid;
+        let eos = &self.eos;
+        let p = &mut self.parts;
+        let (vel, acc, rho, drho) = (&p.vel[..n], &p.acc[..n], &p.rho[..n], &p.drho[..n]);
+        p.vel_n[..n]
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, v)| *v = vel[i] + acc[i] * half);
+        p.rho_n[..n]
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, r)| *r = rho[i] + drho[i] * half);
+        let rho_n = &p.rho_n[..n];
+        p.p[..n]
+            .par_iter_mut()
+            .zip(p.c[..n].par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (pp, cc))| {
+                *pp = eos.pressure(rho_n[i]);
+                *cc = eos.sound_speed(rho_n[i]);
+            });
+    }
+
+    /// Bring ghosts up to date and rebuild the neighbour list when any particle
+    /// moved more than half the skin since the last build (or `force`).
+    pub fn refresh_neighbours(&mut self, force: bool) {
+        self.update_ghost_fields();
+        let stale = force
+            || self.search.staleness(&self.parts.pos, &self.radius) > 0.5 * self.search.skin();
+        if !stale {
+            return;
+        }
+        self.parts.truncate_ghosts();
+        if self.rebuilds % self.params.sort_every.max(1) == 0 {
+            let hmax = self.parts.h.iter().cloned().fold(0.0, f64::max);
+            cell_sort_permutation(&self.parts.pos, K::SUPPORT * hmax, &mut self.perm);
+            self.parts.permute(&self.perm);
+        }
+        let skin = self.search.skin();
+        let h = &self.parts.h;
+        self.ghosts
+            .generate(&self.planes, &self.parts.pos, |i| K::SUPPORT * h[i] + skin);
+        for k in 0..self.ghosts.len() {
+            let s = self.ghosts.src[k] as usize;
+            self.parts
+                .push_ghost(s, self.parts.pos[s], self.parts.vel_n[s]);
+        }
+        self.update_ghost_fields();
+        let n = self.parts.len();
+        self.radius.clear();
+        self.radius
+            .extend(self.parts.h.iter().map(|h| K::SUPPORT * h));
+        self.vol.resize(n, 0.0);
+        self.grad.resize(n, V::ZERO);
+        self.scratch.resize(n, 0.0);
+        self.search.rebuild(&self.parts.pos, &self.radius);
+        self.rebuilds += 1;
+    }
+
+    /// Copy mirrored state from each ghost's source.
+    fn update_ghost_fields(&mut self) {
+        let n = self.parts.n_fluid;
+        let p = &mut self.parts;
+        for k in 0..self.ghosts.len() {
+            let (s, m) = (self.ghosts.src[k] as usize, self.ghosts.mask[k]);
+            let g = n + k;
+            let (x, v) = mirror(&self.planes, m, p.pos[s], p.vel_n[s]);
+            p.pos[g] = x;
+            p.vel_n[g] = v;
+            p.vel[g] = v;
+            let dp = p.rho_n[s] * self.gravity.dot(x - p.pos[s]);
+            if dp == 0.0 {
+                p.rho_n[g] = p.rho_n[s];
+                p.p[g] = p.p[s];
+                p.c[g] = p.c[s];
+            } else {
+                let pg = p.p[s] + dp;
+                let rg = self.eos.density(pg);
+                p.rho_n[g] = rg;
+                p.p[g] = self.eos.pressure(rg);
+                p.c[g] = self.eos.sound_speed(rg);
+            }
+            p.rho[g] = p.rho_n[g];
+        }
+    }
+
+    /// Evaluate dv/dt (into `acc`) and drho/dt (into `drho`) of the fluid particles
+    /// for the step about to be taken.
+    pub fn compute_rates(&mut self) {
+        let n = self.parts.n_fluid;
+        let p = &mut self.parts;
+        let nl = self.search.list();
+        let fields = Fields {
+            pos: &p.pos,
+            vel: &p.vel_n,
+            rho: &p.rho_n,
+            p: &p.p,
+            c: &p.c,
+            mass: &p.mass,
+            h: &p.h,
+        };
+        let visc = Viscosity {
+            alpha: self.params.alpha,
+            beta: self.params.beta,
+            eta2: self.params.eta2,
+        };
+        let (acc, drho) = (&mut p.acc[..n], &mut p.drho[..n]);
+        let c0 = self.eos.c0();
+        let vol = &mut self.vol;
+        vol.par_iter_mut()
+            .enumerate()
+            .for_each(|(i, v)| *v = fields.mass[i] / fields.rho[i]);
+        let vol = &self.vol[..];
+        match self.params.correction {
+            Correction::None => {
+                fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &NoDiffusion, acc, drho)
+            }
+            Correction::MolteniColagrossi { delta } => {
+                let d = MolteniColagrossi {
+                    coef: 2.0 * delta * c0,
+                    rho: fields.rho,
+                    vol,
+                };
+                fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
+            }
+            Correction::DeltaSph { delta } => {
+                renormalised_gradient::<V, K>(
+                    fields.pos,
+                    fields.rho,
+                    vol,
+                    fields.h,
+                    nl,
+                    &mut self.grad,
+                );
+                let d = DeltaSph {
+                    coef: 2.0 * delta * c0,
+                    rho: fields.rho,
+                    vol,
+                    grad: &self.grad,
+                };
+                fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
+            }
+            Correction::Rusanov { xi } => {
+                // eq. 7 uses the time step of the update the rate enters; the previous one
+                // stands in for it (zero on the first step, when nothing has moved yet).
+                let d = Rusanov {
+                    coef: 2.0 * xi * self.dt_prev,
+                    p: fields.p,
+                    vol,
+                };
+                fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
+            }
+        }
+    }
+
+    /// The Shepard filter if its schedule says so at time `t` / step `step`.
+    /// Replaces the full-step density and shifts the half-step one by the same amount.
+    pub fn filter(&mut self, t: f64, step: u64) -> bool {
+        let due = match self.params.shepard {
+            Shepard::Off => false,
+            Shepard::Hz(f) => t - self.last_shepard >= 1.0 / f,
+            Shepard::Steps(k) => k > 0 && step > 0 && step % k as u64 == 0,
+        };
+        if !due {
+            return false;
+        }
+        self.last_shepard = t;
+        let p = &mut self.parts;
+        let n = p.n_fluid;
+        shepard_density::<V, K>(
+            &p.pos,
+            &p.rho_n,
+            &p.mass,
+            &p.h,
+            self.search.list(),
+            &mut self.scratch[..n],
+        );
+        for i in 0..n {
+            p.rho[i] += self.scratch[i] - p.rho_n[i];
+            p.rho_n[i] = self.scratch[i];
+            p.p[i] = self.eos.pressure(p.rho_n[i]);
+            p.c[i] = self.eos.sound_speed(p.rho_n[i]);
+        }
+        self.update_ghost_fields();
+        true
+    }
+
+    /// Largest stable step: CFL h / (c + |v|) and the force criterion
+    /// cfl_force sqrt(h / |a|), minimised over the fluid particles.
+    pub fn stable_dt(&self) -> f64 {
+        let p = &self.parts;
+        let (cfl, cf) = (self.params.cfl, self.params.cfl_force);
+        (0..p.n_fluid)
+            .into_par_iter()
+            .map(|i| {
+                let h = p.h[i];
+                let a = p.acc[i].norm();
+                let dt_c = cfl * h / (p.c[i] + p.vel_n[i].norm());
+                if a > 0.0 {
+                    dt_c.min(cf * (h / a).sqrt())
+                } else {
+                    dt_c
+                }
+            })
+            .reduce(|| f64::INFINITY, f64::min)
+    }
+
+    /// Leap-frog update with step `dt`: v(n+1/2) = v(n-1/2) + (dt_prev + dt)/2 a(n),
+    /// x(n+1) = x(n) + dt v(n+1/2), and the density likewise.
+    pub fn advance(&mut self, dt: f64) {
+        let kick = 0.5 * (self.dt_prev + dt);
+        let n = self.parts.n_fluid;
+        let p = &mut self.parts;
+        let (acc, drho) = (&p.acc[..n], &p.drho[..n]);
+        p.vel[..n]
+            .par_iter_mut()
+            .zip(p.pos[..n].par_iter_mut())
+            .enumerate()
+            .for_each(|(i, (v, x))| {
+                *v += acc[i] * kick;
+                *x += *v * dt;
+            });
+        p.rho[..n]
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(i, r)| *r += drho[i] * kick);
+        self.dt_prev = dt;
+    }
+
+    /// Stop with a diagnosis when a density leaves its range or a field is not finite.
+    pub fn check(&self, step: u64) -> Result<(), FluidError> {
+        let p = &self.parts;
+        let (lo, hi) = (
+            self.params.rho_range.0 * self.eos.rho0(),
+            self.params.rho_range.1 * self.eos.rho0(),
+        );
+        let bad = (0..p.n_fluid).into_par_iter().find_first(|&i| {
+            !(p.rho_n[i] >= lo && p.rho_n[i] <= hi)
+                || !p.pos[i].is_finite_v()
+                || !p.vel_n[i].is_finite_v()
+        });
+        match bad {
+            None => Ok(()),
+            Some(i) => {
+                let (id, pos) = (p.id[i], p.pos[i].to_xyz());
+                if !p.pos[i].is_finite_v() || !p.vel_n[i].is_finite_v() {
+                    let what = if p.pos[i].is_finite_v() {
+                        "velocity"
+                    } else {
+                        "position"
+                    };
+                    Err(FluidError::NonFinite {
+                        id,
+                        what,
+                        pos,
+                        step,
+                    })
+                } else {
+                    Err(FluidError::Density {
+                        id,
+                        pos,
+                        rho: p.rho_n[i],
+                        lo,
+                        hi,
+                        step,
+                    })
+                }
+            }
+        }
+    }
+
+    /// Sum over fluid particles of V_i times the correction's part of drho_i/dt,
+    /// which must vanish: the correction keeps the volume-weighted mean density.
+    /// Evaluated by running the rates with and without the correction.
+    pub fn correction_volume_rate(&mut self) -> (f64, f64) {
+        let corr = self.params.correction;
+        self.compute_rates();
+        let with: Vec<f64> = self.parts.drho[..self.parts.n_fluid].to_vec();
+        self.params.correction = Correction::None;
+        self.compute_rates();
+        self.params.correction = corr;
+        let n = self.parts.n_fluid;
+        let (mut s, mut scale) = (0.0, 0.0);
+        for i in 0..n {
+            let v = self.parts.mass[i] / self.parts.rho_n[i];
+            s += v * (with[i] - self.parts.drho[i]);
+            scale += v * (with[i] - self.parts.drho[i]).abs();
+        }
+        self.compute_rates();
+        (s, scale)
+    }
+
+    /// The neighbour list.
+    pub fn neighbours(&self) -> &ditch_neighbours::NeighbourList {
+        self.search.list()
+    }
+
+    /// The cell grid of the last neighbour build, over fluid and ghosts.
+    pub fn neighbour_grid(&self) -> &ditch_neighbours::CellGrid<V> {
+        self.search.grid()
+    }
+
+    /// The Verlet skin [m].
+    pub fn skin(&self) -> f64 {
+        self.search.skin()
+    }
+
+    /// Largest smoothing length [m].
+    pub fn max_h(&self) -> f64 {
+        self.parts.h.iter().cloned().fold(0.0, f64::max)
+    }
+}
