@@ -2,7 +2,9 @@
 mod atomic;
 pub mod error;
 pub mod history;
+pub mod output;
 pub mod plot;
 pub mod pvd;
 pub mod vtu;
 pub use error::{Error, Result};
+pub use output::OutputDir;
