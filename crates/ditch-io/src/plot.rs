@@ -179,7 +179,7 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
 fn tick_format(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
     let span = (hi - lo).abs().max(f64::MIN_POSITIVE);
     let big = lo.abs().max(hi.abs());
-    let sci = big >= 1e5 || big < 1e-3;
+    let sci = !(1e-3..1e5).contains(&big);
     let decimals = (1.0 - span.log10().floor()).clamp(0.0, 6.0) as usize;
     move |v: &f64| {
         if *v == 0.0 {

@@ -15,6 +15,8 @@ use std::collections::HashSet;
 use std::io::Write;
 use std::path::Path;
 
+use ditch_math::Vector;
+
 use vtkio::model::{
     Attribute, Attributes, ByteOrder, CellType, Cells, DataArray, DataSet, ElementType, IOBuffer,
     UnstructuredGridPiece, Version, VertexNumbers, Vtk,
@@ -112,6 +114,17 @@ impl Cell {
             Cell::Quad(_) => CellType::Quad,
         }
     }
+}
+
+/// Points (or vectors) of a 2D or 3D run as VTU triples: a 2D (x, z) becomes
+/// (x, 0, z) by [`Vector::to_xyz`], so 2D and 3D runs look the same in ParaView.
+///
+/// ```
+/// use ditch_math::DVec2;
+/// assert_eq!(ditch_io::vtu::xyz(&[DVec2::new(1.0, 2.0)]), vec![[1.0, 0.0, 2.0]]);
+/// ```
+pub fn xyz<V: Vector>(v: &[V]) -> Vec<[f64; 3]> {
+    v.iter().map(|p| p.to_xyz()).collect()
 }
 
 /// Write a point cloud (one vertex cell per point) with named point arrays.
