@@ -1,0 +1,333 @@
+//! Penalty node-to-face contact with a bucket search over the faces.
+
+use ditch_math::{Face, Vector};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Contact numerics.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ContactParams {
+    /// Contact thickness t [m]: the distance from a face at which contact starts.
+    /// 0 means half the particle spacing (filled in by the scene).
+    pub thickness: f64,
+    /// Dimensionless penalty factor kappa of the stiffness rule (default 1).
+    pub kappa: f64,
+    /// Damping as a fraction of critical damping of the slave on its spring (default 0.1).
+    pub damping: f64,
+}
+
+impl Default for ContactParams {
+    fn default() -> Self {
+        Self {
+            thickness: 0.0,
+            kappa: 1.0,
+            damping: 0.1,
+        }
+    }
+}
+
+/// Slave points: positions, velocities and masses (read-only).
+#[derive(Clone, Copy)]
+pub struct Slaves<'a, V> {
+    /// Positions.
+    pub pos: &'a [V],
+    /// Velocities.
+    pub vel: &'a [V],
+    /// Masses.
+    pub mass: &'a [f64],
+}
+
+/// A master surface: nodes with velocities, faces as node triples (a 2D
+/// segment uses the first two), an extra thickness (half a shell's), and the
+/// forces the contact puts on its nodes.
+#[derive(Clone, Debug)]
+pub struct MasterSurface<V> {
+    /// Node positions.
+    pub nodes: Vec<V>,
+    /// Node velocities.
+    pub node_vel: Vec<V>,
+    /// Faces as node indices; the normal of a face points to the side slaves live on.
+    pub faces: Vec<[u32; 3]>,
+    /// Added to the contact thickness (half the shell thickness, for shells).
+    pub extra_thickness: f64,
+    /// Contact forces on the nodes, accumulated by [`Contact::apply`].
+    pub node_force: Vec<V>,
+}
+
+impl<V: Vector> MasterSurface<V> {
+    /// A surface at rest from nodes and faces.
+    pub fn new(nodes: Vec<V>, faces: Vec<[u32; 3]>, extra_thickness: f64) -> Self {
+        let n = nodes.len();
+        Self {
+            nodes,
+            node_vel: vec![V::ZERO; n],
+            faces,
+            extra_thickness,
+            node_force: vec![V::ZERO; n],
+        }
+    }
+
+    /// Face `k` as geometry.
+    pub fn face(&self, k: usize) -> V::Face
+    where
+        V::Face: FromNodes<V>,
+    {
+        let f = self.faces[k];
+        V::Face::from_nodes([
+            self.nodes[f[0] as usize],
+            self.nodes[f[1] as usize],
+            self.nodes[f[2] as usize],
+        ])
+    }
+
+    /// Sum of the contact forces on the nodes (the force on the body).
+    pub fn total_force(&self) -> V {
+        self.node_force.iter().fold(V::ZERO, |a, &f| a + f)
+    }
+}
+
+/// Build a face from three node positions (a segment uses the first two).
+pub trait FromNodes<V> {
+    /// The face through these nodes.
+    fn from_nodes(n: [V; 3]) -> Self;
+}
+
+impl FromNodes<ditch_math::DVec2> for ditch_math::Segment {
+    fn from_nodes(n: [ditch_math::DVec2; 3]) -> Self {
+        Self::new(n[0], n[1])
+    }
+}
+
+impl FromNodes<ditch_math::DVec3> for ditch_math::Triangle {
+    fn from_nodes(n: [ditch_math::DVec3; 3]) -> Self {
+        Self::new(n[0], n[1], n[2])
+    }
+}
+
+/// One slave's contact: which face, the closest point's weights, the force on the slave.
+#[derive(Clone, Copy, Debug)]
+struct Hit<V> {
+    face: u32,
+    w: [f64; 3],
+    force: V,
+}
+
+/// The contact between one set of slaves and master surfaces, with its bucket grid.
+///
+/// Stiffness rule: each slave rides on a spring k_i = kappa m_i (c / t)^2, with c
+/// the fluid's reference sound speed and t the contact thickness: the spring's
+/// period 2 pi t / (sqrt(kappa) c) is that of a sound wave crossing the contact
+/// layer, so the contact is as stiff as the water it holds and a penetration under
+/// the acoustic pressure rho c V stays a small fraction of t. Its stable step,
+/// t / (sqrt(kappa) c), enters the scene's time step ([`Contact::stable_dt`]).
+pub struct Contact<V> {
+    /// Numerics.
+    pub params: ContactParams,
+    c_ref: f64,
+    hits: Vec<Option<Hit<V>>>,
+    // bucket grid over the faces' inflated bounding boxes
+    origin: V,
+    cell: f64,
+    dims: [usize; 3],
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl<V: Vector> Contact<V>
+where
+    V::Face: FromNodes<V>,
+{
+    /// A contact with reference sound speed `c_ref` [m/s] for the stiffness rule.
+    pub fn new(params: ContactParams, c_ref: f64) -> Self {
+        Self {
+            params,
+            c_ref,
+            hits: Vec::new(),
+            origin: V::ZERO,
+            cell: 1.0,
+            dims: [1; 3],
+            start: Vec::new(),
+            items: Vec::new(),
+        }
+    }
+
+    /// Largest stable step of the penalty springs [s] (half the undamped limit 2/omega).
+    pub fn stable_dt(&self) -> f64 {
+        self.params.thickness / (self.params.kappa.sqrt() * self.c_ref)
+    }
+
+    fn cell_of(&self, x: V) -> Option<usize> {
+        let mut idx = 0;
+        let mut stride = 1;
+        for a in 0..V::DIM {
+            let c = ((x[a] - self.origin[a]) / self.cell).floor();
+            if c < 0.0 || c >= self.dims[a] as f64 {
+                return None;
+            }
+            idx += c as usize * stride;
+            stride *= self.dims[a];
+        }
+        Some(idx)
+    }
+
+    /// Bucket the faces: every cell their box, grown by the contact reach, overlaps.
+    fn build_buckets(&mut self, s: &MasterSurface<V>, reach: f64) {
+        let boxes: Vec<(V, V)> = (0..s.faces.len())
+            .map(|k| {
+                let f = s.face(k);
+                let (mut lo, mut hi) = (f.vertex(0), f.vertex(0));
+                for v in 1..<V::Face as Face<V>>::NV {
+                    lo = lo.min_c(f.vertex(v));
+                    hi = hi.max_c(f.vertex(v));
+                }
+                let mut e = V::ZERO;
+                for a in 0..V::DIM {
+                    e[a] = reach;
+                }
+                (lo - e, hi + e)
+            })
+            .collect();
+        let (mut lo, mut hi) = boxes.first().copied().unwrap_or((V::ZERO, V::ZERO));
+        for &(a, b) in &boxes {
+            lo = lo.min_c(a);
+            hi = hi.max_c(b);
+        }
+        // Cells about the size of a face's reach box, but no more than ~1e6 of them.
+        let mut cell = (2.0 * reach).max(1e-12);
+        let ext = hi - lo;
+        loop {
+            let n: f64 = (0..V::DIM)
+                .map(|a| (ext[a] / cell).ceil().max(1.0))
+                .product();
+            if n <= 1e6 {
+                break;
+            }
+            cell *= 2.0;
+        }
+        self.origin = lo;
+        self.cell = cell;
+        self.dims = [1; 3];
+        for a in 0..V::DIM {
+            self.dims[a] = (ext[a] / cell).ceil().max(1.0) as usize;
+        }
+        let ncell: usize = self.dims.iter().product();
+        self.start.clear();
+        self.start.resize(ncell + 1, 0);
+        self.items.clear();
+        // count, then fill (two passes over the same cell ranges)
+        let mut ranges = Vec::with_capacity(boxes.len());
+        for &(a, b) in &boxes {
+            let mut r = [(0usize, 0usize); 3];
+            for d in 0..V::DIM {
+                let i0 = ((a[d] - lo[d]) / cell).floor().max(0.0) as usize;
+                let i1 = (((b[d] - lo[d]) / cell).floor() as usize).min(self.dims[d] - 1);
+                r[d] = (i0, i1);
+            }
+            ranges.push(r);
+        }
+        let for_cells = |r: &[(usize, usize); 3], dims: &[usize; 3], f: &mut dyn FnMut(usize)| {
+            let (z0, z1) = if V::DIM == 3 { r[2] } else { (0, 0) };
+            for z in z0..=z1 {
+                for y in r[1].0..=r[1].1 {
+                    for x in r[0].0..=r[0].1 {
+                        f(x + dims[0] * (y + dims[1] * z));
+                    }
+                }
+            }
+        };
+        for r in &ranges {
+            for_cells(r, &self.dims, &mut |c| self.start[c + 1] += 1);
+        }
+        for c in 0..ncell {
+            self.start[c + 1] += self.start[c];
+        }
+        self.items.resize(self.start[ncell] as usize, 0);
+        let mut fill = self.start.clone();
+        for (k, r) in ranges.iter().enumerate() {
+            for_cells(r, &self.dims, &mut |c| {
+                self.items[fill[c] as usize] = k as u32;
+                fill[c] += 1;
+            });
+        }
+    }
+
+    /// Contact forces between `slaves` and `surface`: adds the force on each slave
+    /// to `slave_force` and the reactions to `surface.node_force` (which it clears first).
+    /// Each slave meets at most one face, its nearest (so a particle over the joint of
+    /// two faces of a flat wall is not pushed twice); nodal reactions are gathered in
+    /// slave order, so the result does not depend on the thread count.
+    pub fn apply(
+        &mut self,
+        slaves: Slaves<'_, V>,
+        surface: &mut MasterSurface<V>,
+        slave_force: &mut [V],
+    ) {
+        let t = self.params.thickness + surface.extra_thickness;
+        for f in surface.node_force.iter_mut() {
+            *f = V::ZERO;
+        }
+        if surface.faces.is_empty() {
+            return;
+        }
+        self.build_buckets(surface, t);
+        let (kappa, zeta, w_c) = (self.params.kappa, self.params.damping, self.c_ref / t);
+        let mut hits = std::mem::take(&mut self.hits);
+        hits.resize(slaves.pos.len(), None);
+        let this = &*self;
+        let surf = &*surface;
+        hits.par_iter_mut().enumerate().for_each(|(i, hit)| {
+            *hit = None;
+            let x = slaves.pos[i];
+            let Some(cell) = this.cell_of(x) else { return };
+            let (mut best, mut best_d2) = (None, f64::INFINITY);
+            for &k in &this.items[this.start[cell] as usize..this.start[cell + 1] as usize] {
+                let face = surf.face(k as usize);
+                let (c, w) = face.closest(x);
+                let d2 = (x - c).norm2();
+                if d2 < best_d2 {
+                    best_d2 = d2;
+                    best = Some((k, face, w, c));
+                }
+            }
+            let Some((k, face, w, c)) = best else { return };
+            let n = face.normal();
+            // Signed distance: the true distance to the closest point (which may be an edge
+            // or vertex), on the side the normal says. Slaves behind a face by more than t
+            // have tunnelled or belong to the other side.
+            let s = best_d2.sqrt().copysign((x - c).dot(n));
+            if s >= t || s <= -t {
+                return;
+            }
+            let nodes = surf.faces[k as usize];
+            let mut vf = V::ZERO;
+            for v in 0..<V::Face as Face<V>>::NV {
+                vf += surf.node_vel[nodes[v] as usize] * w[v];
+            }
+            let m = slaves.mass[i];
+            let k_pen = kappa * m * w_c * w_c;
+            let vn = (slaves.vel[i] - vf).dot(n);
+            let fn_ = (k_pen * (t - s) - 2.0 * zeta * (k_pen * m).sqrt() * vn).max(0.0);
+            *hit = Some(Hit {
+                face: k,
+                w,
+                force: n * fn_,
+            });
+        });
+        for (i, h) in hits.iter().enumerate() {
+            if let Some(h) = h {
+                slave_force[i] += h.force;
+                let nodes = surface.faces[h.face as usize];
+                for v in 0..<V::Face as Face<V>>::NV {
+                    surface.node_force[nodes[v] as usize] -= h.force * h.w[v];
+                }
+            }
+        }
+        self.hits = hits;
+    }
+
+    /// Number of slaves in contact at the last [`Contact::apply`].
+    pub fn n_active(&self) -> usize {
+        self.hits.iter().filter(|h| h.is_some()).count()
+    }
+}
