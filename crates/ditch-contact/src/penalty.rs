@@ -69,10 +69,7 @@ impl<V: Vector> MasterSurface<V> {
     }
 
     /// Face `k` as geometry.
-    pub fn face(&self, k: usize) -> V::Face
-    where
-        V::Face: FromNodes<V>,
-    {
+    pub fn face(&self, k: usize) -> V::Face {
         let f = self.faces[k];
         V::Face::from_nodes([
             self.nodes[f[0] as usize],
@@ -84,24 +81,6 @@ impl<V: Vector> MasterSurface<V> {
     /// Sum of the contact forces on the nodes (the force on the body).
     pub fn total_force(&self) -> V {
         self.node_force.iter().fold(V::ZERO, |a, &f| a + f)
-    }
-}
-
-/// Build a face from three node positions (a segment uses the first two).
-pub trait FromNodes<V> {
-    /// The face through these nodes.
-    fn from_nodes(n: [V; 3]) -> Self;
-}
-
-impl FromNodes<ditch_math::DVec2> for ditch_math::Segment {
-    fn from_nodes(n: [ditch_math::DVec2; 3]) -> Self {
-        Self::new(n[0], n[1])
-    }
-}
-
-impl FromNodes<ditch_math::DVec3> for ditch_math::Triangle {
-    fn from_nodes(n: [ditch_math::DVec3; 3]) -> Self {
-        Self::new(n[0], n[1], n[2])
     }
 }
 
@@ -134,10 +113,7 @@ pub struct Contact<V> {
     items: Vec<u32>,
 }
 
-impl<V: Vector> Contact<V>
-where
-    V::Face: FromNodes<V>,
-{
+impl<V: Vector> Contact<V> {
     /// A contact with reference sound speed `c_ref` [m/s] for the stiffness rule.
     pub fn new(params: ContactParams, c_ref: f64) -> Self {
         Self {

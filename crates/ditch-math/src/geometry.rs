@@ -18,6 +18,8 @@ pub trait Face<V>: Copy + Send + Sync + std::fmt::Debug + 'static {
     fn closest(&self, p: V) -> (V, [f64; 3]);
     /// The face moved by `d`.
     fn translated(&self, d: V) -> Self;
+    /// The face through three nodes (a segment uses the first two).
+    fn from_nodes(n: [V; 3]) -> Self;
 }
 
 impl Face<DVec2> for Segment {
@@ -38,6 +40,9 @@ impl Face<DVec2> for Segment {
     fn translated(&self, d: DVec2) -> Self {
         Self::new(self.a + d, self.b + d)
     }
+    fn from_nodes(n: [DVec2; 3]) -> Self {
+        Self::new(n[0], n[1])
+    }
 }
 
 impl Face<DVec3> for Triangle {
@@ -56,6 +61,9 @@ impl Face<DVec3> for Triangle {
     }
     fn translated(&self, d: DVec3) -> Self {
         Self::new(self.v[0] + d, self.v[1] + d, self.v[2] + d)
+    }
+    fn from_nodes(n: [DVec3; 3]) -> Self {
+        Self::new(n[0], n[1], n[2])
     }
 }
 

@@ -1,0 +1,59 @@
+//! Rigid surfaces: walls (at rest) and bodies with a prescribed velocity.
+
+use ditch_contact::MasterSurface;
+use ditch_math::{DVec2, DVec3, Vector};
+
+/// A rigid surface moving with a prescribed constant velocity (zero for a wall).
+#[derive(Clone, Debug)]
+pub struct RigidBody<V> {
+    /// Name, used in history headers.
+    pub name: String,
+    /// Its faces as a contact master surface.
+    pub surface: MasterSurface<V>,
+    /// Prescribed velocity [m/s].
+    pub velocity: V,
+    /// Displacement since the start [m].
+    pub displacement: V,
+    /// Contact force of the fluid on the body at the last step [N] (per unit width in 2D).
+    pub force: V,
+}
+
+impl<V: Vector> RigidBody<V> {
+    /// A body from nodes and faces.
+    pub fn new(name: &str, nodes: Vec<V>, faces: Vec<[u32; 3]>, velocity: V) -> Self {
+        let mut surface = MasterSurface::new(nodes, faces, 0.0);
+        surface.node_vel.iter_mut().for_each(|v| *v = velocity);
+        Self {
+            name: name.into(),
+            surface,
+            velocity,
+            displacement: V::ZERO,
+            force: V::ZERO,
+        }
+    }
+
+    /// Move by `dt` at the prescribed velocity.
+    pub fn advance(&mut self, dt: f64) {
+        let d = self.velocity * dt;
+        self.surface.nodes.iter_mut().for_each(|x| *x += d);
+        self.displacement += d;
+    }
+}
+
+impl RigidBody<DVec2> {
+    /// A 2D body from a polyline; segment normals follow [`ditch_math::Segment::normal`]
+    /// (a polyline drawn clockwise around a solid has its normals pointing out).
+    pub fn polyline(name: &str, pts: &[DVec2], velocity: DVec2) -> Self {
+        let faces = (0..pts.len().saturating_sub(1) as u32)
+            .map(|k| [k, k + 1, k])
+            .collect();
+        Self::new(name, pts.to_vec(), faces, velocity)
+    }
+}
+
+impl RigidBody<DVec3> {
+    /// A 3D body from a triangle list (right-hand normals toward the water).
+    pub fn triangles(name: &str, nodes: Vec<DVec3>, tris: Vec<[u32; 3]>, velocity: DVec3) -> Self {
+        Self::new(name, nodes, tris, velocity)
+    }
+}

@@ -1,0 +1,196 @@
+//! The scene: fluid, bodies, contact and gauges on one clock.
+
+use ditch_contact::{Contact, ContactParams, Slaves};
+use ditch_kernels::{Kernel, Tait};
+use ditch_math::Vector;
+use ditch_sph::{Fluid, FluidError};
+
+use crate::body::RigidBody;
+
+/// Why a run stopped early.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum SceneError {
+    /// The fluid went wrong (which particle, where, what).
+    #[error(transparent)]
+    Fluid(#[from] FluidError),
+    /// The stable step fell below the floor.
+    #[error(
+        "time step {dt:.3e} s fell below the floor {floor:.3e} s at step {step}, t = {t:.6} s (limited by {by})"
+    )]
+    TimeStep {
+        /// The step.
+        dt: f64,
+        /// The floor.
+        floor: f64,
+        /// Step number.
+        step: u64,
+        /// Time.
+        t: f64,
+        /// What limited it.
+        by: &'static str,
+    },
+}
+
+/// A pressure gauge at a point, fixed or attached to a body (then `point` is
+/// relative to the body's initial placement and moves with it).
+#[derive(Clone, Debug)]
+pub struct Gauge<V> {
+    /// Name, used in history headers.
+    pub name: String,
+    /// Position [m].
+    pub point: V,
+    /// Body the gauge rides on.
+    pub body: Option<usize>,
+}
+
+/// Sees the scene after every step (output, histories, validation probes).
+pub trait Observer<V: Vector, K: Kernel> {
+    /// Called after each completed step; an error stops the run.
+    fn after_step(&mut self, scene: &Scene<V, K>) -> Result<(), String>;
+}
+
+/// Fluid, rigid bodies and their contact.
+pub struct Scene<V: Vector, K: Kernel> {
+    /// The water.
+    pub fluid: Fluid<V, K, Tait>,
+    /// Walls and bodies made of faces.
+    pub bodies: Vec<RigidBody<V>>,
+    /// Pressure gauges.
+    pub gauges: Vec<Gauge<V>>,
+    /// Time [s].
+    pub t: f64,
+    /// Steps taken.
+    pub step: u64,
+    /// The last step size [s].
+    pub dt: f64,
+    /// Largest step allowed [s].
+    pub dt_max: f64,
+    /// A stable step below this stops the run [s].
+    pub dt_floor: f64,
+    contact: Contact<V>,
+    slave_force: Vec<V>,
+}
+
+impl<V: Vector, K: Kernel> Scene<V, K> {
+    /// A scene; a contact thickness of 0 becomes half the particle spacing `dx`.
+    pub fn new(
+        fluid: Fluid<V, K, Tait>,
+        bodies: Vec<RigidBody<V>>,
+        mut contact: ContactParams,
+        dx: f64,
+    ) -> Self {
+        if contact.thickness <= 0.0 {
+            contact.thickness = 0.5 * dx;
+        }
+        let c0 = fluid.eos.c0;
+        Self {
+            fluid,
+            bodies,
+            gauges: Vec::new(),
+            t: 0.0,
+            step: 0,
+            dt: 0.0,
+            dt_max: f64::INFINITY,
+            dt_floor: 0.0,
+            contact: Contact::new(contact, c0),
+            slave_force: Vec::new(),
+        }
+    }
+
+    /// The contact numerics in use.
+    pub fn contact_params(&self) -> ContactParams {
+        self.contact.params
+    }
+
+    /// One explicit step; returns its size.
+    pub fn step(&mut self) -> Result<f64, SceneError> {
+        let f = &mut self.fluid;
+        f.predict();
+        f.refresh_neighbours(false);
+        f.filter(self.t, self.step);
+        f.compute_rates();
+        let mut dt = f.stable_dt();
+        let mut by = "fluid CFL/force";
+        if !self.bodies.is_empty() {
+            let n = f.parts.n_fluid;
+            self.slave_force.clear();
+            self.slave_force.resize(n, V::ZERO);
+            let p = &f.parts;
+            let slaves = Slaves {
+                pos: &p.pos[..n],
+                vel: &p.vel_n[..n],
+                mass: &p.mass[..n],
+            };
+            for b in &mut self.bodies {
+                self.contact
+                    .apply(slaves, &mut b.surface, &mut self.slave_force);
+                b.force = b.surface.total_force();
+            }
+            let p = &mut f.parts;
+            for i in 0..n {
+                p.acc[i] += self.slave_force[i] / p.mass[i];
+            }
+            let dc = self.contact.stable_dt();
+            if dc < dt {
+                (dt, by) = (dc, "contact");
+            }
+        }
+        if self.dt_max < dt {
+            dt = self.dt_max;
+        }
+        if !(dt >= self.dt_floor) || dt <= 0.0 {
+            return Err(SceneError::TimeStep {
+                dt,
+                floor: self.dt_floor,
+                step: self.step,
+                t: self.t,
+                by,
+            });
+        }
+        f.advance(dt);
+        for b in &mut self.bodies {
+            b.advance(dt);
+        }
+        self.t += dt;
+        self.step += 1;
+        self.dt = dt;
+        self.fluid.check(self.step)?;
+        Ok(dt)
+    }
+
+    /// Step until `t_end`, calling the observer after each step.
+    pub fn run(&mut self, t_end: f64, obs: &mut impl Observer<V, K>) -> Result<(), RunError> {
+        while self.t < t_end {
+            self.step()?;
+            obs.after_step(self).map_err(RunError::Observer)?;
+        }
+        Ok(())
+    }
+
+    /// Current position of gauge `k`.
+    pub fn gauge_point(&self, k: usize) -> V {
+        let g = &self.gauges[k];
+        match g.body {
+            Some(b) => g.point + self.bodies[b].displacement,
+            None => g.point,
+        }
+    }
+
+    /// Pressure at gauge `k` (Shepard interpolation; 0 where dry).
+    pub fn gauge_pressure(&self, k: usize) -> f64 {
+        self.fluid
+            .sample(self.gauge_point(k), 0.1)
+            .map_or(0.0, |s| s.p)
+    }
+}
+
+/// A run stopped by the physics or by its observer.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The scene went wrong.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The observer (output) failed.
+    #[error("output: {0}")]
+    Observer(String),
+}
