@@ -1,3 +1,128 @@
-//! Criterion benchmarks of the neighbour search (filled in next).
+//! Criterion benchmarks of the neighbour search: about 100k particles on a
+//! jittered lattice (spacing dx = 1), interaction radius R = 2.6 dx, skin 0.1 R,
+//! in 2D and 3D.
 
-fn main() {}
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, criterion_main};
+use ditch_math::{DVec2, DVec3, Vector};
+use ditch_neighbours::{CellGrid, VerletSearch, apply_permutation, cell_sort_permutation};
+
+const R: f64 = 2.6;
+const SKIN: f64 = 0.26;
+
+fn rng(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// `n_side^DIM` points on a unit lattice, each jittered by up to ±0.2 dx.
+fn jittered<V: Vector>(n_side: usize) -> Vec<V> {
+    let mut u = rng(0x9E37_79B9_7F4A_7C15);
+    (0..n_side.pow(V::DIM as u32))
+        .map(|k| {
+            let (mut x, mut k) = (V::ZERO, k);
+            for a in 0..V::DIM {
+                x[a] = (k % n_side) as f64 + 0.4 * (u() - 0.5);
+                k /= n_side;
+            }
+            x
+        })
+        .collect()
+}
+
+fn bench_dim<V: Vector>(c: &mut Criterion, name: &str, n_side: usize) {
+    let pos = jittered::<V>(n_side);
+    let n = pos.len();
+    let radius = vec![R; n];
+    let mut s = VerletSearch::new(SKIN);
+    s.rebuild(&pos, &radius);
+    eprintln!(
+        "{name}: {n} particles, {:.1} neighbours per particle",
+        s.list().n_pairs() as f64 / n as f64
+    );
+
+    let mut g = c.benchmark_group(format!("neighbours_{name}"));
+    g.sample_size(10);
+    g.bench_function(BenchmarkId::new("verlet_rebuild", n), |b| {
+        b.iter(|| s.rebuild(black_box(&pos), &radius))
+    });
+    g.bench_function(BenchmarkId::new("verlet_update_noop", n), |b| {
+        b.iter(|| assert!(!s.update(black_box(&pos), &radius)))
+    });
+
+    // The same particles sorted by cell, as the solver keeps them.
+    let mut perm = Vec::new();
+    cell_sort_permutation(&pos, R + SKIN, &mut perm);
+    let (mut sorted, mut scratch) = (pos.clone(), Vec::new());
+    apply_permutation(&perm, &mut sorted, &mut scratch);
+    g.bench_function(BenchmarkId::new("verlet_rebuild_cell_sorted", n), |b| {
+        b.iter(|| s.rebuild(black_box(&sorted), &radius))
+    });
+
+    let mut grid = CellGrid::from_points(&pos, R);
+    g.bench_function(BenchmarkId::new("grid_build", n), |b| {
+        b.iter(|| grid.build(black_box(&pos), R))
+    });
+
+    // 10k gauge-like queries at random points inside the block.
+    let mut u = rng(42);
+    let queries: Vec<V> = (0..10_000)
+        .map(|_| {
+            let mut x = V::ZERO;
+            for a in 0..V::DIM {
+                x[a] = u() * (n_side - 1) as f64;
+            }
+            x
+        })
+        .collect();
+    g.bench_function(BenchmarkId::new("for_each_within_10k_queries", n), |b| {
+        b.iter(|| {
+            let mut hits = 0usize;
+            for &q in &queries {
+                grid.for_each_within(&pos, q, R, |_| hits += 1);
+            }
+            black_box(hits)
+        })
+    });
+
+    // A neighbour sum over the list (what an SPH rate loop costs at least).
+    let list = s.list().clone();
+    g.bench_function(BenchmarkId::new("list_sum_pass", n), |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for i in 0..n {
+                let xi = pos[i];
+                for &j in list.neighbours(i) {
+                    acc += (pos[j as usize] - xi).norm2();
+                }
+            }
+            black_box(acc)
+        })
+    });
+
+    let (mut perm, mut data, mut scratch) = (Vec::new(), pos.clone(), Vec::new());
+    g.bench_function(BenchmarkId::new("cell_sort_and_apply", n), |b| {
+        b.iter(|| {
+            cell_sort_permutation(black_box(&data), R, &mut perm);
+            apply_permutation(&perm, &mut data, &mut scratch);
+        })
+    });
+    g.finish();
+}
+
+fn benches(c: &mut Criterion) {
+    bench_dim::<DVec2>(c, "2d", 317);
+    bench_dim::<DVec3>(c, "3d", 47);
+}
+
+mod group {
+    #![allow(missing_docs)]
+    criterion::criterion_group!(search, super::benches);
+}
+criterion_main!(group::search);

@@ -11,6 +11,8 @@ use crate::grid::CellGrid;
 const BLOCK: usize = 256;
 /// Particles per rayon task in the cheap per-particle passes.
 const MIN_LEN: usize = 4096;
+/// Cell edge as a fraction of the largest cut-off `max R + skin`.
+const CELL_FRACTION: f64 = 0.5;
 
 /// A compressed (CSR) neighbour list: for particle `i`, its neighbours are
 /// `indices[offsets[i]..offsets[i + 1]]`, every `j != i`, sorted ascending.
@@ -90,8 +92,8 @@ pub struct VerletSearch<V> {
     /// Positions and radii at the last build.
     x_ref: Vec<V>,
     r_ref: Vec<f64>,
-    /// Positions and radii in cell order (scratch of the build).
-    spos: Vec<V>,
+    /// Coordinates (`DIM` columns) and radii in cell order (scratch of the build).
+    scoord: Vec<f64>,
     srad: Vec<f64>,
     built: bool,
     n_rebuilds: u64,
@@ -115,7 +117,7 @@ impl<V: Vector> VerletSearch<V> {
             list: NeighbourList::new(),
             x_ref: Vec::new(),
             r_ref: Vec::new(),
-            spos: Vec::new(),
+            scoord: Vec::new(),
             srad: Vec::new(),
             built: false,
             n_rebuilds: 0,
@@ -206,27 +208,36 @@ impl<V: Vector> VerletSearch<V> {
             "radii must be >= 0 and finite (min {r_min}, max {r_max})"
         );
         let cut_max = r_max + self.skin;
-        self.grid
-            .build(pos, if cut_max > 0.0 { cut_max } else { 1.0 });
+        let cell = if cut_max > 0.0 {
+            CELL_FRACTION * cut_max
+        } else {
+            1.0
+        };
+        self.grid.build(pos, cell);
 
-        // Positions and radii in cell order: the inner loop reads them contiguously.
+        // Coordinates (one column per axis) and radii in cell order: the inner
+        // loop reads them contiguously and the count pass vectorises.
         let order = self.grid.sorted_indices();
-        self.spos.resize(n, V::ZERO);
+        self.scoord.resize(V::DIM * n, 0.0);
         self.srad.resize(n, 0.0);
-        self.spos
+        if n > 0 {
+            for (a, col) in self.scoord.chunks_exact_mut(n).enumerate() {
+                col.par_iter_mut()
+                    .zip(order.par_iter())
+                    .with_min_len(MIN_LEN)
+                    .for_each(|(x, &i)| *x = pos[i as usize][a]);
+            }
+        }
+        self.srad
             .par_iter_mut()
-            .zip(self.srad.par_iter_mut())
             .zip(order.par_iter())
             .with_min_len(MIN_LEN)
-            .for_each(|((x, r), &i)| {
-                *x = pos[i as usize];
-                *r = radius[i as usize];
-            });
+            .for_each(|(r, &i)| *r = radius[i as usize]);
 
         let ctx = Ctx {
             grid: &self.grid,
             order,
-            spos: &self.spos,
+            scoord: &self.scoord,
             srad: &self.srad,
             pos,
             radius,
@@ -241,11 +252,7 @@ impl<V: Vector> VerletSearch<V> {
             .par_iter_mut()
             .enumerate()
             .with_min_len(BLOCK)
-            .for_each(|(i, c)| {
-                let mut m = 0u32;
-                ctx.visit(i, |_| m += 1);
-                *c = m;
-            });
+            .for_each(|(i, c)| *c = ctx.count(i));
         // Prefix sum.
         let mut total = 0u64;
         for c in offsets[1..].iter_mut() {
@@ -274,7 +281,8 @@ impl<V: Vector> VerletSearch<V> {
 struct Ctx<'a, V> {
     grid: &'a CellGrid<V>,
     order: &'a [u32],
-    spos: &'a [V],
+    /// `DIM` columns of `n` coordinates, in cell order.
+    scoord: &'a [f64],
     srad: &'a [f64],
     pos: &'a [V],
     radius: &'a [f64],
@@ -283,25 +291,116 @@ struct Ctx<'a, V> {
 }
 
 impl<V: Vector> Ctx<'_, V> {
-    /// Call `f(j)` for every `j != i` within `0.5 (R_i + R_j) + skin` of `i`, in cell order.
+    /// Call `f(run, view)` for every run of candidate slots near particle `i`
+    /// (`i`'s own slot included); `view.pass(k)` tells whether slot `k` is a
+    /// neighbour. The values `f` returns are summed.
     #[inline]
-    fn visit(&self, i: usize, mut f: impl FnMut(u32)) {
-        let (xi, ri) = (self.pos[i], self.radius[i]);
+    fn scan<const D: usize>(
+        &self,
+        i: usize,
+        mut f: impl FnMut(Range<usize>, &Run<'_, D>) -> u32,
+    ) -> u32 {
+        let n = self.order.len();
+        let (x, ri) = (self.pos[i], self.radius[i]);
         let search = 0.5 * (ri + self.r_max) + self.skin;
-        let skin = self.skin;
-        self.grid.for_each_run(xi, search, |run| {
-            let (sp, sr, so) = (
-                &self.spos[run.clone()],
-                &self.srad[run.clone()],
-                &self.order[run],
-            );
-            for k in 0..sp.len() {
-                let c = 0.5 * (ri + sr[k]) + skin;
-                if (sp[k] - xi).norm2() < c * c && so[k] as usize != i {
-                    f(so[k]);
-                }
-            }
+        let mut total = 0;
+        self.grid.for_each_run(x, search, |run| {
+            let view = Run {
+                cols: std::array::from_fn(|a| &self.scoord[a * n + run.start..a * n + run.end]),
+                rad: &self.srad[run.clone()],
+                base: run.start,
+                xi: std::array::from_fn(|a| x[a]),
+                ri,
+                skin: self.skin,
+            };
+            total += f(run, &view);
         });
+        total
+    }
+
+    /// Number of neighbours `j != i` of particle `i`.
+    #[inline]
+    fn count(&self, i: usize) -> u32 {
+        let m = match V::DIM {
+            1 => self.count_d::<1>(i),
+            2 => self.count_d::<2>(i),
+            _ => self.count_d::<3>(i),
+        };
+        // A finite `i` was scanned once itself (its cell is always covered) and
+        // passed when 0 < (R_i + skin)^2; a non-finite one scans nothing.
+        let c = 0.5 * (self.radius[i] + self.radius[i]) + self.skin;
+        m - u32::from(self.pos[i].is_finite_v() && 0.0 < c * c)
+    }
+
+    #[inline]
+    fn count_d<const D: usize>(&self, i: usize) -> u32 {
+        self.scan::<D>(i, |run, v| run.map(|k| u32::from(v.pass(k))).sum())
+    }
+
+    /// Write the neighbours `j != i` of particle `i` into `out` (exactly
+    /// [`Ctx::count`] long) and sort them.
+    #[inline]
+    fn fill_one(&self, i: usize, out: &mut [u32]) {
+        let w = match V::DIM {
+            1 => self.fill_one_d::<1>(i, out),
+            2 => self.fill_one_d::<2>(i, out),
+            _ => self.fill_one_d::<3>(i, out),
+        };
+        debug_assert_eq!(w as usize, out.len());
+        out.sort_unstable();
+    }
+
+    #[inline]
+    fn fill_one_d<const D: usize>(&self, i: usize, out: &mut [u32]) -> u32 {
+        let mut w = 0usize;
+        let mut spill = 0u32;
+        self.scan::<D>(i, |run, v| {
+            // Branch-free: every candidate is written at the cursor, which
+            // advances only for a neighbour (a full slice writes to `spill`).
+            // Locals keep the cursor and `i` in registers.
+            let (mut c, me) = (w, i as u32);
+            let order = &self.order[run.clone()];
+            for (k, &j) in run.zip(order) {
+                let keep = v.pass(k) & (j != me);
+                let dst = if c < out.len() {
+                    &mut out[c]
+                } else {
+                    &mut spill
+                };
+                *dst = j;
+                c += usize::from(keep);
+            }
+            w = c;
+            0
+        });
+        w as u32
+    }
+}
+
+/// One contiguous run of candidate slots for particle `i`.
+struct Run<'a, const D: usize> {
+    cols: [&'a [f64]; D],
+    rad: &'a [f64],
+    base: usize,
+    xi: [f64; D],
+    ri: f64,
+    skin: f64,
+}
+
+impl<const D: usize> Run<'_, D> {
+    /// True when slot `k` is within `0.5 (R_i + R_k) + skin` of `x_i`.
+    #[inline(always)]
+    fn pass(&self, k: usize) -> bool {
+        let k = k - self.base;
+        // Same arithmetic as (x_k - x_i).norm2(): ((dx dx + dy dy) + dz dz).
+        let d = self.cols[0][k] - self.xi[0];
+        let mut d2 = d * d;
+        for a in 1..D {
+            let d = self.cols[a][k] - self.xi[a];
+            d2 += d * d;
+        }
+        let c = 0.5 * (self.ri + self.rad[k]) + self.skin;
+        d2 < c * c
     }
 }
 
@@ -311,14 +410,10 @@ fn fill<V: Vector>(ctx: &Ctx<'_, V>, range: Range<usize>, out: &mut [u32], offse
     if range.len() <= BLOCK {
         let base = offsets[range.start] as usize;
         for i in range {
-            let s = &mut out[offsets[i] as usize - base..offsets[i + 1] as usize - base];
-            let mut w = 0;
-            ctx.visit(i, |j| {
-                s[w] = j;
-                w += 1;
-            });
-            debug_assert_eq!(w, s.len());
-            s.sort_unstable();
+            ctx.fill_one(
+                i,
+                &mut out[offsets[i] as usize - base..offsets[i + 1] as usize - base],
+            );
         }
         return;
     }
@@ -400,6 +495,21 @@ mod tests {
     }
 
     #[test]
+    fn non_finite_positions_have_no_neighbours() {
+        let mut pos: Vec<DVec3> = (0..27)
+            .map(|k| DVec3::new((k % 3) as f64, ((k / 3) % 3) as f64, (k / 9) as f64))
+            .collect();
+        pos[4].y = f64::NAN;
+        pos[7].x = f64::INFINITY;
+        let r = vec![1.5; 27];
+        let mut s = VerletSearch::new(0.1);
+        s.rebuild(&pos, &r);
+        assert!(s.list().neighbours(4).is_empty() && s.list().neighbours(7).is_empty());
+        assert_eq!(as_vecs(s.list()), brute(&pos, &r, 0.1));
+        assert!(s.update(&pos, &r), "a NaN displacement forces a rebuild");
+    }
+
+    #[test]
     fn rebuild_reuses_buffers() {
         let pos: Vec<DVec2> = (0..400)
             .map(|k| DVec2::new((k % 20) as f64, (k / 20) as f64))
@@ -410,7 +520,7 @@ mod tests {
         let p0 = (
             s.list.indices.as_ptr(),
             s.list.offsets.as_ptr(),
-            s.spos.as_ptr(),
+            s.scoord.as_ptr(),
             s.x_ref.as_ptr(),
         );
         let shifted: Vec<DVec2> = pos.iter().map(|&x| x + DVec2::new(0.5, 0.0)).collect();
@@ -420,7 +530,7 @@ mod tests {
             (
                 s.list.indices.as_ptr(),
                 s.list.offsets.as_ptr(),
-                s.spos.as_ptr(),
+                s.scoord.as_ptr(),
                 s.x_ref.as_ptr()
             )
         );
