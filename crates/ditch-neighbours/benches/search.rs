@@ -56,9 +56,9 @@ fn bench_dim<V: Vector>(c: &mut Criterion, name: &str, n_side: usize) {
         b.iter(|| assert!(!s.update(black_box(&pos), &radius)))
     });
 
-    // The same particles sorted by cell, as the solver keeps them.
-    let mut perm = Vec::new();
-    cell_sort_permutation(&pos, R + SKIN, &mut perm);
+    // The same particles sorted in the search grid's cell order, as the
+    // solver keeps them: the neighbours then come out already ascending.
+    let perm = s.grid().sorted_indices().to_vec();
     let (mut sorted, mut scratch) = (pos.clone(), Vec::new());
     apply_permutation(&perm, &mut sorted, &mut scratch);
     g.bench_function(BenchmarkId::new("verlet_rebuild_cell_sorted", n), |b| {

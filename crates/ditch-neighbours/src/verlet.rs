@@ -81,9 +81,12 @@ impl NeighbourList {
 /// and gives the same list whatever the thread count. Buffers are reused across
 /// rebuilds; `update` does not allocate when nothing needs rebuilding.
 ///
-/// After the particles are reordered (for example with
-/// [`crate::cell_sort_permutation`]), call [`VerletSearch::rebuild`]: the list
-/// refers to particle indices.
+/// For memory locality keep the particles in cell order: reorder every
+/// per-particle array by `grid().sorted_indices()` (or
+/// [`crate::cell_sort_permutation`]) with [`crate::apply_permutation`] every few
+/// rebuilds. In the grid's own order the neighbours come out already sorted
+/// and the build is about twice as fast. After a reorder call
+/// [`VerletSearch::rebuild`]: the list refers to particle indices.
 #[derive(Clone, Debug)]
 pub struct VerletSearch<V> {
     skin: f64,
@@ -347,7 +350,10 @@ impl<V: Vector> Ctx<'_, V> {
             _ => self.fill_one_d::<3>(i, out),
         };
         debug_assert_eq!(w as usize, out.len());
-        out.sort_unstable();
+        // Already ascending when the particles are in the grid's cell order.
+        if !out.is_sorted() {
+            out.sort_unstable();
+        }
     }
 
     #[inline]
