@@ -176,8 +176,11 @@ impl<V: Vector> CellGrid<V> {
     /// Call `f(j)` for every point `j` with `|pos[j] - x| < r` (strictly),
     /// cell by cell; `x` may lie anywhere, also outside the grid.
     ///
-    /// `pos` must be the slice the grid was last built from (same length;
-    /// points that moved since may be missed).
+    /// `pos` is the slice the grid was built from, or the same points moved
+    /// since: the cells are those of the build, the distance test uses `pos`.
+    /// If no point moved by more than `d` since the build, every point with
+    /// `|pos[j] - x| < r - d` is visited (so query with `r` = the wanted
+    /// radius + `d` and filter).
     pub fn for_each_within(&self, pos: &[V], x: V, r: f64, mut f: impl FnMut(usize)) {
         debug_assert_eq!(
             pos.len(),

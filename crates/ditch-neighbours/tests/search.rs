@@ -102,6 +102,25 @@ fn check_within<V: Vector>(
         .filter(|&j| (pos[j] - x).norm2() < r * r)
         .collect();
     prop_assert_eq!(got, want);
+    // Points moved by less than d = r / 4 since the build: every point now
+    // within r - d is visited, and only points now within r.
+    let d = 0.25 * r;
+    let dirs: Vec<f64> = coords
+        .iter()
+        .cycle()
+        .skip(1)
+        .take(pos.len() * (V::DIM + 1))
+        .map(|c| c.abs())
+        .collect();
+    let x1 = moved(&pos, &dirs, d);
+    let mut got = Vec::new();
+    g.for_each_within(&x1, x, r, |j| got.push(j));
+    prop_assert!(got.iter().all(|&j| (x1[j] - x).norm2() < r * r));
+    for j in 0..x1.len() {
+        if (x1[j] - x).norm() < r - d {
+            prop_assert!(got.contains(&j), "missed {}", j);
+        }
+    }
     Ok(())
 }
 
