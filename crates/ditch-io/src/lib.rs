@@ -53,11 +53,14 @@
 //! # Ok::<(), ditch_io::Error>(())
 //! ```
 
+pub mod build;
+pub mod case;
 pub mod error;
 pub mod history;
 pub mod output;
 pub mod plot;
 pub mod pvd;
+pub mod run;
 pub mod vtu;
 
 mod atomic;

@@ -1,1 +1,189 @@
-fn main() {}
+//! `ditch`: run, check and inspect SPH-FE water-impact cases.
+//!
+//! `ditch` alone runs the default case (`cases/plate_slam_2d.ron`) into a new
+//! folder under `out/`. `ditch run CASE.ron [--out DIR] [--threads N] [--force]`
+//! runs a case; `ditch check CASE.ron` parses and checks it and estimates the run.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use ditch_io::OutputDir;
+use ditch_io::case::Case;
+use ditch_io::plot::{Series, plot_series};
+use ditch_io::run::{RunOptions, run_case};
+
+#[derive(Parser)]
+#[command(
+    name = "ditch",
+    version,
+    about = "SPH-FE solver for violent water impact"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Option<Cmd>,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run a case: frames (VTU + PVD), histories (CSV) and plots (PNG).
+    Run {
+        /// The case file.
+        case: PathBuf,
+        /// Output folder (default out/<case name>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Replace the output of an earlier run in that folder.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Parse and check a case, estimate its cost, run nothing.
+    Check {
+        /// The case file.
+        case: PathBuf,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.cmd {
+        None => {
+            let case = Path::new("cases/plate_slam_2d.ron");
+            let out = free_folder(&Path::new("out").join("plate_slam_2d"));
+            run(case, &out, None, false)
+        }
+        Some(Cmd::Run {
+            case,
+            out,
+            threads,
+            force,
+        }) => {
+            let out = out.unwrap_or_else(|| Path::new("out").join(stem(&case)));
+            run(&case, &out, threads, force)
+        }
+        Some(Cmd::Check { case }) => check(&case),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn stem(p: &Path) -> String {
+    p.file_stem()
+        .map_or("case".into(), |s| s.to_string_lossy().into_owned())
+}
+
+/// `base`, or `base-2`, `base-3`, ... whichever does not exist yet.
+fn free_folder(base: &Path) -> PathBuf {
+    let mut p = base.to_path_buf();
+    let mut k = 2;
+    while p.exists() {
+        p = PathBuf::from(format!("{}-{k}", base.display()));
+        k += 1;
+    }
+    p
+}
+
+/// Particles, dt and steps without running: the lattice count and the CFL step at c0.
+fn estimate(case: &Case) -> (usize, f64, f64) {
+    let n: usize = case
+        .blocks
+        .iter()
+        .map(|b| {
+            (0..case.dim)
+                .map(|a| ((b.max[a] - b.min[a]) / case.dx).round().max(1.0) as usize)
+                .product::<usize>()
+        })
+        .sum();
+    let dt = case.fluid.cfl * case.h_factor * case.dx / (case.water.c0 * 1.05);
+    (n, dt, case.t_end / dt)
+}
+
+fn check(path: &Path) -> Result<(), String> {
+    let case = Case::load(path).map_err(|e| e.to_string())?;
+    let (n, dt, steps) = estimate(&case);
+    // Measured on this project's 2-core reference machine: about 3 MIPPS in 2D, 1 in 3D.
+    let mipps = if case.dim == 2 { 3.0 } else { 1.0 };
+    let bytes = n as f64 * (if case.dim == 2 { 400.0 } else { 900.0 });
+    println!("{}: valid {}D case", path.display(), case.dim);
+    println!("  particles      {n}");
+    println!(
+        "  dt (estimate)  {dt:.3e} s (CFL {} at c0 = {} m/s)",
+        case.fluid.cfl, case.water.c0
+    );
+    println!("  steps          {steps:.0} to t_end = {} s", case.t_end);
+    println!("  memory         {:.0} MB (estimate)", bytes / 1e6);
+    println!(
+        "  run time       {:.0} s (estimate at {mipps} MIPPS)",
+        n as f64 * steps / (mipps * 1e6)
+    );
+    Ok(())
+}
+
+fn run(path: &Path, out: &Path, threads: Option<usize>, force: bool) -> Result<(), String> {
+    let case = Case::load(path).map_err(|e| e.to_string())?;
+    if let Some(t) = threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+            .map_err(|e| e.to_string())?;
+    }
+    let dir = OutputDir::create(out, force).map_err(|e| e.to_string())?;
+    let (n, _, steps) = estimate(&case);
+    eprintln!(
+        "ditch: {} ({n} particles, about {steps:.0} steps) -> {}",
+        path.display(),
+        out.display()
+    );
+    let opts = RunOptions {
+        out: Some(dir.clone()),
+        progress: true,
+        ..Default::default()
+    };
+    let outcome = run_case(&case, opts)?;
+    let t = outcome.column("t").unwrap_or_default();
+    let mut plots = Vec::new();
+    for (name, unit) in outcome
+        .columns
+        .iter()
+        .filter(|(n, _)| n.ends_with("_Fz") || n.ends_with("_p"))
+    {
+        let y = outcome.column(name).unwrap_or_default();
+        let file = dir.plot_path(name);
+        plot_series(
+            &file,
+            name,
+            "t [s]",
+            &format!("{name} [{unit}]"),
+            &[Series::new("ditch", &t, &y)],
+            None,
+        )
+        .map_err(|e| e.to_string())?;
+        plots.push(file);
+    }
+    eprintln!(
+        "ditch: {} steps in {:.1} s ({:.2} MIPPS)",
+        outcome.steps,
+        outcome.wall_s,
+        outcome.mipps()
+    );
+    eprintln!(
+        "  frames     {} (open in ParaView)",
+        dir.pvd_path("run").display()
+    );
+    eprintln!("  histories  {}", dir.history_path("history").display());
+    for p in &plots {
+        eprintln!("  plot       {}", p.display());
+    }
+    match outcome.error {
+        Some(e) => Err(format!("run stopped: {e} (frames written so far are kept)")),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,237 @@
+//! From a checked [`Case`] to a runnable [`Scene`].
+
+use ditch_driver::{Gauge, RigidBody, Scene};
+use ditch_kernels::{EquationOfState, Kernel};
+use ditch_math::{DVec2, DVec3, Vector};
+use ditch_particles::Particles;
+use ditch_sph::{Fluid, MirrorPlane};
+
+use crate::case::{Case, Shape, WallKind};
+
+/// What a dimension needs to turn case geometry into faces.
+pub trait Geometry: Vector {
+    /// Tank walls as a contact body (the water inside).
+    fn tank_body(min: Self, max: Self, face: f64) -> Result<RigidBody<Self>, String>;
+    /// A body's faces.
+    fn body(
+        name: &str,
+        shape: &Shape,
+        velocity: Self,
+        face: f64,
+    ) -> Result<RigidBody<Self>, String>;
+}
+
+/// Points from `a` to `b` (inclusive) at most `face` apart.
+fn subdivide(a: DVec2, b: DVec2, face: f64, out: &mut Vec<DVec2>) {
+    let n = ((b - a).length() / face).ceil().max(1.0) as usize;
+    if out.last() != Some(&a) {
+        out.push(a);
+    }
+    for k in 1..=n {
+        out.push(a + (b - a) * (k as f64 / n as f64));
+    }
+}
+
+fn polyline(name: &str, corners: &[DVec2], velocity: DVec2, face: f64) -> RigidBody<DVec2> {
+    let mut pts = Vec::new();
+    for w in corners.windows(2) {
+        subdivide(w[0], w[1], face, &mut pts);
+    }
+    RigidBody::polyline(name, &pts, velocity)
+}
+
+impl Geometry for DVec2 {
+    fn tank_body(min: Self, max: Self, face: f64) -> Result<RigidBody<Self>, String> {
+        // Left wall down, floor to the right, right wall up: normals face the water.
+        let c = [DVec2::new(min.x, max.y), min, DVec2::new(max.x, min.y), max];
+        Ok(polyline("tank", &c, DVec2::ZERO, face))
+    }
+
+    fn body(
+        name: &str,
+        shape: &Shape,
+        velocity: Self,
+        face: f64,
+    ) -> Result<RigidBody<Self>, String> {
+        Ok(match shape {
+            Shape::Plate {
+                centre,
+                width,
+                thickness,
+                ..
+            } => {
+                let c = DVec2::from_slice(centre);
+                let (l, r) = (c.x - 0.5 * width, c.x + 0.5 * width);
+                let (b, t) = (c.y, c.y + thickness);
+                let corners = [
+                    DVec2::new(l, t),
+                    DVec2::new(r, t),
+                    DVec2::new(r, b),
+                    DVec2::new(l, b),
+                    DVec2::new(l, t),
+                ];
+                polyline(name, &corners, velocity, face)
+            }
+            Shape::Wedge {
+                apex,
+                deadrise_deg,
+                half_width,
+                half,
+            } => {
+                let a = DVec2::from_slice(apex);
+                let rise = half_width * deadrise_deg.to_radians().tan();
+                let right = a + DVec2::new(*half_width, rise);
+                let left = a + DVec2::new(-half_width, rise);
+                let corners: Vec<DVec2> = if *half {
+                    vec![right, a]
+                } else {
+                    vec![right, a, left, right]
+                };
+                polyline(name, &corners, velocity, face)
+            }
+            Shape::Polyline { points } => {
+                let c: Vec<DVec2> = points.iter().map(|p| DVec2::from_slice(p)).collect();
+                polyline(name, &c, velocity, face)
+            }
+        })
+    }
+}
+
+impl Geometry for DVec3 {
+    fn tank_body(_: Self, _: Self, _: f64) -> Result<RigidBody<Self>, String> {
+        Err("contact tank walls are 2D only for now: use `walls: Ghost` in 3D".into())
+    }
+
+    fn body(
+        name: &str,
+        shape: &Shape,
+        velocity: Self,
+        face: f64,
+    ) -> Result<RigidBody<Self>, String> {
+        match shape {
+            Shape::Plate {
+                centre,
+                width,
+                depth,
+                ..
+            } => {
+                // The wetted lower face, as a grid of triangle pairs with normals down (-z).
+                let c = DVec3::from_slice(centre);
+                let (nx, ny) = (
+                    (width / face).ceil() as usize,
+                    (depth / face).ceil() as usize,
+                );
+                let mut nodes = Vec::new();
+                for j in 0..=ny {
+                    for i in 0..=nx {
+                        let x = c.x - 0.5 * width + width * i as f64 / nx as f64;
+                        let y = c.y - 0.5 * depth + depth * j as f64 / ny as f64;
+                        nodes.push(DVec3::new(x, y, c.z));
+                    }
+                }
+                let id = |i: usize, j: usize| (j * (nx + 1) + i) as u32;
+                let mut tris = Vec::new();
+                for j in 0..ny {
+                    for i in 0..nx {
+                        tris.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
+                        tris.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
+                    }
+                }
+                Ok(RigidBody::triangles(name, nodes, tris, velocity))
+            }
+            _ => Err(format!("body `{name}`: only plates exist in 3D so far")),
+        }
+    }
+}
+
+/// Build the scene of a case in dimension `V` with kernel `K`.
+pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String> {
+    let dx = case.dx;
+    let h = case.h_factor * dx;
+    let eos = case.water;
+    let g = case.gravity;
+    let mut parts = Particles::<V>::default();
+    for b in &case.blocks {
+        let (lo, hi) = (V::from_slice(&b.min), V::from_slice(&b.max));
+        let v0 = b.velocity.as_deref().map_or(V::ZERO, V::from_slice);
+        let n: Vec<usize> = (0..V::DIM)
+            .map(|a| ((hi[a] - lo[a]) / dx).round().max(1.0) as usize)
+            .collect();
+        let total: usize = n.iter().product();
+        for k in 0..total {
+            let (mut x, mut r) = (V::ZERO, k);
+            for a in 0..V::DIM {
+                x[a] = lo[a] + (r % n[a]) as f64 * dx + 0.5 * dx;
+                r /= n[a];
+            }
+            let rho = if b.hydrostatic {
+                eos.density(eos.rho0 * g * (hi.vertical() - x.vertical()))
+            } else {
+                eos.rho0
+            };
+            parts.push(x, v0, rho, rho * dx.powi(V::DIM as i32), h);
+        }
+    }
+    let mut planes: Vec<MirrorPlane> = case
+        .symmetry
+        .iter()
+        .map(|s| MirrorPlane {
+            axis: s.axis,
+            position: s.position,
+            side: s.side,
+        })
+        .collect();
+    let face = |f: f64| if f > 0.0 { f } else { 0.5 * dx };
+    let mut bodies = Vec::new();
+    if let Some(t) = &case.tank {
+        let (lo, hi) = (V::from_slice(&t.min), V::from_slice(&t.max));
+        match t.walls {
+            WallKind::Ghost => {
+                for a in 0..V::DIM {
+                    planes.push(MirrorPlane {
+                        axis: a,
+                        position: lo[a],
+                        side: 1.0,
+                    });
+                    if a + 1 < V::DIM {
+                        planes.push(MirrorPlane {
+                            axis: a,
+                            position: hi[a],
+                            side: -1.0,
+                        });
+                    }
+                }
+            }
+            WallKind::Contact => bodies.push(V::tank_body(lo, hi, face(0.0))?),
+        }
+    }
+    if planes.len() > 8 {
+        return Err(format!("{} mirror planes: at most 8", planes.len()));
+    }
+    for b in &case.bodies {
+        let v = b.velocity.as_deref().map_or(V::ZERO, V::from_slice);
+        bodies.push(V::body(&b.name, &b.shape, v, face(b.face_size))?);
+    }
+    let gravity = V::unit(V::DIM - 1) * -g;
+    let fluid = Fluid::<V, K, _>::new(parts, eos, case.fluid.clone(), gravity, planes);
+    let mut scene = Scene::new(fluid, bodies, case.contact, dx);
+    scene.dt_floor = case.dt_floor;
+    for gs in &case.gauges {
+        let body = gs
+            .body
+            .as_ref()
+            .map(|n| case.bodies.iter().position(|b| &b.name == n).unwrap());
+        // Body indices shift by one when the tank is a contact body.
+        let shift = usize::from(
+            case.tank
+                .as_ref()
+                .is_some_and(|t| t.walls == WallKind::Contact),
+        );
+        scene.gauges.push(Gauge {
+            name: gs.name.clone(),
+            point: V::from_slice(&gs.point),
+            body: body.map(|b| b + shift),
+        });
+    }
+    Ok(scene)
+}

@@ -1,0 +1,493 @@
+//! Case files: a RON description of a scene, parsed with serde (unknown fields
+//! rejected) and checked before anything runs. Errors name the field, the value
+//! and the line and column in the file. Reference: `docs/case-file.md`.
+
+use std::path::{Path, PathBuf};
+
+use ditch_contact::ContactParams;
+use ditch_kernels::Tait;
+use ditch_sph::FluidParams;
+use serde::Deserialize;
+
+/// A whole case.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Case {
+    /// 2 (the x-z plane) or 3.
+    pub dim: usize,
+    /// Smoothing kernel (default Wendland, eq. 5).
+    #[serde(default)]
+    pub kernel: KernelChoice,
+    /// Particle spacing [m].
+    pub dx: f64,
+    /// h / dx (default 1.3).
+    #[serde(default = "default_h_factor")]
+    pub h_factor: f64,
+    /// End time [s].
+    pub t_end: f64,
+    /// Water: Tait equation of state (eq. 6).
+    pub water: Tait,
+    /// Gravity magnitude along -z [m/s^2] (default 9.81; 0 for none).
+    #[serde(default = "default_g")]
+    pub gravity: f64,
+    /// Fluid numerics (defaults: see ditch_sph::FluidParams).
+    #[serde(default)]
+    pub fluid: FluidParams,
+    /// Boxes of water on a lattice of spacing dx.
+    pub blocks: Vec<Block>,
+    /// The tank holding the water, if any.
+    #[serde(default)]
+    pub tank: Option<Tank>,
+    /// Free-slip symmetry planes by mirrored ghosts.
+    #[serde(default)]
+    pub symmetry: Vec<Plane>,
+    /// Rigid bodies made of faces.
+    #[serde(default)]
+    pub bodies: Vec<Body>,
+    /// Contact numerics (thickness 0 = dx / 2).
+    #[serde(default)]
+    pub contact: ContactParams,
+    /// Pressure gauges.
+    #[serde(default)]
+    pub gauges: Vec<GaugeSpec>,
+    /// Output intervals.
+    #[serde(default)]
+    pub output: Output,
+    /// A time-step floor below which the run stops [s] (default 1e-9).
+    #[serde(default = "default_dt_floor")]
+    pub dt_floor: f64,
+}
+
+fn default_h_factor() -> f64 {
+    1.3
+}
+fn default_g() -> f64 {
+    9.81
+}
+fn default_dt_floor() -> f64 {
+    1e-9
+}
+
+/// Kernel choice.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+pub enum KernelChoice {
+    /// Wendland C2, eq. 5 of Groenenboom & Siemann (2015).
+    #[default]
+    Wendland,
+    /// Cubic B-spline.
+    CubicSpline,
+}
+
+/// A box of water particles.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Block {
+    /// Lower corner [m].
+    pub min: Vec<f64>,
+    /// Upper corner [m].
+    pub max: Vec<f64>,
+    /// Initial velocity [m/s] (default at rest).
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+    /// Start from the hydrostatic density of a free surface at the block's top (default true).
+    #[serde(default = "yes")]
+    pub hydrostatic: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// How a tank wall acts on the water.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+pub enum WallKind {
+    /// Mirrored ghost particles (free slip).
+    #[default]
+    Ghost,
+    /// Penalty contact with a rigid face.
+    Contact,
+}
+
+/// An axis-aligned open-top tank.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tank {
+    /// Lower corner [m].
+    pub min: Vec<f64>,
+    /// Upper corner [m]; the top is open.
+    pub max: Vec<f64>,
+    /// Wall model (default Ghost).
+    #[serde(default)]
+    pub walls: WallKind,
+}
+
+/// A symmetry plane.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plane {
+    /// Normal axis 0..dim.
+    pub axis: usize,
+    /// Coordinate [m].
+    pub position: f64,
+    /// +1 when the water is on the larger-coordinate side, -1 otherwise.
+    pub side: f64,
+}
+
+/// Shape of a rigid body.
+#[derive(Clone, Debug, Deserialize)]
+pub enum Shape {
+    /// A flat plate, its lower face horizontal: centre of the lower face, width (x) and thickness.
+    /// In 3D, `depth` along y.
+    Plate {
+        /// Centre of the lower face [m].
+        centre: Vec<f64>,
+        /// Width along x [m].
+        width: f64,
+        /// Thickness [m].
+        thickness: f64,
+        /// Depth along y in 3D [m].
+        #[serde(default)]
+        depth: f64,
+    },
+    /// A symmetric 2D wedge, keel down: apex, deadrise angle, half-width of its top.
+    Wedge {
+        /// Keel point [m].
+        apex: Vec<f64>,
+        /// Deadrise [deg].
+        deadrise_deg: f64,
+        /// Half-width [m].
+        half_width: f64,
+        /// Only the half at x >= apex (with a symmetry plane through the keel).
+        #[serde(default)]
+        half: bool,
+    },
+    /// A 2D polyline, drawn clockwise around the solid so its normals face the water.
+    Polyline {
+        /// Points [[x, z], ...] [m].
+        points: Vec<Vec<f64>>,
+    },
+}
+
+/// A rigid body.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Name used in histories.
+    pub name: String,
+    /// Geometry.
+    pub shape: Shape,
+    /// Prescribed constant velocity [m/s] (default at rest).
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+    /// Face length [m] (default dx / 2).
+    #[serde(default)]
+    pub face_size: f64,
+}
+
+/// A pressure gauge.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaugeSpec {
+    /// Name used in histories.
+    pub name: String,
+    /// Point [m].
+    pub point: Vec<f64>,
+    /// Name of the body it rides on.
+    #[serde(default)]
+    pub body: Option<String>,
+}
+
+/// Output intervals of simulated time.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Between frames [s] (0: no frames).
+    pub frame_interval: f64,
+    /// Between history rows [s] (0: every step).
+    pub history_interval: f64,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self {
+            frame_interval: 0.01,
+            history_interval: 1e-4,
+        }
+    }
+}
+
+/// A case-file error: what, and where in the file.
+#[derive(Debug, thiserror::Error)]
+pub enum CaseError {
+    /// The file could not be read.
+    #[error("{path}: {source}")]
+    Read {
+        /// File.
+        path: PathBuf,
+        /// Cause.
+        source: std::io::Error,
+    },
+    /// Not valid RON for a case: syntax, unknown or missing field.
+    #[error("{path}:{line}:{col}: {msg}")]
+    Parse {
+        /// File.
+        path: PathBuf,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        col: usize,
+        /// Cause.
+        msg: String,
+    },
+    /// Valid syntax, unsound value.
+    #[error("{path}:{line}: field `{field}` = {value}: {msg}")]
+    Value {
+        /// File.
+        path: PathBuf,
+        /// Line of the field's first mention (0 when not found).
+        line: usize,
+        /// Field.
+        field: String,
+        /// The value as written.
+        value: String,
+        /// Why it is refused.
+        msg: String,
+    },
+}
+
+impl Case {
+    /// Read, parse and check a case file.
+    pub fn load(path: &Path) -> Result<Self, CaseError> {
+        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
+            path: path.into(),
+            source,
+        })?;
+        Self::parse(path, &text)
+    }
+
+    /// Parse and check case text; `path` is for messages.
+    pub fn parse(path: &Path, text: &str) -> Result<Self, CaseError> {
+        let case: Case = ron::from_str(text).map_err(|e| CaseError::Parse {
+            path: path.into(),
+            line: e.position.line,
+            col: e.position.col,
+            msg: e.code.to_string(),
+        })?;
+        case.check(path, text)?;
+        Ok(case)
+    }
+
+    fn check(&self, path: &Path, text: &str) -> Result<(), CaseError> {
+        let err = |field: &str, value: String, msg: &str| CaseError::Value {
+            path: path.into(),
+            line: line_of(text, field),
+            field: field.into(),
+            value,
+            msg: msg.into(),
+        };
+        if self.dim != 2 && self.dim != 3 {
+            return Err(err("dim", self.dim.to_string(), "must be 2 or 3"));
+        }
+        let positive = [
+            ("dx", self.dx),
+            ("h_factor", self.h_factor),
+            ("t_end", self.t_end),
+            ("rho0", self.water.rho0),
+            ("c0", self.water.c0),
+            ("gamma", self.water.gamma),
+        ];
+        for (f, v) in positive {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(err(f, v.to_string(), "must be positive and finite"));
+            }
+        }
+        if self.blocks.is_empty() {
+            return Err(err(
+                "blocks",
+                "[]".into(),
+                "a case needs at least one block of water",
+            ));
+        }
+        let vec_ok = |f: &str, v: &[f64]| {
+            if v.len() != self.dim || v.iter().any(|x| !x.is_finite()) {
+                Err(err(
+                    f,
+                    format!("{v:?}"),
+                    &format!("needs {} finite components", self.dim),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        for b in &self.blocks {
+            vec_ok("min", &b.min)?;
+            vec_ok("max", &b.max)?;
+            if let Some(v) = &b.velocity {
+                vec_ok("velocity", v)?;
+            }
+            if (0..self.dim).any(|a| b.max[a] - b.min[a] < self.dx) {
+                return Err(err(
+                    "max",
+                    format!("{:?}", b.max),
+                    "a block must be at least dx wide on every axis",
+                ));
+            }
+        }
+        if let Some(t) = &self.tank {
+            vec_ok("min", &t.min)?;
+            vec_ok("max", &t.max)?;
+            for b in &self.blocks {
+                if (0..self.dim).any(|a| b.min[a] < t.min[a] - 1e-12 || b.max[a] > t.max[a] + 1e-12)
+                {
+                    return Err(err(
+                        "blocks",
+                        format!("{:?}..{:?}", b.min, b.max),
+                        &format!("particles outside the tank {:?}..{:?}", t.min, t.max),
+                    ));
+                }
+            }
+        }
+        for s in &self.symmetry {
+            if s.axis >= self.dim || s.side.abs() != 1.0 {
+                return Err(err(
+                    "symmetry",
+                    format!("axis {} side {}", s.axis, s.side),
+                    "axis < dim, side +1 or -1",
+                ));
+            }
+        }
+        for b in &self.bodies {
+            if let Some(v) = &b.velocity {
+                vec_ok("velocity", v)?;
+            }
+            match &b.shape {
+                Shape::Plate {
+                    centre,
+                    width,
+                    thickness,
+                    depth,
+                } => {
+                    vec_ok("centre", centre)?;
+                    if !(*width > 0.0 && *thickness > 0.0) || (self.dim == 3 && !(*depth > 0.0)) {
+                        return Err(err(
+                            "width",
+                            format!("{width} x {thickness} x {depth}"),
+                            "plate sizes must be positive",
+                        ));
+                    }
+                }
+                Shape::Wedge {
+                    apex,
+                    deadrise_deg,
+                    half_width,
+                    ..
+                } => {
+                    vec_ok("apex", apex)?;
+                    if self.dim != 2
+                        || !(*deadrise_deg > 0.0 && *deadrise_deg < 90.0 && *half_width > 0.0)
+                    {
+                        return Err(err(
+                            "deadrise_deg",
+                            deadrise_deg.to_string(),
+                            "a 2D wedge needs 0 < deadrise < 90 and half_width > 0",
+                        ));
+                    }
+                }
+                Shape::Polyline { points } => {
+                    if self.dim != 2 || points.len() < 2 {
+                        return Err(err(
+                            "points",
+                            format!("{} points", points.len()),
+                            "a 2D polyline needs 2 or more points",
+                        ));
+                    }
+                    for p in points {
+                        vec_ok("points", p)?;
+                    }
+                }
+            }
+        }
+        for g in &self.gauges {
+            vec_ok("point", &g.point)?;
+            if let Some(b) = &g.body
+                && !self.bodies.iter().any(|x| &x.name == b)
+            {
+                return Err(err("body", format!("{b:?}"), "no body of that name"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// 1-based line of the first `field:` in the text, 0 when absent.
+fn line_of(text: &str, field: &str) -> usize {
+    let pat = format!("{field}:");
+    text.lines()
+        .position(|l| {
+            let l = l.trim_start();
+            l.starts_with(&pat) || l.contains(&format!(" {pat}")) || l.contains(&format!("({pat}"))
+        })
+        .map_or(0, |k| k + 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"(
+        dim: 2,
+        dx: 0.01,
+        t_end: 0.1,
+        water: (rho0: 1000.0, c0: 20.0, gamma: 7.0, p0: 0.0, p_min: -1e5),
+        blocks: [(min: [0.0, 0.0], max: [0.2, 0.1])],
+        tank: Some((min: [0.0, 0.0], max: [0.5, 0.3])),
+    )"#;
+
+    fn parse(s: &str) -> Result<Case, CaseError> {
+        Case::parse(Path::new("case.ron"), s)
+    }
+
+    #[test]
+    fn a_good_case_parses() {
+        let c = parse(GOOD).unwrap();
+        assert_eq!((c.dim, c.h_factor, c.gravity), (2, 1.3, 9.81));
+    }
+
+    #[test]
+    fn syntax_errors_give_line_and_column() {
+        let e = parse(&GOOD.replace("t_end: 0.1,", "t_end: 0.1"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("case.ron:5:"), "{e}");
+    }
+
+    #[test]
+    fn unknown_and_missing_fields_are_named() {
+        let e = parse(&GOOD.replace("t_end", "t_stop"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("t_stop"), "{e}");
+        let e = parse(&GOOD.replace("dx: 0.01,", ""))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("dx"), "{e}");
+    }
+
+    #[test]
+    fn unsound_values_name_field_value_and_line() {
+        let e = parse(&GOOD.replace("dx: 0.01", "dx: -0.01"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "case.ron:3: field `dx` = -0.01: must be positive and finite"
+        );
+        let e = parse(&GOOD.replace("max: [0.2, 0.1]", "max: [0.7, 0.1]"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("outside the tank") && e.starts_with("case.ron:6:"),
+            "{e}"
+        );
+    }
+}

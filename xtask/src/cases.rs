@@ -1,0 +1,409 @@
+//! The validation cases: how each is run and measured.
+
+use std::path::Path;
+
+use ditch_io::case::Case;
+use ditch_io::run::{RunOptions, RunOutcome, run_case};
+use ditch_sph::{Correction, Shepard};
+
+use crate::Mode;
+use crate::report::{CaseRow, Metric};
+
+/// Cases in the order they run.
+pub const NAMES: &[&str] = &[
+    "hydrostatic_2d",
+    "dam_break_2d",
+    "plate_slam_2d",
+    "wedge_entry_2d",
+    "wedge_entry_2d_30deg",
+];
+
+/// Run case `name` and measure it.
+pub fn run(name: &str, mode: Mode, root: &Path) -> Result<CaseRow, String> {
+    let case =
+        Case::load(&root.join("cases").join(format!("{name}.ron"))).map_err(|e| e.to_string())?;
+    match name {
+        "hydrostatic_2d" => hydrostatic(name, case, mode),
+        "dam_break_2d" => dam_break(name, case, mode, root),
+        "plate_slam_2d" => plate_slam(name, case, mode),
+        "wedge_entry_2d" | "wedge_entry_2d_30deg" => wedge(name, case, mode),
+        _ => Err(format!("no analysis for {name}")),
+    }
+}
+
+fn go(case: &Case, t_end: Option<f64>, snapshots: Vec<f64>) -> Result<RunOutcome, String> {
+    let o = run_case(
+        case,
+        RunOptions {
+            t_end,
+            snapshots,
+            ..Default::default()
+        },
+    )?;
+    match &o.error {
+        Some(e) => Err(format!("run stopped: {e}")),
+        None => Ok(o),
+    }
+}
+
+fn col(o: &RunOutcome, name: &str) -> Result<Vec<f64>, String> {
+    o.column(name)
+        .ok_or_else(|| format!("no history column {name}"))
+}
+
+/// Mean of `y` over rows with t in [t0, t1].
+fn mean_over(t: &[f64], y: &[f64], t0: f64, t1: f64) -> f64 {
+    let v: Vec<f64> = t
+        .iter()
+        .zip(y)
+        .filter(|(t, _)| **t >= t0 && **t <= t1)
+        .map(|(_, y)| *y)
+        .collect();
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+/// Linear interpolation of (x, y) at x0 (clamped at the ends).
+fn interp(x: &[f64], y: &[f64], x0: f64) -> f64 {
+    if x0 <= x[0] {
+        return y[0];
+    }
+    for k in 1..x.len() {
+        if x[k] >= x0 {
+            let s = (x0 - x[k - 1]) / (x[k] - x[k - 1]);
+            return y[k - 1] + s * (y[k] - y[k - 1]);
+        }
+    }
+    *y.last().unwrap()
+}
+
+fn hydrostatic(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
+    let t_end = if mode == Mode::Quick { 3.0 } else { case.t_end };
+    let o = go(&case, Some(t_end), vec![])?;
+    let t = col(&o, "t")?;
+    let (rho0, g) = (case.water.rho0, case.gravity);
+    let h = case.blocks[0].max[1];
+    let t0 = 0.9 * t_end;
+    let floor = mean_over(&t, &col(&o, "floor_p")?, t0, t_end);
+    let (mut num, mut den) = (0.0, 0.0);
+    for k in 1..10 {
+        let z = 0.1 * k as f64;
+        let p = mean_over(&t, &col(&o, &format!("z{z:.1}_p"))?, t0, t_end);
+        let th = rho0 * g * (h - z);
+        num += (p - th).powi(2);
+        den += th * th;
+    }
+    let rho = col(&o, "rho_mean")?;
+    let drift = (rho.last().unwrap() / rho[0] - 1.0).abs();
+    let zmax = mean_over(&t, &col(&o, "z_max")?, t0, t_end) + 0.5 * case.dx;
+    let reference = "hydrostatics p = rho g (H - z)";
+    Ok(CaseRow::new(
+        name,
+        2,
+        o.particles,
+        o.steps as usize,
+        o.wall_s,
+        vec![
+            Metric::at_most(
+                "floor_pressure_error",
+                (floor / (rho0 * g * h) - 1.0).abs(),
+                0.02,
+                "-",
+                reference,
+            ),
+            Metric::at_most("profile_l2_error", (num / den).sqrt(), 0.03, "-", reference),
+            Metric::at_most("mean_density_drift", drift, 0.005, "-", "mass conservation"),
+            Metric::at_most(
+                "free_surface_offset",
+                (zmax - h).abs() / case.dx,
+                0.5,
+                "dx",
+                "initial level H",
+            ),
+            Metric::report("simulated_time", t_end, "s", "run length"),
+        ],
+    ))
+}
+
+fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<CaseRow, String> {
+    if mode == Mode::Full {
+        case.dx *= 0.5;
+    }
+    let a = case.blocks[0].max[0];
+    let o = go(&case, None, vec![])?;
+    let scale = (2.0 * case.gravity / a).sqrt();
+    let tt: Vec<f64> = col(&o, "t")?.iter().map(|t| t * scale).collect();
+    // The front is the foremost particle centre plus half a spacing.
+    let z: Vec<f64> = col(&o, "x_max")?
+        .iter()
+        .map(|x| (x + 0.5 * case.dx) / a)
+        .collect();
+    let refs = ditch_io::history::read_csv(
+        &root.join("validation/dam_break_2d/martin_moyce_1952_n2_2.csv"),
+    )
+    .map_err(|e| e.to_string())?;
+    let (te, ze) = (
+        refs.require("T").map_err(|e| e.to_string())?,
+        refs.require("Z").map_err(|e| e.to_string())?,
+    );
+    let rms = |shift: f64| {
+        let s: f64 = te
+            .iter()
+            .zip(ze)
+            .map(|(&t, &ze)| (interp(&tt, &z, t - shift) - ze).powi(2))
+            .sum();
+        (s / te.len() as f64).sqrt()
+    };
+    let raw = rms(0.0);
+    let (mut best, mut dt_best) = (f64::INFINITY, 0.0);
+    for k in 0..=400 {
+        let s = k as f64 * 0.001;
+        let r = rms(s);
+        if r < best {
+            (best, dt_best) = (r, s);
+        }
+    }
+    // Front speed over the middle of the experiment: least-squares slopes over T in [1.4, 2.9].
+    let slope = |xs: &[f64], ys: &[f64]| {
+        let n = xs.len() as f64;
+        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+        let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+        let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+        sxy / sxx
+    };
+    let mid: Vec<(f64, f64)> = te
+        .iter()
+        .zip(ze)
+        .filter(|(t, _)| **t >= 1.4 && **t <= 2.9)
+        .map(|(t, z)| (*t, *z))
+        .collect();
+    let (mt, mz): (Vec<f64>, Vec<f64>) = mid.iter().copied().unzip();
+    let exp_speed = slope(&mt, &mz);
+    let sph_z: Vec<f64> = mt.iter().map(|&t| interp(&tt, &z, t - dt_best)).collect();
+    let sph_speed = slope(&mt, &sph_z);
+    let r = "Martin & Moyce 1952, n^2=2";
+    let shifted_limit = if mode == Mode::Quick { 0.06 } else { 0.04 };
+    Ok(CaseRow::new(
+        name,
+        2,
+        o.particles,
+        o.steps as usize,
+        o.wall_s,
+        vec![
+            Metric::at_most("front_rms_error_raw", raw, 0.30, "x/a", r),
+            Metric::at_most("front_rms_error_shifted", best, shifted_limit, "x/a", r),
+            Metric::report(
+                "best_time_shift",
+                dt_best,
+                "T",
+                "gate-opening delay, searched in [0, 0.4]",
+            ),
+            Metric::at_most(
+                "front_speed_error",
+                (sph_speed / exp_speed - 1.0).abs(),
+                0.10,
+                "-",
+                r,
+            ),
+            Metric::at_least("mipps", o.mipps(), 2.0, "MIPPS", "issue 2 floor, 2 threads"),
+        ],
+    ))
+}
+
+/// Peak of the running mean of `y` over `window` seconds, for t <= t_max.
+fn windowed_peak(t: &[f64], y: &[f64], window: f64, t_max: f64) -> f64 {
+    let mut best = f64::NEG_INFINITY;
+    for k in 0..t.len() {
+        if t[k] > t_max {
+            break;
+        }
+        let m = mean_over(t, y, t[k] - 0.5 * window, t[k] + 0.5 * window);
+        best = best.max(m);
+    }
+    best
+}
+
+fn plate_slam(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
+    let t_snap = if mode == Mode::Quick { 0.01 } else { 0.03 };
+    if mode == Mode::Full {
+        case.dx *= 0.5;
+    }
+    let (rho0, c0) = (case.water.rho0, case.water.c0);
+    let v = 5.0;
+    let (width, plate_z) = (0.2, 0.4);
+    let p_ac = rho0 * c0 * v;
+    let mut metrics = Vec::new();
+    let (mut particles, mut steps, mut wall) = (0, 0, 0.0);
+    let mut noise = Vec::new();
+    for (label, corr, shepard) in [
+        ("none", Correction::None, Shepard::Off),
+        ("shepard20hz", Correction::None, Shepard::Hz(20.0)),
+        ("rusanov", Correction::Rusanov { xi: 0.5 }, Shepard::Off),
+    ] {
+        case.fluid.correction = corr;
+        case.fluid.shepard = shepard;
+        let o = go(&case, Some(t_snap), vec![t_snap])?;
+        (particles, steps, wall) = (o.particles, steps + o.steps as usize, wall + o.wall_s);
+        let t = col(&o, "t")?;
+        let pc = col(&o, "centre_p")?;
+        // The acoustic stage lasts until relief from the plate edges reaches the centre.
+        let t_ac = 0.5 * width / c0;
+        let window = 5.0 * case.dx / c0;
+        let peak = windowed_peak(&t, &pc, window, t_ac);
+        let raw = pc
+            .iter()
+            .zip(&t)
+            .filter(|(_, t)| **t <= t_ac)
+            .map(|(p, _)| *p)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let s = &o.snapshots[0];
+        let depth = plate_z - v * s.t;
+        let (mut sum, mut n) = (0.0, 0);
+        for k in 0..s.p.len() {
+            let [x, _, z] = s.pos[k];
+            if x.abs() < 0.5 * width && z < depth && z > depth - 0.1 {
+                sum += (s.p[k] - s.p_smooth[k]).powi(2);
+                n += 1;
+            }
+        }
+        let rms = (sum / n.max(1) as f64).sqrt();
+        noise.push(rms);
+        let reference = "acoustic limit rho c0 V";
+        if label == "rusanov" {
+            metrics.push(Metric::at_most(
+                "first_peak_error_rusanov",
+                (peak / p_ac - 1.0).abs(),
+                0.15,
+                "-",
+                reference,
+            ));
+        } else {
+            metrics.push(Metric::report(
+                &format!("first_peak_error_{label}"),
+                (peak / p_ac - 1.0).abs(),
+                "-",
+                reference,
+            ));
+        }
+        metrics.push(Metric::report(
+            &format!("raw_peak_over_rho_c0_V_{label}"),
+            raw / p_ac,
+            "-",
+            reference,
+        ));
+        metrics.push(Metric::report(
+            &format!("pressure_noise_{label}"),
+            rms,
+            "Pa",
+            "RMS of p minus kernel-smoothed p under the plate",
+        ));
+    }
+    metrics.push(Metric::at_least(
+        "noise_reduction_rusanov",
+        noise[0] / noise[2],
+        3.0,
+        "x",
+        "issue 2: Rusanov cuts noise 3x",
+    ));
+    metrics.push(Metric::report(
+        "noise_reduction_shepard",
+        noise[0] / noise[1],
+        "x",
+        "against no correction",
+    ));
+    Ok(CaseRow::new(name, 2, particles, steps, wall, metrics))
+}
+
+fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
+    if mode == Mode::Full {
+        case.dx *= 0.5;
+    }
+    let beta = match &case.bodies[0].shape {
+        ditch_io::case::Shape::Wedge { deadrise_deg, .. } => *deadrise_deg,
+        _ => return Err("the wedge case needs a Wedge body".into()),
+    };
+    let o = go(&case, None, vec![])?;
+    let (rho, v) = (case.water.rho0, 5.0f64);
+    let t = col(&o, "t")?;
+    let fz = col(&o, "wedge_Fz")?;
+    let t_end = case.t_end;
+    // Self-similar stage: after the first particle rows are wetted, before the far field matters.
+    let (t0, t1) = (0.4 * t_end, t_end);
+    let mut cf = Vec::new();
+    let mut cp = Vec::new();
+    let mut zr = Vec::new();
+    let gauges: Vec<String> = o
+        .columns
+        .iter()
+        .filter(|(n, _)| n.starts_with('s') && n.ends_with("_p"))
+        .map(|(n, _)| n.clone())
+        .collect();
+    let gp: Vec<Vec<f64>> = gauges.iter().map(|g| o.column(g).unwrap()).collect();
+    let tb = beta.to_radians().tan();
+    for k in 0..t.len() {
+        if t[k] < t0 || t[k] > t1 {
+            continue;
+        }
+        cf.push(2.0 * fz[k] / (rho * v.powi(3) * t[k]));
+        let (mut pmax, mut kmax) = (f64::NEG_INFINITY, 0);
+        for (g, p) in gp.iter().enumerate() {
+            if p[k] > pmax {
+                (pmax, kmax) = (p[k], g);
+            }
+        }
+        cp.push(2.0 * pmax / (rho * v * v));
+        // gauge g sits at x = 0.005 (g + 1) on the face; its height above the undisturbed level
+        let x = 0.005 * (kmax + 1) as f64;
+        zr.push((x * tb - v * t[k]) / (v * t[k]));
+    }
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let (cf, cp, zr) = (mean(&cf), mean(&cp), mean(&zr));
+    let wagner = std::f64::consts::PI.powi(3) / (4.0 * tb * tb);
+    let zf = "Zhao & Faltinsen 1993";
+    let metrics = if beta == 20.0 {
+        vec![
+            Metric::at_most(
+                "force_coefficient_error",
+                (cf / 42.49 - 1.0).abs(),
+                0.10,
+                "-",
+                zf,
+            ),
+            Metric::report("force_coefficient", cf, "-", "Zhao & Faltinsen 1993: 42.49"),
+            Metric::at_most(
+                "spray_root_height_error",
+                (zr / 0.5087 - 1.0).abs(),
+                0.10,
+                "-",
+                zf,
+            ),
+            Metric::at_most("cp_max_error", (cp / 17.77 - 1.0).abs(), 0.20, "-", zf),
+            Metric::report("cp_max", cp, "-", "Zhao & Faltinsen 1993: 17.77"),
+        ]
+    } else {
+        vec![
+            Metric::report("force_coefficient", cf, "-", "no trusted value at 30 deg"),
+            Metric::at_most(
+                "force_over_wagner",
+                cf / wagner,
+                1.0,
+                "-",
+                "Wagner 1932 upper bound",
+            ),
+            Metric::report(
+                "spray_root_height",
+                zr,
+                "Vt",
+                "recalled: 0.4243 (not verified)",
+            ),
+            Metric::report("cp_max", cp, "-", "recalled: 6.927 (not verified)"),
+        ]
+    };
+    Ok(CaseRow::new(
+        name,
+        2,
+        o.particles,
+        o.steps as usize,
+        o.wall_s,
+        metrics,
+    ))
+}
