@@ -1,0 +1,887 @@
+//! The fe_ verification cases: parameters (RON, `deny_unknown_fields`), runners and
+//! results. Used by `tests/verification.rs` and by `cargo xtask validate` through
+//! [`run_case`].
+//!
+//! Static cases are brought to equilibrium by dynamic relaxation: mass-proportional
+//! damping `alpha = 2 omega_1` (critical for the first mode, Underwood 1983,
+//! "Dynamic relaxation", in *Computational Methods for Transient Analysis*, Ch. 5),
+//! and compared with the analytic value and with the faer implicit solve of the
+//! same mesh ([`crate::reference`]).
+
+use std::f64::consts::PI;
+
+use ditch_math::{DVec2, DVec3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::FeError;
+use crate::frame2d::{BeamKind, BeamSection2d, Frame2dBuilder, dof2};
+use crate::material::Material;
+use crate::mesh::PlateMesh;
+use crate::model::{Model, ModelBuilder, ShellSection, dof};
+use crate::reference;
+use crate::shell::Hourglass;
+
+/// Kirchhoff coefficient of the clamped square plate centre deflection, w = c q a^4 / D
+/// (Taylor & Govindjee 2004; `shared/reference/plate_benchmarks.csv`).
+pub const CLAMPED_COEFF: f64 = 0.001265319;
+/// Same, simply supported (Timoshenko & Woinowsky-Krieger 1959, Table 8).
+pub const SIMPLE_COEFF: f64 = 0.0040624;
+
+/// Plate edge support.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlateSupport {
+    /// All DOFs of the edge nodes fixed.
+    Clamped,
+    /// Hard simple support: edge translations and the rotation about the edge normal fixed.
+    Simple,
+}
+
+/// Square plate under uniform pressure (static, by dynamic relaxation).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlateCase {
+    /// Elements per side (even).
+    pub n: usize,
+    /// Side (m).
+    pub side: f64,
+    /// Thickness (m).
+    pub thickness: f64,
+    /// Young's modulus (Pa).
+    pub young: f64,
+    /// Poisson's ratio.
+    pub poisson: f64,
+    /// Density (kg/m^3).
+    pub density: f64,
+    /// Pressure (Pa), small enough to stay linear.
+    pub pressure: f64,
+    /// Edge support.
+    pub support: PlateSupport,
+    /// Gauss points through the thickness.
+    pub integration_points: usize,
+    /// Hourglass control.
+    pub hourglass: Hourglass,
+    /// Step limit.
+    pub max_steps: usize,
+    /// Converged when the centre deflection changes by less than this (relative) over 500 steps.
+    pub tolerance: f64,
+}
+
+impl Default for PlateCase {
+    fn default() -> Self {
+        Self {
+            n: 16,
+            side: 1.0,
+            thickness: 0.01,
+            young: 70e9,
+            poisson: 0.3,
+            density: 2700.0,
+            pressure: 50.0,
+            support: PlateSupport::Clamped,
+            integration_points: 3,
+            hourglass: Hourglass::Stiffness(0.05),
+            max_steps: 60_000,
+            tolerance: 1e-8,
+        }
+    }
+}
+
+/// Result of [`plate_static`].
+#[derive(Clone, Debug)]
+pub struct PlateResult {
+    /// w_centre D / (q a^4) from dynamic relaxation.
+    pub coeff: f64,
+    /// The same from the implicit faer solve of the same mesh.
+    pub reference_coeff: f64,
+    /// coeff / analytic - 1.
+    pub error: f64,
+    /// Steps run.
+    pub steps: usize,
+    /// Elements.
+    pub elements: usize,
+}
+
+fn plate_model(
+    n: usize,
+    a: f64,
+    t: f64,
+    mat: &Material,
+    nip: usize,
+    hg: Hourglass,
+    support: PlateSupport,
+) -> Result<(Model, PlateMesh), FeError> {
+    let mesh = PlateMesh {
+        nx: n,
+        ny: n,
+        lx: a,
+        ly: a,
+        origin: [0.0; 3],
+    };
+    let mut b = ModelBuilder::new();
+    b.add_material(mat.clone());
+    let s = b.add_shell_section(ShellSection {
+        thickness: t,
+        integration_points: nip,
+        material: mat.name.clone(),
+        hourglass: hg,
+    });
+    mesh.add_to(&mut b, s)?;
+    let mut m = b.build()?;
+    for i in 0..m.n_nodes() {
+        m.fix(i, dof::RZ); // no drilling stiffness in BT shells
+    }
+    match support {
+        PlateSupport::Clamped => {
+            for i in mesh.edge_nodes() {
+                m.fix(i, dof::ALL);
+            }
+        }
+        PlateSupport::Simple => {
+            for i in mesh.x_edge_nodes() {
+                m.fix(i, dof::TRANS | dof::RX);
+            }
+            for i in mesh.y_edge_nodes() {
+                m.fix(i, dof::TRANS | dof::RY);
+            }
+        }
+    }
+    Ok((m, mesh))
+}
+
+/// Square plate under uniform pressure by dynamic relaxation, plus the faer solve.
+pub fn plate_static(c: &PlateCase) -> Result<PlateResult, FeError> {
+    if c.n % 2 != 0 {
+        return Err(FeError::Mesh(
+            "plate case needs an even n (centre node)".into(),
+        ));
+    }
+    let mat = Material::elastic("plate", c.density, c.young, c.poisson);
+    let (mut m, mesh) = plate_model(
+        c.n,
+        c.side,
+        c.thickness,
+        &mat,
+        c.integration_points,
+        c.hourglass,
+        c.support,
+    )?;
+    let d = c.young * c.thickness.powi(3) / (12.0 * (1.0 - c.poisson * c.poisson));
+    let lam = match c.support {
+        PlateSupport::Clamped => 35.99,
+        PlateSupport::Simple => 2.0 * PI * PI,
+    };
+    let w1 = lam / (c.side * c.side) * (d / (c.density * c.thickness)).sqrt();
+    m.set_damping(2.0 * w1);
+    m.set_pressure_all(c.pressure);
+    let centre = mesh.node(c.n / 2, c.n / 2);
+    let dt = 0.9 * m.stable_dt();
+    let mut last = 0.0;
+    let mut steps = 0;
+    let min_steps = (4.0 * 2.0 * PI / w1 / dt) as usize;
+    while steps < c.max_steps {
+        m.step(dt)?;
+        steps += 1;
+        if steps % 500 == 0 {
+            let w = m.displacement(centre).z;
+            if steps > min_steps && (w - last).abs() <= c.tolerance * w.abs() {
+                break;
+            }
+            last = w;
+        }
+    }
+    let scale = d / (c.pressure * c.side.powi(4));
+    let coeff = m.displacement(centre).z.abs() * scale;
+    let (mut m0, _) = plate_model(
+        c.n,
+        c.side,
+        c.thickness,
+        &mat,
+        c.integration_points,
+        c.hourglass,
+        c.support,
+    )?;
+    m0.set_pressure_all(c.pressure);
+    let u = reference::static_solve(&m0)?;
+    let reference_coeff = u[centre].0.z.abs() * scale;
+    let exact = match c.support {
+        PlateSupport::Clamped => CLAMPED_COEFF,
+        PlateSupport::Simple => SIMPLE_COEFF,
+    };
+    Ok(PlateResult {
+        coeff,
+        reference_coeff,
+        error: coeff / exact - 1.0,
+        steps,
+        elements: m.n_shells(),
+    })
+}
+
+/// Simply supported square plate in free vibration (first mode).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VibrationCase {
+    /// Elements per side (even).
+    pub n: usize,
+    /// Side (m).
+    pub side: f64,
+    /// Thickness (m).
+    pub thickness: f64,
+    /// Young's modulus (Pa).
+    pub young: f64,
+    /// Poisson's ratio.
+    pub poisson: f64,
+    /// Density (kg/m^3).
+    pub density: f64,
+    /// Peak initial velocity of the first-mode shape (m/s).
+    pub amplitude: f64,
+    /// Periods of the analytic first mode to run.
+    pub periods: f64,
+    /// Gauss points.
+    pub integration_points: usize,
+    /// Hourglass control.
+    pub hourglass: Hourglass,
+}
+
+impl Default for VibrationCase {
+    fn default() -> Self {
+        Self {
+            n: 16,
+            side: 1.0,
+            thickness: 0.01,
+            young: 70e9,
+            poisson: 0.3,
+            density: 2700.0,
+            amplitude: 0.01,
+            periods: 10.0,
+            integration_points: 3,
+            hourglass: Hourglass::Stiffness(0.05),
+        }
+    }
+}
+
+impl VibrationCase {
+    /// Kirchhoff f(1,1) = pi/a^2 sqrt(D / (rho h)) (Hz); 48.41 Hz for the defaults.
+    pub fn analytic_frequency(&self) -> f64 {
+        let d = self.young * self.thickness.powi(3) / (12.0 * (1.0 - self.poisson * self.poisson));
+        PI / (self.side * self.side) * (d / (self.density * self.thickness)).sqrt()
+    }
+}
+
+/// Result of [`plate_vibration`].
+#[derive(Clone, Debug)]
+pub struct VibrationResult {
+    /// First frequency from zero crossings of the centre deflection (Hz).
+    pub frequency: f64,
+    /// frequency / analytic - 1.
+    pub error: f64,
+    /// max |energy balance| / initial energy over the run.
+    pub energy_drift: f64,
+    /// max hourglass energy / max internal energy.
+    pub hourglass_ratio: f64,
+    /// Steps run.
+    pub steps: usize,
+    /// Elements.
+    pub elements: usize,
+}
+
+/// Free vibration from an initial velocity in the first-mode shape.
+pub fn plate_vibration(c: &VibrationCase) -> Result<VibrationResult, FeError> {
+    let mat = Material::elastic("plate", c.density, c.young, c.poisson);
+    let (mut m, mesh) = plate_model(
+        c.n,
+        c.side,
+        c.thickness,
+        &mat,
+        c.integration_points,
+        c.hourglass,
+        PlateSupport::Simple,
+    )?;
+    for j in 0..=c.n {
+        for i in 0..=c.n {
+            let p = mesh.position(i, j);
+            let s = (PI * p.x / c.side).sin() * (PI * p.y / c.side).sin();
+            m.set_velocity(mesh.node(i, j), DVec3::new(0.0, 0.0, c.amplitude * s));
+        }
+    }
+    let centre = mesh.node(c.n / 2, c.n / 2);
+    let f0 = c.analytic_frequency();
+    let dt = 0.9 * m.stable_dt();
+    let nsteps = (c.periods / f0 / dt).ceil() as usize;
+    let e0 = m.energies().initial_kinetic;
+    let (mut drift, mut ie_max, mut hg_max): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let mut crossings: Vec<f64> = Vec::new();
+    let mut w_prev = 0.0;
+    for _ in 0..nsteps {
+        let t0 = m.time();
+        m.step(dt)?;
+        let w = m.displacement(centre).z;
+        if m.steps() > 2 && w_prev != 0.0 && (w > 0.0) != (w_prev > 0.0) {
+            crossings.push(t0 + dt * w_prev / (w_prev - w));
+        }
+        w_prev = w;
+        let e = m.energies();
+        drift = drift.max(e.balance().abs() / e0);
+        ie_max = ie_max.max(e.internal);
+        hg_max = hg_max.max(e.hourglass.abs());
+    }
+    if crossings.len() < 3 {
+        return Err(FeError::Solve(
+            "too few zero crossings to measure a frequency".into(),
+        ));
+    }
+    let k = crossings.len() - 1;
+    let frequency = 0.5 * k as f64 / (crossings[k] - crossings[0]);
+    Ok(VibrationResult {
+        frequency,
+        error: frequency / f0 - 1.0,
+        energy_drift: drift,
+        hourglass_ratio: hg_max / ie_max,
+        steps: nsteps,
+        elements: m.n_shells(),
+    })
+}
+
+/// First natural frequency of the same mesh from the faer eigen solve (Hz).
+pub fn plate_modal(c: &VibrationCase) -> Result<f64, FeError> {
+    let mat = Material::elastic("plate", c.density, c.young, c.poisson);
+    let (m, _) = plate_model(
+        c.n,
+        c.side,
+        c.thickness,
+        &mat,
+        c.integration_points,
+        c.hourglass,
+        PlateSupport::Simple,
+    )?;
+    Ok(reference::natural_frequencies(&m, 1)?[0])
+}
+
+/// Cantilever with a tip load, static by dynamic relaxation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CantileverCase {
+    /// Length (m).
+    pub length: f64,
+    /// Depth (m).
+    pub thickness: f64,
+    /// Width (m): of the beam; the shell strip is `shell_width` wide.
+    pub width: f64,
+    /// Width of the shell strip (m).
+    pub shell_width: f64,
+    /// Young's modulus (Pa).
+    pub young: f64,
+    /// Poisson's ratio (the shell strip uses 0 so that beam theory is unambiguous).
+    pub poisson: f64,
+    /// Density (kg/m^3).
+    pub density: f64,
+    /// Tip load (N), small: linear range.
+    pub load: f64,
+    /// Elements along the length.
+    pub elements: usize,
+    /// Beam fibre behaviour (2D).
+    pub kind: BeamKind,
+    /// Gauss points through the thickness.
+    pub integration_points: usize,
+    /// Step limit.
+    pub max_steps: usize,
+}
+
+impl Default for CantileverCase {
+    fn default() -> Self {
+        Self {
+            length: 1.0,
+            thickness: 0.01,
+            width: 0.01,
+            shell_width: 0.1,
+            young: 210e9,
+            poisson: 0.3,
+            density: 7850.0,
+            load: 0.05,
+            elements: 20,
+            kind: BeamKind::Beam,
+            integration_points: 3,
+            max_steps: 200_000,
+        }
+    }
+}
+
+/// Result of a cantilever run.
+#[derive(Clone, Debug)]
+pub struct CantileverResult {
+    /// Tip deflection / (P L^3 / (3 E I)) (E / (1 - nu^2) for a plate strip).
+    pub ratio: f64,
+    /// Steps run.
+    pub steps: usize,
+    /// Elements.
+    pub elements: usize,
+}
+
+/// 2D co-rotational beam cantilever (x-z plane), tip load along -z.
+pub fn cantilever_2d(c: &CantileverCase) -> Result<CantileverResult, FeError> {
+    let mut b = Frame2dBuilder::new();
+    b.add_material(Material::elastic("beam", c.density, c.young, c.poisson));
+    let s = b.add_section(BeamSection2d {
+        thickness: c.thickness,
+        width: c.width,
+        integration_points: c.integration_points,
+        material: "beam".into(),
+        kind: c.kind,
+    });
+    let ids = b.add_line(DVec2::ZERO, DVec2::new(c.length, 0.0), c.elements, s);
+    let mut f = b.build()?;
+    f.fix(ids[0], dof2::ALL);
+    let tip = *ids.last().unwrap();
+    let e_eff = match c.kind {
+        BeamKind::Beam => c.young,
+        BeamKind::PlateStrip => c.young / (1.0 - c.poisson * c.poisson),
+    };
+    let i = c.width * c.thickness.powi(3) / 12.0;
+    let area = c.width * c.thickness;
+    let w1 = 3.516 / (c.length * c.length) * (e_eff * i / (c.density * area)).sqrt();
+    f.set_damping(2.0 * w1);
+    f.add_force(tip, DVec2::new(0.0, -c.load));
+    let dt = 0.9 * f.stable_dt();
+    let (steps, _) = relax(c.max_steps, (8.0 * PI / w1 / dt) as usize, |_| {
+        f.step(dt)?;
+        Ok(f.displacement(tip).y)
+    })?;
+    let exact = c.load * c.length.powi(3) / (3.0 * e_eff * i);
+    Ok(CantileverResult {
+        ratio: f.displacement(tip).y.abs() / exact,
+        steps,
+        elements: c.elements,
+    })
+}
+
+/// Run `step` until the watched value settles (relative change < 1e-9 over 1000 steps).
+fn relax(
+    max: usize,
+    min: usize,
+    mut step: impl FnMut(usize) -> Result<f64, FeError>,
+) -> Result<(usize, f64), FeError> {
+    let mut last = 0.0;
+    let mut w = 0.0;
+    for k in 1..=max {
+        w = step(k)?;
+        if k % 1000 == 0 {
+            if k > min && (w - last).abs() <= 1e-9 * w.abs() {
+                return Ok((k, w));
+            }
+            last = w;
+        }
+    }
+    Ok((max, w))
+}
+
+/// Shell cantilever strip (Belytschko-Tsay shells, `elements` x 2), tip line load along -z.
+pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError> {
+    let mesh = PlateMesh {
+        nx: c.elements,
+        ny: 2,
+        lx: c.length,
+        ly: c.shell_width,
+        origin: [0.0; 3],
+    };
+    let mut b = ModelBuilder::new();
+    b.add_material(Material::elastic("strip", c.density, c.young, 0.0));
+    let s = b.add_shell_section(ShellSection {
+        thickness: c.thickness,
+        integration_points: c.integration_points,
+        material: "strip".into(),
+        hourglass: Hourglass::Stiffness(0.05),
+    });
+    mesh.add_to(&mut b, s)?;
+    let mut m = b.build()?;
+    for n in 0..m.n_nodes() {
+        m.fix(n, dof::RZ);
+    }
+    for j in 0..=2 {
+        m.fix(mesh.node(0, j), dof::ALL);
+    }
+    let tips = [
+        mesh.node(c.elements, 0),
+        mesh.node(c.elements, 1),
+        mesh.node(c.elements, 2),
+    ];
+    for (k, &n) in tips.iter().enumerate() {
+        let share = if k == 1 { 0.5 } else { 0.25 };
+        m.add_force(n, DVec3::new(0.0, 0.0, -c.load * share));
+    }
+    let i = c.shell_width * c.thickness.powi(3) / 12.0;
+    let area = c.shell_width * c.thickness;
+    let w1 = 3.516 / (c.length * c.length) * (c.young * i / (c.density * area)).sqrt();
+    m.set_damping(2.0 * w1);
+    let dt = 0.9 * m.stable_dt();
+    let (steps, _) = relax(c.max_steps, (8.0 * PI / w1 / dt) as usize, |_| {
+        m.step(dt)?;
+        Ok(m.displacement(tips[1]).z)
+    })?;
+    let exact = c.load * c.length.powi(3) / (3.0 * c.young * i);
+    let w: f64 = tips.iter().map(|&n| m.displacement(n).z).sum::<f64>() / 3.0;
+    Ok(CantileverResult {
+        ratio: w.abs() / exact,
+        steps,
+        elements: m.n_shells(),
+    })
+}
+
+/// Result of [`uniaxial_shell`].
+#[derive(Clone, Debug)]
+pub struct UniaxialResult {
+    /// max |s_xx - sigma_y(eps_p)| / sigma_y over the plastic steps.
+    pub curve_error: f64,
+    /// max |d s_xx - E d eps_xx| / sigma_y over the elastic unloading steps.
+    pub unload_error: f64,
+    /// The same over the elastic reloading steps.
+    pub reload_error: f64,
+    /// Largest |s_yy| / sigma_y (the uniaxial condition, enforced by iteration).
+    pub lateral_stress: f64,
+    /// Final equivalent plastic strain.
+    pub max_plastic_strain: f64,
+    /// Steps.
+    pub steps: usize,
+}
+
+/// One shell element (10 x 10 mm, 1 mm) in uniaxial tension to eps_xx = 0.04,
+/// elastic unloading by 0.004, reloading to 0.08. All DOFs are prescribed: x by the
+/// loading, y (contraction) solved each step by a secant iteration so that
+/// s_yy = 0, which makes the test quasi-static and exact.
+pub fn uniaxial_shell(mat: Material) -> Result<UniaxialResult, FeError> {
+    let l = 0.01;
+    let mesh = PlateMesh {
+        nx: 1,
+        ny: 1,
+        lx: l,
+        ly: l,
+        origin: [0.0; 3],
+    };
+    let mut b = ModelBuilder::new();
+    let name = mat.name.clone();
+    let hard = mat
+        .hardening()
+        .cloned()
+        .ok_or_else(|| FeError::BadMaterial {
+            name: name.clone(),
+            why: "uniaxial test needs J2".into(),
+        })?;
+    let young = mat.young;
+    b.add_material(mat);
+    let s = b.add_shell_section(ShellSection {
+        thickness: 0.001,
+        integration_points: 3,
+        material: name,
+        hourglass: Hourglass::Stiffness(0.05),
+    });
+    mesh.add_to(&mut b, s)?;
+    let mut m = b.build()?;
+    for n in 0..4 {
+        m.fix(n, dof::Z | dof::ROT);
+    }
+    let dt = 1e-6;
+    let de = 5e-5; // strain per step
+    // (node, x-velocity factor, y-velocity factor): x moves with ux, y with uy
+    let set = |m: &mut Model, ux: f64, uy: f64| {
+        // node ids of the 1 x 1 mesh: (i, j) -> j * 2 + i
+        let nd = [(0, 0.0, 0.0), (1, 1.0, 0.0), (3, 1.0, 1.0), (2, 0.0, 1.0)];
+        for (n, fx, fy) in nd {
+            m.prescribe_velocity(n, 0, fx * ux).unwrap();
+            m.prescribe_velocity(n, 1, fy * uy).unwrap();
+        }
+    };
+    let trial = |m: &Model, ux: f64, uy: f64| -> Result<([f64; 3], f64), FeError> {
+        let mut t = m.clone();
+        set(&mut t, ux, uy);
+        t.step(dt)?;
+        t.step(dt)?;
+        Ok((t.shell_stress(0, 1), t.shell_plastic_strain(0, 1)))
+    };
+    let targets: [f64; 3] = [0.04, 0.036, 0.08];
+    let mut eps: f64 = 0.0;
+    let mut uy_guess = 0.0;
+    let (mut curve, mut unload, mut reload, mut lateral): (f64, f64, f64, f64) =
+        (0.0, 0.0, 0.0, 0.0);
+    let mut sig_prev = [0.0; 3];
+    let mut ep_prev = 0.0;
+    let mut steps = 0;
+    for (phase, &target) in targets.iter().enumerate() {
+        while (target - eps).abs() > 1e-12 {
+            let d = (target - eps).clamp(-de, de);
+            let lx = m.position(1).x - m.position(0).x;
+            // x velocity for a strain increment d on the mid-step length
+            let ux = d * lx / (dt * (1.0 - 0.5 * d));
+            let dex = ux * dt / (lx + 0.5 * ux * dt);
+            // secant on uy for s_yy = 0
+            let (mut a, mut fa) = (uy_guess, trial(&m, ux, uy_guess)?.0[1]);
+            let mut bb = uy_guess - 0.5 * ux;
+            let mut fb = trial(&m, ux, bb)?.0[1];
+            for _ in 0..40 {
+                if fb.abs() < 1e-10 * 1e6 || fb == fa {
+                    break;
+                }
+                let c = bb - fb * (bb - a) / (fb - fa);
+                a = bb;
+                fa = fb;
+                bb = c;
+                fb = trial(&m, ux, bb)?.0[1];
+            }
+            let (sig, ep) = trial(&m, ux, bb)?;
+            uy_guess = bb;
+            set(&mut m, ux, bb);
+            m.step(dt)?;
+            steps += 1;
+            eps += d;
+            let (sy, _) = hard.eval(ep);
+            lateral = lateral.max(sig[1].abs() / sy);
+            if ep > ep_prev {
+                curve = curve.max((sig[0] - sy).abs() / sy);
+            } else if steps > 1 {
+                let err = (sig[0] - sig_prev[0] - young * dex).abs() / sy;
+                match phase {
+                    1 => unload = unload.max(err),
+                    2 => reload = reload.max(err),
+                    _ => {}
+                }
+            }
+            sig_prev = sig;
+            ep_prev = ep;
+        }
+    }
+    Ok(UniaxialResult {
+        curve_error: curve,
+        unload_error: unload,
+        reload_error: reload,
+        lateral_stress: lateral,
+        max_plastic_strain: ep_prev,
+        steps,
+    })
+}
+
+/// A metric produced by [`run_case`] (xtask maps it onto its report type).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaseMetric {
+    /// Name.
+    pub name: String,
+    /// Measured value.
+    pub value: f64,
+    /// Limit (`None`: report only).
+    pub limit: Option<f64>,
+    /// true: pass when value <= limit; false: value >= limit.
+    pub at_most: bool,
+    /// Unit.
+    pub unit: String,
+    /// Reference.
+    pub reference: String,
+}
+
+impl CaseMetric {
+    fn at_most(name: &str, value: f64, limit: f64, unit: &str, reference: &str) -> Self {
+        Self {
+            name: name.into(),
+            value,
+            limit: Some(limit),
+            at_most: true,
+            unit: unit.into(),
+            reference: reference.into(),
+        }
+    }
+    fn report(name: &str, value: f64, unit: &str, reference: &str) -> Self {
+        Self {
+            name: name.into(),
+            value,
+            limit: None,
+            at_most: true,
+            unit: unit.into(),
+            reference: reference.into(),
+        }
+    }
+}
+
+/// Outcome of a case: dimension, element count, steps, metrics.
+#[derive(Clone, Debug)]
+pub struct CaseOutcome {
+    /// 2 or 3.
+    pub dim: usize,
+    /// Elements.
+    pub elements: usize,
+    /// Steps.
+    pub steps: usize,
+    /// Metrics.
+    pub metrics: Vec<CaseMetric>,
+}
+
+/// Names of the fe_ cases (files `cases/NAME.ron`).
+pub const CASES: &[&str] = &[
+    "fe_clamped_plate",
+    "fe_simply_supported_plate",
+    "fe_plate_frequency",
+    "fe_cantilever_beam",
+    "fe_cantilever_shell",
+    "fe_uniaxial_hardening",
+];
+
+fn parse<T: for<'de> Deserialize<'de>>(name: &str, text: &str) -> Result<T, String> {
+    ron::from_str(text).map_err(|e| format!("cases/{name}.ron: {e}"))
+}
+
+/// Run an fe_ case from its RON text. `quick` shortens long runs (fewer periods).
+/// `None` if `name` is not an fe_ case.
+pub fn run_case(name: &str, ron_text: &str, quick: bool) -> Option<Result<CaseOutcome, String>> {
+    if !CASES.contains(&name) {
+        return None;
+    }
+    Some(run_case_inner(name, ron_text, quick))
+}
+
+fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, String> {
+    let e2s = |e: FeError| e.to_string();
+    match name {
+        "fe_clamped_plate" | "fe_simply_supported_plate" => {
+            let c: PlateCase = parse(name, text)?;
+            let r = plate_static(&c).map_err(e2s)?;
+            let (exact, src) = match c.support {
+                PlateSupport::Clamped => (
+                    CLAMPED_COEFF,
+                    "Taylor & Govindjee 2004: 0.001265319 q a^4/D",
+                ),
+                PlateSupport::Simple => (
+                    SIMPLE_COEFF,
+                    "Timoshenko & Woinowsky-Krieger 1959: 0.0040624 q a^4/D",
+                ),
+            };
+            Ok(CaseOutcome {
+                dim: 3,
+                elements: r.elements,
+                steps: r.steps,
+                metrics: vec![
+                    CaseMetric::at_most("centre_deflection_error", r.error.abs(), 0.02, "-", src),
+                    CaseMetric::at_most(
+                        "dr_vs_implicit_same_mesh",
+                        (r.coeff / r.reference_coeff - 1.0).abs(),
+                        1e-3,
+                        "-",
+                        "faer sparse Cholesky, same mesh",
+                    ),
+                    CaseMetric::report(
+                        "centre_coefficient",
+                        r.coeff,
+                        "q a^4/D",
+                        &format!("analytic {exact}"),
+                    ),
+                ],
+            })
+        }
+        "fe_plate_frequency" => {
+            let mut c: VibrationCase = parse(name, text)?;
+            if quick {
+                c.periods = c.periods.min(10.0);
+            }
+            let r = plate_vibration(&c).map_err(e2s)?;
+            Ok(CaseOutcome {
+                dim: 3,
+                elements: r.elements,
+                steps: r.steps,
+                metrics: vec![
+                    CaseMetric::at_most(
+                        "first_frequency_error",
+                        r.error.abs(),
+                        0.02,
+                        "-",
+                        "Kirchhoff f11 = 48.41 Hz (plate_benchmarks.csv)",
+                    ),
+                    CaseMetric::at_most(
+                        "energy_drift",
+                        r.energy_drift,
+                        0.01,
+                        "E/E0",
+                        "energy balance, issue 3",
+                    ),
+                    CaseMetric::at_most(
+                        "hourglass_over_internal",
+                        r.hourglass_ratio,
+                        0.05,
+                        "-",
+                        "issue 3",
+                    ),
+                    CaseMetric::report("first_frequency", r.frequency, "Hz", "48.41 Hz"),
+                ],
+            })
+        }
+        "fe_cantilever_beam" => {
+            let c: CantileverCase = parse(name, text)?;
+            let r = cantilever_2d(&c).map_err(e2s)?;
+            Ok(CaseOutcome {
+                dim: 2,
+                elements: r.elements,
+                steps: r.steps,
+                metrics: vec![CaseMetric::at_most(
+                    "tip_deflection_error",
+                    (r.ratio - 1.0).abs(),
+                    0.01,
+                    "-",
+                    "P L^3 / (3 E I)",
+                )],
+            })
+        }
+        "fe_cantilever_shell" => {
+            let c: CantileverCase = parse(name, text)?;
+            let r = cantilever_shell(&c).map_err(e2s)?;
+            Ok(CaseOutcome {
+                dim: 3,
+                elements: r.elements,
+                steps: r.steps,
+                metrics: vec![CaseMetric::at_most(
+                    "tip_deflection_error",
+                    (r.ratio - 1.0).abs(),
+                    0.02,
+                    "-",
+                    "P L^3 / (3 E I), nu = 0",
+                )],
+            })
+        }
+        "fe_uniaxial_hardening" => {
+            let m: Material = parse(name, text)?;
+            let r = uniaxial_shell(m).map_err(e2s)?;
+            Ok(CaseOutcome {
+                dim: 3,
+                elements: 1,
+                steps: r.steps,
+                metrics: vec![
+                    CaseMetric::at_most(
+                        "curve_error",
+                        r.curve_error,
+                        1e-6,
+                        "sigma/sigma_y",
+                        "input hardening curve",
+                    ),
+                    CaseMetric::at_most(
+                        "unloading_error",
+                        r.unload_error,
+                        1e-6,
+                        "sigma/sigma_y",
+                        "elastic slope E",
+                    ),
+                    CaseMetric::at_most(
+                        "reloading_error",
+                        r.reload_error,
+                        1e-6,
+                        "sigma/sigma_y",
+                        "elastic slope E",
+                    ),
+                ],
+            })
+        }
+        _ => Err(format!("unknown fe case {name}")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ron_rejects_unknown_fields_and_accepts_defaults() {
+        let c: PlateCase = parse("x", "(n: 8, support: Simple)").unwrap();
+        assert_eq!(c.n, 8);
+        assert!(parse::<PlateCase>("x", "(n: 8, colour: 3)").is_err());
+        assert!(run_case("not_fe", "", true).is_none());
+    }
+}

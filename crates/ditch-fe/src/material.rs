@@ -1,0 +1,556 @@
+//! Materials: linear elastic, J2 elastic-plastic with isotropic hardening, elastic fluid.
+//!
+//! Stress updates are small-strain increments in the element's co-rotational frame
+//! (hypo-elastic, as in the Belytschko-Tsay shell: Hallquist 2006, LS-DYNA Theory
+//! Manual, Sec. 7 "Belytschko-Tsay shell"). Two return maps are provided:
+//!
+//! * [`Material::plane_stress_update`]: plane-stress J2 return mapping of
+//!   Simo & Taylor (1986), "A return mapping algorithm for plane stress
+//!   elastoplasticity", IJNME 22, 649-670; as written in Simo & Hughes (1998),
+//!   *Computational Inelasticity*, Sec. 3.4 (plane stress J2 flow theory): the trial
+//!   stress is projected with `Xi(dgamma) = [C^-1 + dgamma P]^-1` and the consistency
+//!   condition `0.5 sigma^T P sigma - sigma_y(eps_p)^2 / 3 = 0` is a scalar equation in
+//!   `dgamma`, solved here by a bracketed (safeguarded) Newton iteration.
+//! * [`Material::uniaxial_update`]: the one-dimensional radial return (Simo & Hughes
+//!   1998, Sec. 1.4, Box 1.5) for beam fibres.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::FeError;
+
+/// Isotropic hardening law: yield stress as a function of equivalent plastic strain.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Hardening {
+    /// `sigma_y = yield_stress + modulus * eps_p` (modulus 0: perfectly plastic).
+    Linear {
+        /// Initial yield stress (Pa).
+        yield_stress: f64,
+        /// Plastic hardening modulus d sigma_y / d eps_p (Pa).
+        modulus: f64,
+    },
+    /// Piecewise-linear curve through `(plastic_strain[i], stress[i])`; the first point
+    /// must have plastic strain 0; beyond the last point the last slope is extended.
+    Piecewise {
+        /// Equivalent plastic strain at each point, increasing, starting at 0.
+        plastic_strain: Vec<f64>,
+        /// Yield stress at each point (Pa).
+        stress: Vec<f64>,
+    },
+    /// Power law (Swift): `sigma_y = k (eps0 + eps_p)^n`.
+    Power {
+        /// Strength coefficient (Pa).
+        k: f64,
+        /// Hardening exponent.
+        n: f64,
+        /// Strain offset so that `k eps0^n` is the initial yield stress.
+        eps0: f64,
+    },
+}
+
+impl Hardening {
+    /// Yield stress and hardening slope at equivalent plastic strain `ep`.
+    #[inline]
+    pub fn eval(&self, ep: f64) -> (f64, f64) {
+        match self {
+            Hardening::Linear {
+                yield_stress,
+                modulus,
+            } => (yield_stress + modulus * ep, *modulus),
+            Hardening::Piecewise {
+                plastic_strain: e,
+                stress: s,
+            } => {
+                let n = e.len();
+                if n == 1 {
+                    return (s[0], 0.0);
+                }
+                // segment i: e[i] <= ep < e[i+1]; last segment extended
+                let mut i = 0;
+                while i + 2 < n && ep >= e[i + 1] {
+                    i += 1;
+                }
+                let h = (s[i + 1] - s[i]) / (e[i + 1] - e[i]);
+                (s[i] + h * (ep - e[i]), h)
+            }
+            Hardening::Power { k, n, eps0 } => {
+                let b = eps0 + ep;
+                let sy = k * b.powf(*n);
+                (sy, n * sy / b)
+            }
+        }
+    }
+
+    /// Power law with the offset chosen so that the initial yield stress is `sigma_y0`.
+    pub fn power_from_yield(k: f64, n: f64, sigma_y0: f64) -> Self {
+        Hardening::Power {
+            k,
+            n,
+            eps0: (sigma_y0 / k).powf(1.0 / n),
+        }
+    }
+
+    fn validate(&self, name: &str) -> Result<(), FeError> {
+        let bad = |why: &str| {
+            Err(FeError::BadMaterial {
+                name: name.into(),
+                why: why.into(),
+            })
+        };
+        match self {
+            Hardening::Linear {
+                yield_stress,
+                modulus,
+            } => {
+                if !(*yield_stress > 0.0) || !modulus.is_finite() {
+                    return bad("linear hardening needs yield_stress > 0 and a finite modulus");
+                }
+            }
+            Hardening::Piecewise {
+                plastic_strain,
+                stress,
+            } => {
+                if plastic_strain.is_empty() || plastic_strain.len() != stress.len() {
+                    return bad(
+                        "piecewise curve needs equal, non-empty plastic_strain and stress lists",
+                    );
+                }
+                if plastic_strain[0] != 0.0 {
+                    return bad("piecewise curve must start at plastic strain 0");
+                }
+                if plastic_strain.windows(2).any(|w| !(w[1] > w[0])) {
+                    return bad("piecewise curve plastic strains must increase");
+                }
+                if stress.iter().any(|s| !(*s > 0.0)) {
+                    return bad("piecewise curve stresses must be > 0");
+                }
+            }
+            Hardening::Power { k, n, eps0 } => {
+                if !(*k > 0.0 && *n >= 0.0 && *eps0 > 0.0) {
+                    return bad("power law needs k > 0, n >= 0, eps0 > 0");
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Constitutive model of a [`Material`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum MaterialModel {
+    /// Isotropic linear elastic.
+    Elastic,
+    /// J2 (von Mises) elastic-plastic with isotropic hardening.
+    J2 {
+        /// Hardening law.
+        hardening: Hardening,
+    },
+    /// Elastic fluid for solids: pressure from volume change with bulk modulus
+    /// `density * sound_speed^2`, no shear stiffness, optional linear viscosity.
+    ElasticFluid {
+        /// Sound speed c (m/s); bulk modulus K = rho c^2.
+        sound_speed: f64,
+        /// Dynamic viscosity (Pa s) acting on the deviatoric strain rate; 0 for none.
+        viscosity: f64,
+    },
+}
+
+/// A material: density, elastic constants and constitutive model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    /// Name used by sections and case files.
+    pub name: String,
+    /// Mass density (kg/m^3).
+    pub density: f64,
+    /// Young's modulus (Pa); ignored by [`MaterialModel::ElasticFluid`].
+    pub young: f64,
+    /// Poisson's ratio.
+    pub poisson: f64,
+    /// Constitutive model.
+    pub model: MaterialModel,
+}
+
+/// Names accepted by [`Material::preset`].
+pub const PRESETS: &[&str] = &["al2024_t3", "al2024_t3_elastic", "steel", "water"];
+
+impl Material {
+    /// Isotropic linear elastic material.
+    pub fn elastic(name: &str, density: f64, young: f64, poisson: f64) -> Self {
+        Self {
+            name: name.into(),
+            density,
+            young,
+            poisson,
+            model: MaterialModel::Elastic,
+        }
+    }
+
+    /// J2 elastic-plastic material.
+    pub fn j2(name: &str, density: f64, young: f64, poisson: f64, hardening: Hardening) -> Self {
+        Self {
+            name: name.into(),
+            density,
+            young,
+            poisson,
+            model: MaterialModel::J2 { hardening },
+        }
+    }
+
+    /// A named preset (see [`PRESETS`]); unknown names give [`FeError::UnknownMaterial`].
+    ///
+    /// * `al2024_t3`: E = 73.1 GPa, nu = 0.33, rho = 2780 kg/m^3, yield 345 MPa, linear
+    ///   hardening to the ultimate 483 MPa at 18 % plastic strain (values [R] from
+    ///   `shared/reference/README.md`; the straight line between yield and ultimate is a choice).
+    /// * `al2024_t3_elastic`: the same, elastic.
+    /// * `steel`: E = 210 GPa, nu = 0.3, rho = 7850 kg/m^3, elastic.
+    /// * `water`: elastic fluid, rho = 1000 kg/m^3, c = 1480 m/s.
+    pub fn preset(name: &str) -> Result<Self, FeError> {
+        match name {
+            "al2024_t3" => Ok(Self::j2(
+                name,
+                2780.0,
+                73.1e9,
+                0.33,
+                Hardening::Linear {
+                    yield_stress: 345e6,
+                    modulus: (483e6 - 345e6) / 0.18,
+                },
+            )),
+            "al2024_t3_elastic" => Ok(Self::elastic(name, 2780.0, 73.1e9, 0.33)),
+            "steel" => Ok(Self::elastic(name, 7850.0, 210e9, 0.3)),
+            "water" => Ok(Self {
+                name: name.into(),
+                density: 1000.0,
+                young: 0.0,
+                poisson: 0.0,
+                model: MaterialModel::ElasticFluid {
+                    sound_speed: 1480.0,
+                    viscosity: 0.0,
+                },
+            }),
+            _ => Err(FeError::UnknownMaterial {
+                name: name.into(),
+                known: PRESETS.join(", "),
+            }),
+        }
+    }
+
+    /// Check the parameters; errors name the material.
+    pub fn validate(&self) -> Result<(), FeError> {
+        let bad = |why: &str| {
+            Err(FeError::BadMaterial {
+                name: self.name.clone(),
+                why: why.into(),
+            })
+        };
+        if !(self.density > 0.0 && self.density.is_finite()) {
+            return bad("density must be > 0");
+        }
+        match &self.model {
+            MaterialModel::ElasticFluid {
+                sound_speed,
+                viscosity,
+            } => {
+                if !(*sound_speed > 0.0 && *viscosity >= 0.0) {
+                    return bad("elastic fluid needs sound_speed > 0 and viscosity >= 0");
+                }
+            }
+            m => {
+                if !(self.young > 0.0 && self.young.is_finite()) {
+                    return bad("Young's modulus must be > 0");
+                }
+                if !(self.poisson > -1.0 && self.poisson < 0.5) {
+                    return bad("Poisson's ratio must be in (-1, 0.5)");
+                }
+                if let MaterialModel::J2 { hardening } = m {
+                    hardening.validate(&self.name)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Shear modulus G = E / (2 (1 + nu)).
+    #[inline]
+    pub fn shear_modulus(&self) -> f64 {
+        self.young / (2.0 * (1.0 + self.poisson))
+    }
+
+    /// Bulk modulus: E / (3 (1 - 2 nu)), or rho c^2 for the elastic fluid.
+    pub fn bulk_modulus(&self) -> f64 {
+        match &self.model {
+            MaterialModel::ElasticFluid { sound_speed, .. } => {
+                self.density * sound_speed * sound_speed
+            }
+            _ => self.young / (3.0 * (1.0 - 2.0 * self.poisson)),
+        }
+    }
+
+    /// Plane-stress wave speed sqrt(E / (rho (1 - nu^2))) (shell time step).
+    pub fn plate_wave_speed(&self) -> f64 {
+        (self.young / (self.density * (1.0 - self.poisson * self.poisson))).sqrt()
+    }
+
+    /// Bar wave speed sqrt(E / rho).
+    pub fn bar_wave_speed(&self) -> f64 {
+        (self.young / self.density).sqrt()
+    }
+
+    /// The hardening law, if elastic-plastic.
+    pub fn hardening(&self) -> Option<&Hardening> {
+        match &self.model {
+            MaterialModel::J2 { hardening } => Some(hardening),
+            _ => None,
+        }
+    }
+
+    /// Plane-stress update of `sig = [s_xx, s_yy, s_xy]` and equivalent plastic strain
+    /// `ep` for the strain increment `de = [de_xx, de_yy, dgamma_xy]` (engineering shear).
+    ///
+    /// Elastic: `sig += C de` with the plane-stress C. J2: the closest-point return of
+    /// Simo & Taylor (1986) / Simo & Hughes (1998) Sec. 3.4, see the module docs. In the
+    /// eigenbasis shared by C and P the projected stress is
+    /// `(s11+s22) = (s11+s22)_tr / (1 + E dg / (3 (1 - nu)))`,
+    /// `(s22-s11) = (s22-s11)_tr / (1 + 2 G dg)`, `s12 = s12_tr / (1 + 2 G dg)`, and
+    /// `eps_p += dg sqrt(2/3) sqrt(sigma^T P sigma)`.
+    #[inline]
+    pub fn plane_stress_update(&self, sig: &mut [f64; 3], ep: &mut f64, de: [f64; 3]) {
+        self.plane_stress_update_k(&self.constants(), sig, ep, de)
+    }
+
+    /// Elastic constants used by the updates (precompute once per section).
+    pub fn constants(&self) -> ElasticConst {
+        let e = self.young;
+        let nu = self.poisson;
+        let c11 = e / (1.0 - nu * nu);
+        ElasticConst {
+            c11,
+            c12: nu * c11,
+            g: 0.5 * e / (1.0 + nu),
+            ce: e / (3.0 * (1.0 - nu)),
+        }
+    }
+
+    /// [`Material::plane_stress_update`] with precomputed constants.
+    #[inline]
+    pub fn plane_stress_update_k(
+        &self,
+        k: &ElasticConst,
+        sig: &mut [f64; 3],
+        ep: &mut f64,
+        de: [f64; 3],
+    ) {
+        let (c11, c12, g, ce) = (k.c11, k.c12, k.g, k.ce);
+        let t = [
+            sig[0] + c11 * de[0] + c12 * de[1],
+            sig[1] + c12 * de[0] + c11 * de[1],
+            sig[2] + g * de[2],
+        ];
+        let hard = match &self.model {
+            MaterialModel::J2 { hardening } => hardening,
+            _ => {
+                *sig = t;
+                return;
+            }
+        };
+        let seq2 = t[0] * t[0] - t[0] * t[1] + t[1] * t[1] + 3.0 * t[2] * t[2];
+        let (sy, _) = hard.eval(*ep);
+        if seq2 <= sy * sy {
+            *sig = t;
+            return;
+        }
+        let a1 = (t[0] + t[1]) * (t[0] + t[1]);
+        let a23 = 0.5 * (t[1] - t[0]) * (t[1] - t[0]) + 2.0 * t[2] * t[2];
+        let ep0 = *ep;
+        let s23 = (2.0f64 / 3.0).sqrt();
+        // residual f(dg) and its derivative
+        let eval = |dg: f64| -> (f64, f64, f64) {
+            let d1 = 1.0 + ce * dg;
+            let d2 = 1.0 + 2.0 * g * dg;
+            let phi2 = a1 / (6.0 * d1 * d1) + a23 / (d2 * d2);
+            let dphi2 = -a1 * ce / (3.0 * d1 * d1 * d1) - 4.0 * g * a23 / (d2 * d2 * d2);
+            let phi = phi2.sqrt();
+            let epn = ep0 + s23 * dg * phi;
+            let (syn, h) = hard.eval(epn);
+            let f = 0.5 * phi2 - syn * syn / 3.0;
+            let dphi = if phi > 0.0 { 0.5 * dphi2 / phi } else { 0.0 };
+            let df = 0.5 * dphi2 - (2.0 / 3.0) * syn * h * s23 * (phi + dg * dphi);
+            (f, df, epn)
+        };
+        // bracket [lo, hi] with f(lo) > 0 > f(hi)
+        let mut lo = 0.0;
+        let mut hi = (seq2.sqrt() / sy - 1.0).max(1e-12) / (2.0 * g);
+        let mut fh = eval(hi).0;
+        let mut guard = 0;
+        while fh > 0.0 && guard < 200 {
+            lo = hi;
+            hi *= 2.0;
+            fh = eval(hi).0;
+            guard += 1;
+        }
+        let mut dg = 0.5 * (lo + hi);
+        let mut epn = ep0;
+        for _ in 0..100 {
+            let (f, df, en) = eval(dg);
+            epn = en;
+            if f > 0.0 {
+                lo = dg;
+            } else {
+                hi = dg;
+            }
+            if f.abs() <= 1e-15 * sy * sy || (hi - lo) <= 1e-16 * hi {
+                break;
+            }
+            let mut next = if df < 0.0 {
+                dg - f / df
+            } else {
+                0.5 * (lo + hi)
+            };
+            if !(next > lo && next < hi) {
+                next = 0.5 * (lo + hi);
+            }
+            if next == dg {
+                break;
+            }
+            dg = next;
+        }
+        let d1 = 1.0 + ce * dg;
+        let d2 = 1.0 + 2.0 * g * dg;
+        let sum = (t[0] + t[1]) / d1;
+        let dif = (t[1] - t[0]) / d2;
+        *sig = [0.5 * (sum - dif), 0.5 * (sum + dif), t[2] / d2];
+        *ep = epn;
+    }
+
+    /// Uniaxial fibre update: `sig += E de`, with the radial return of Simo & Hughes
+    /// (1998) Sec. 1.4 for J2 (`|sig| - sigma_y(ep) <= 0` enforced by a scalar Newton
+    /// iteration on the plastic increment).
+    #[inline]
+    pub fn uniaxial_update(&self, sig: &mut f64, ep: &mut f64, de: f64) {
+        let e = self.young;
+        let t = *sig + e * de;
+        let hard = match &self.model {
+            MaterialModel::J2 { hardening } => hardening,
+            _ => {
+                *sig = t;
+                return;
+            }
+        };
+        let (sy, _) = hard.eval(*ep);
+        let at = t.abs();
+        if at <= sy {
+            *sig = t;
+            return;
+        }
+        // solve at - e d - sy(ep + d) = 0 on [0, (at - sy)/e]
+        let (mut lo, mut hi) = (0.0, (at - sy) / e);
+        let mut d = hi;
+        for _ in 0..100 {
+            let (s, h) = hard.eval(*ep + d);
+            let r = at - e * d - s;
+            if r > 0.0 {
+                lo = d;
+            } else {
+                hi = d;
+            }
+            if r.abs() <= 1e-15 * sy || hi - lo <= 1e-16 * hi {
+                break;
+            }
+            let mut next = d + r / (e + h);
+            if !(next > lo && next < hi) {
+                next = 0.5 * (lo + hi);
+            }
+            if next == d {
+                break;
+            }
+            d = next;
+        }
+        *sig = t.signum() * (at - e * d);
+        *ep += d;
+    }
+}
+
+/// Plane-stress elastic constants of a material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ElasticConst {
+    /// E / (1 - nu^2).
+    pub c11: f64,
+    /// nu E / (1 - nu^2).
+    pub c12: f64,
+    /// Shear modulus.
+    pub g: f64,
+    /// E / (3 (1 - nu)): eigenvalue product of the pressure mode in the return map.
+    pub ce: f64,
+}
+
+/// Von Mises equivalent of a plane stress `[s_xx, s_yy, s_xy]`.
+#[inline]
+pub fn von_mises_plane(s: [f64; 3]) -> f64 {
+    (s[0] * s[0] - s[0] * s[1] + s[1] * s[1] + 3.0 * s[2] * s[2]).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn al() -> Material {
+        Material::preset("al2024_t3").unwrap()
+    }
+
+    #[test]
+    fn presets_and_unknown() {
+        for p in PRESETS {
+            Material::preset(p).unwrap().validate().unwrap();
+        }
+        let e = Material::preset("unobtainium").unwrap_err();
+        assert!(e.to_string().contains("unobtainium"));
+    }
+
+    #[test]
+    fn plane_stress_return_is_consistent() {
+        let m = al();
+        let h = m.hardening().unwrap().clone();
+        let mut s = [0.0; 3];
+        let mut ep = 0.0;
+        for k in 0..200 {
+            let de = [1e-4, -0.3e-4, 0.5e-4 * ((k as f64) * 0.1).sin()];
+            m.plane_stress_update(&mut s, &mut ep, de);
+            let (sy, _) = h.eval(ep);
+            let q = von_mises_plane(s);
+            assert!(q <= sy * (1.0 + 1e-12), "{q} {sy}");
+            if ep > 0.0 {
+                assert!((q - sy).abs() < 1e-9 * sy || q < sy);
+            }
+        }
+        assert!(ep > 0.005);
+    }
+
+    #[test]
+    fn piecewise_and_power_curves() {
+        let h = Hardening::Piecewise {
+            plastic_strain: vec![0.0, 0.1, 0.2],
+            stress: vec![100.0, 200.0, 250.0],
+        };
+        assert_eq!(h.eval(0.05), (150.0, 1000.0));
+        assert_eq!(h.eval(0.3), (300.0, 500.0));
+        let p = Hardening::power_from_yield(500e6, 0.2, 300e6);
+        assert!((p.eval(0.0).0 - 300e6).abs() < 1e-3);
+    }
+
+    #[test]
+    fn uniaxial_return_follows_curve() {
+        let m = al();
+        let h = m.hardening().unwrap().clone();
+        let (mut s, mut ep) = (0.0, 0.0);
+        for _ in 0..100 {
+            m.uniaxial_update(&mut s, &mut ep, 1e-4);
+        }
+        assert!((s - h.eval(ep).0).abs() < 1e-6 * s);
+        // unload elastically
+        let s0 = s;
+        m.uniaxial_update(&mut s, &mut ep, -1e-3);
+        assert!((s - (s0 - m.young * 1e-3)).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,925 @@
+//! The 3D model: nodes with 6 DOF, shells (and solids), constraints, the explicit step.
+
+use ditch_math::DVec3;
+use serde::{Deserialize, Serialize};
+
+use crate::error::FeError;
+use crate::hex::{self, HexConst};
+use crate::material::Material;
+use crate::shell::{self, Hourglass, MAX_IP, ShellConst, ShellStateMut};
+
+/// DOF bit masks for [`Model::fix`] (global axes).
+pub mod dof {
+    /// Translation along x.
+    pub const X: u8 = 1;
+    /// Translation along y.
+    pub const Y: u8 = 2;
+    /// Translation along z.
+    pub const Z: u8 = 4;
+    /// Rotation about x.
+    pub const RX: u8 = 8;
+    /// Rotation about y.
+    pub const RY: u8 = 16;
+    /// Rotation about z.
+    pub const RZ: u8 = 32;
+    /// All three translations.
+    pub const TRANS: u8 = 7;
+    /// All three rotations.
+    pub const ROT: u8 = 56;
+    /// Everything (clamped).
+    pub const ALL: u8 = 63;
+}
+
+/// A shell section: thickness, through-thickness points, material, hourglass control.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShellSection {
+    /// Thickness (m), > 0.
+    pub thickness: f64,
+    /// Gauss points through the thickness, 1..=5 (3-5 for plasticity).
+    pub integration_points: usize,
+    /// Material name (a material added to the builder, or a preset).
+    pub material: String,
+    /// Hourglass control.
+    #[serde(default)]
+    pub hourglass: Hourglass,
+}
+
+/// Energies of a model (J). Balance: `kinetic + internal + hourglass + damping - external = initial kinetic`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Energies {
+    /// Kinetic energy (translational and rotational) at the last step's time.
+    pub kinetic: f64,
+    /// Internal (strain) energy, hourglass excluded.
+    pub internal: f64,
+    /// Hourglass energy.
+    pub hourglass: f64,
+    /// Work of the external forces, pressures and constraint reactions.
+    pub external_work: f64,
+    /// Energy removed by mass-proportional damping.
+    pub damping: f64,
+    /// Kinetic energy of the initial velocities.
+    pub initial_kinetic: f64,
+}
+
+impl Energies {
+    /// `kinetic + internal + hourglass + damping - external_work - initial_kinetic`.
+    pub fn balance(&self) -> f64 {
+        self.kinetic + self.internal + self.hourglass + self.damping
+            - self.external_work
+            - self.initial_kinetic
+    }
+}
+
+/// Builds a [`Model`]: nodes, materials, sections, elements; `build` checks them.
+#[derive(Clone, Debug, Default)]
+pub struct ModelBuilder {
+    nodes: Vec<DVec3>,
+    materials: Vec<Material>,
+    sections: Vec<ShellSection>,
+    shells: Vec<([usize; 4], usize)>,
+    solid_materials: Vec<(String, Hourglass)>,
+    hexes: Vec<([usize; 8], usize)>,
+    point_masses: Vec<(usize, f64, f64)>,
+}
+
+impl ModelBuilder {
+    /// An empty builder.
+    pub fn new() -> Self {
+        Self::default()
+    }
+    /// Add a node; returns its id.
+    pub fn add_node(&mut self, p: DVec3) -> usize {
+        self.nodes.push(p);
+        self.nodes.len() - 1
+    }
+    /// Number of nodes so far.
+    pub fn n_nodes(&self) -> usize {
+        self.nodes.len()
+    }
+    /// Node position.
+    pub fn node(&self, i: usize) -> DVec3 {
+        self.nodes[i]
+    }
+    /// Define a material (names shadow presets).
+    pub fn add_material(&mut self, m: Material) {
+        self.materials.push(m);
+    }
+    /// Add a shell section; returns its id.
+    pub fn add_shell_section(&mut self, s: ShellSection) -> usize {
+        self.sections.push(s);
+        self.sections.len() - 1
+    }
+    /// Add a 4-node shell (nodes counter-clockwise about the normal); returns its id.
+    pub fn add_shell(&mut self, nodes: [usize; 4], section: usize) -> usize {
+        self.shells.push((nodes, section));
+        self.shells.len() - 1
+    }
+    /// Add a solid section (material name, hourglass); returns its id.
+    pub fn add_solid_section(&mut self, material: &str, hourglass: Hourglass) -> usize {
+        self.solid_materials.push((material.into(), hourglass));
+        self.solid_materials.len() - 1
+    }
+    /// Add an 8-node hexahedron (nodes 0-3 bottom counter-clockwise seen from the top,
+    /// 4-7 above them); returns its id among hexes.
+    pub fn add_hex(&mut self, nodes: [usize; 8], section: usize) -> usize {
+        self.hexes.push((nodes, section));
+        self.hexes.len() - 1
+    }
+    /// Add a concentrated mass and rotary inertia at a node.
+    pub fn add_point_mass(&mut self, node: usize, mass: f64, inertia: f64) {
+        self.point_masses.push((node, mass, inertia));
+    }
+
+    fn material(&self, name: &str) -> Result<Material, FeError> {
+        if let Some(m) = self.materials.iter().rev().find(|m| m.name == name) {
+            return Ok(m.clone());
+        }
+        Material::preset(name)
+    }
+
+    /// Check everything and build the model: unknown materials, bad sections,
+    /// missing nodes, degenerate/inverted elements and unused nodes are errors.
+    pub fn build(self) -> Result<Model, FeError> {
+        let nn = self.nodes.len();
+        let mut materials: Vec<Material> = Vec::new();
+        let mut mat_index = |m: Material| -> usize {
+            if let Some(i) = materials.iter().position(|x| *x == m) {
+                i
+            } else {
+                materials.push(m);
+                materials.len() - 1
+            }
+        };
+        // shell sections
+        let mut sec_const = Vec::new();
+        let mut sec_mat = Vec::new();
+        for (si, s) in self.sections.iter().enumerate() {
+            let first = self
+                .shells
+                .iter()
+                .position(|e| e.1 == si)
+                .unwrap_or(usize::MAX);
+            let m = self.material(&s.material)?;
+            m.validate()?;
+            if matches!(m.model, crate::material::MaterialModel::ElasticFluid { .. }) {
+                return Err(FeError::BadSection {
+                    element: first,
+                    why: format!("material `{}` is a fluid; shells need a solid", m.name),
+                });
+            }
+            if !(s.thickness > 0.0 && s.thickness.is_finite()) {
+                return Err(FeError::BadSection {
+                    element: first,
+                    why: format!("thickness {} must be > 0", s.thickness),
+                });
+            }
+            if !(1..=MAX_IP).contains(&s.integration_points) {
+                return Err(FeError::BadSection {
+                    element: first,
+                    why: format!("{} integration points (1..={MAX_IP})", s.integration_points),
+                });
+            }
+            sec_const.push(ShellConst::new(
+                s.thickness,
+                s.integration_points,
+                &m,
+                s.hourglass,
+            ));
+            sec_mat.push(mat_index(m));
+        }
+        let mut hex_const = Vec::new();
+        for (hi, (name, hg)) in self.solid_materials.iter().enumerate() {
+            let first = self
+                .hexes
+                .iter()
+                .position(|e| e.1 == hi)
+                .unwrap_or(usize::MAX);
+            let m = self.material(name).map_err(|e| match e {
+                FeError::UnknownMaterial { name, known } => FeError::UnknownMaterial {
+                    name: format!("{name} (hex {first})"),
+                    known,
+                },
+                e => e,
+            })?;
+            m.validate()?;
+            hex_const.push(HexConst::new(&m, *hg));
+            mat_index(m);
+        }
+        let mut used = vec![false; nn];
+        let mut mass = vec![0.0; nn];
+        let mut inertia = vec![0.0; nn];
+        let ns = self.shells.len();
+        let mut shell_nodes = Vec::with_capacity(ns);
+        let mut shell_sec = Vec::with_capacity(ns);
+        for (e, (nd, s)) in self.shells.iter().enumerate() {
+            if *s >= sec_const.len() {
+                return Err(FeError::BadSection {
+                    element: e,
+                    why: format!("section {s} does not exist"),
+                });
+            }
+            for &n in nd {
+                if n >= nn {
+                    return Err(FeError::NoSuchNode {
+                        element: e,
+                        node: n,
+                        n_nodes: nn,
+                    });
+                }
+            }
+            let x = [
+                self.nodes[nd[0]],
+                self.nodes[nd[1]],
+                self.nodes[nd[2]],
+                self.nodes[nd[3]],
+            ];
+            let g = shell::quad_geom(&x).ok_or_else(|| FeError::BadElement {
+                element: e,
+                why: "shell with zero area, a repeated node, non-convex or bow-tie corners".into(),
+            })?;
+            let sc = &sec_const[*s];
+            let mn = sc.rho * sc.t * g.area * 0.25;
+            for &n in nd {
+                used[n] = true;
+                mass[n] += mn;
+                // scaled rotary inertia (BL&T 1984 Sec. 5: rotary inertia scaled so that
+                // the translational modes govern the stable step)
+                inertia[n] += mn * (sc.t * sc.t / 12.0 + g.area / 8.0);
+            }
+            shell_nodes.push([nd[0] as u32, nd[1] as u32, nd[2] as u32, nd[3] as u32]);
+            shell_sec.push(*s as u16);
+        }
+        let nh = self.hexes.len();
+        let mut hex_nodes = Vec::with_capacity(nh);
+        let mut hex_sec = Vec::with_capacity(nh);
+        for (e, (nd, s)) in self.hexes.iter().enumerate() {
+            let id = ns + e;
+            if *s >= hex_const.len() {
+                return Err(FeError::BadSection {
+                    element: id,
+                    why: format!("solid section {s} does not exist"),
+                });
+            }
+            for &n in nd {
+                if n >= nn {
+                    return Err(FeError::NoSuchNode {
+                        element: id,
+                        node: n,
+                        n_nodes: nn,
+                    });
+                }
+            }
+            let x: [DVec3; 8] = std::array::from_fn(|i| self.nodes[nd[i]]);
+            let vol = hex::check_initial(&x).map_err(|why| FeError::BadElement {
+                element: id,
+                why: why.into(),
+            })?;
+            let mn = hex_const[*s].rho * vol / 8.0;
+            for &n in nd {
+                used[n] = true;
+                mass[n] += mn;
+            }
+            hex_nodes.push(std::array::from_fn(|i| nd[i] as u32));
+            hex_sec.push(*s as u16);
+        }
+        for &(n, m, j) in &self.point_masses {
+            if n >= nn {
+                return Err(FeError::BadNode {
+                    node: n,
+                    why: "point mass on a node that does not exist".into(),
+                });
+            }
+            if !(m >= 0.0 && j >= 0.0) {
+                return Err(FeError::BadNode {
+                    node: n,
+                    why: "negative point mass or inertia".into(),
+                });
+            }
+            mass[n] += m;
+            inertia[n] += j;
+            if m > 0.0 {
+                used[n] = true;
+            }
+        }
+        if let Some(n) = (0..nn).find(|&n| !used[n] || !(mass[n] > 0.0)) {
+            return Err(FeError::UnusedNode { node: n });
+        }
+        // nodes with only solids carry no rotary inertia: fix their rotations
+        let mut fixed = vec![0u8; nn];
+        for n in 0..nn {
+            if inertia[n] == 0.0 {
+                fixed[n] |= dof::ROT;
+                inertia[n] = 1.0;
+            }
+        }
+        let z3 = vec![DVec3::ZERO; nn];
+        let mut model = Model {
+            x0: self.nodes.clone(),
+            x: self.nodes,
+            v: z3.clone(),
+            w: z3.clone(),
+            mass,
+            inertia,
+            f_ext: z3.clone(),
+            m_ext: z3.clone(),
+            f_int: z3.clone(),
+            m_int: z3.clone(),
+            f_load: z3,
+            fixed,
+            pres: vec![0u8; nn],
+            vpres: vec![[0.0; 6]; nn],
+            materials,
+            sec_const,
+            sec_mat,
+            shell_nodes,
+            shell_sec,
+            shell_sig: vec![[0.0; 3]; ns * MAX_IP],
+            shell_ep: vec![0.0; ns * MAX_IP],
+            shell_tau: vec![[0.0; 2]; ns],
+            shell_hg: vec![[0.0; 5]; ns],
+            shell_pressure: vec![0.0; ns],
+            hex_const,
+            hex_nodes,
+            hex_sec,
+            hex_sig: vec![[0.0; 6]; nh],
+            hex_hg: vec![[0.0; 12]; nh],
+            damping: 0.0,
+            dt_prev: 0.0,
+            time: 0.0,
+            steps: 0,
+            dt_stable: f64::INFINITY,
+            dt_element: 0,
+            dt_floor: 0.0,
+            energy: Energies::default(),
+            pend_ext: 0.0,
+            pend_damp: 0.0,
+            started: false,
+        };
+        model.element_pass()?;
+        Ok(model)
+    }
+}
+
+/// An explicit FE model in 3D: nodes with 3 translations and 3 rotations.
+///
+/// The time loop (central differences, the same clock as a leap-frog fluid):
+///
+/// ```text
+/// model.clear_forces();              // external nodal forces of the step
+/// model.add_force(node, f);          // e.g. contact, for every loaded node
+/// let dt = safety * model.stable_dt();
+/// model.step(dt)?;                   // internal forces at x(n), v(n+1/2), x(n+1)
+/// ```
+///
+/// Velocities returned by [`Model::velocity`] are the half-step values
+/// v(n+1/2) of the last step; positions are x(n+1).
+#[derive(Clone, Debug)]
+pub struct Model {
+    x0: Vec<DVec3>,
+    x: Vec<DVec3>,
+    v: Vec<DVec3>,
+    w: Vec<DVec3>,
+    mass: Vec<f64>,
+    inertia: Vec<f64>,
+    f_ext: Vec<DVec3>,
+    m_ext: Vec<DVec3>,
+    f_int: Vec<DVec3>,
+    m_int: Vec<DVec3>,
+    f_load: Vec<DVec3>,
+    fixed: Vec<u8>,
+    pres: Vec<u8>,
+    vpres: Vec<[f64; 6]>,
+    materials: Vec<Material>,
+    sec_const: Vec<ShellConst>,
+    sec_mat: Vec<usize>,
+    shell_nodes: Vec<[u32; 4]>,
+    shell_sec: Vec<u16>,
+    shell_sig: Vec<[f64; 3]>,
+    shell_ep: Vec<f64>,
+    shell_tau: Vec<[f64; 2]>,
+    shell_hg: Vec<[f64; 5]>,
+    shell_pressure: Vec<f64>,
+    hex_const: Vec<HexConst>,
+    hex_nodes: Vec<[u32; 8]>,
+    hex_sec: Vec<u16>,
+    hex_sig: Vec<[f64; 6]>,
+    hex_hg: Vec<[f64; 12]>,
+    damping: f64,
+    dt_prev: f64,
+    time: f64,
+    steps: u64,
+    dt_stable: f64,
+    dt_element: usize,
+    dt_floor: f64,
+    energy: Energies,
+    pend_ext: f64,
+    pend_damp: f64,
+    started: bool,
+}
+
+#[inline]
+fn bit(mask: u8, d: usize) -> bool {
+    mask & (1 << d) != 0
+}
+
+impl Model {
+    /// Number of nodes.
+    pub fn n_nodes(&self) -> usize {
+        self.x.len()
+    }
+    /// Number of shells.
+    pub fn n_shells(&self) -> usize {
+        self.shell_nodes.len()
+    }
+    /// Number of hexahedra (their element ids follow the shells').
+    pub fn n_hexes(&self) -> usize {
+        self.hex_nodes.len()
+    }
+    /// Current positions x(n).
+    pub fn positions(&self) -> &[DVec3] {
+        &self.x
+    }
+    /// Initial positions.
+    pub fn initial_positions(&self) -> &[DVec3] {
+        &self.x0
+    }
+    /// Translational velocities (half-step values of the last step).
+    pub fn velocities(&self) -> &[DVec3] {
+        &self.v
+    }
+    /// Angular velocities (rad/s, global axes).
+    pub fn angular_velocities(&self) -> &[DVec3] {
+        &self.w
+    }
+    /// Position of node i.
+    pub fn position(&self, i: usize) -> DVec3 {
+        self.x[i]
+    }
+    /// Displacement of node i from its initial position.
+    pub fn displacement(&self, i: usize) -> DVec3 {
+        self.x[i] - self.x0[i]
+    }
+    /// Velocity of node i.
+    pub fn velocity(&self, i: usize) -> DVec3 {
+        self.v[i]
+    }
+    /// Lumped mass of node i (kg).
+    pub fn mass(&self, i: usize) -> f64 {
+        self.mass[i]
+    }
+    /// Lumped masses.
+    pub fn masses(&self) -> &[f64] {
+        &self.mass
+    }
+    /// Lumped (scaled) rotary inertia of node i (kg m^2).
+    pub fn rotary_inertia(&self, i: usize) -> f64 {
+        self.inertia[i]
+    }
+    /// Total mass.
+    pub fn total_mass(&self) -> f64 {
+        self.mass.iter().sum()
+    }
+    /// Simulated time.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// Energies.
+    pub fn energies(&self) -> Energies {
+        self.energy
+    }
+    /// Zero the external nodal forces and moments (call before adding the step's loads).
+    pub fn clear_forces(&mut self) {
+        self.f_ext.iter_mut().for_each(|f| *f = DVec3::ZERO);
+        self.m_ext.iter_mut().for_each(|f| *f = DVec3::ZERO);
+    }
+    /// Add an external force to a node (kept until [`Model::clear_forces`]).
+    #[inline]
+    pub fn add_force(&mut self, node: usize, f: DVec3) {
+        self.f_ext[node] += f;
+    }
+    /// Add an external moment to a node.
+    #[inline]
+    pub fn add_moment(&mut self, node: usize, m: DVec3) {
+        self.m_ext[node] += m;
+    }
+    /// Internal nodal forces of the last element pass.
+    pub fn internal_forces(&self) -> &[DVec3] {
+        &self.f_int
+    }
+    /// Fix DOFs of a node (mask of [`dof`] bits).
+    pub fn fix(&mut self, node: usize, mask: u8) {
+        self.fixed[node] |= mask;
+        self.apply_constraints_now(node);
+    }
+    /// Prescribe the velocity of one DOF (0-2 translation x, y, z; 3-5 rotation).
+    pub fn prescribe_velocity(&mut self, node: usize, d: usize, value: f64) -> Result<(), FeError> {
+        if node >= self.x.len() || d > 5 {
+            return Err(FeError::BadNode {
+                node,
+                why: format!("cannot prescribe DOF {d}"),
+            });
+        }
+        self.pres[node] |= 1 << d;
+        self.vpres[node][d] = value;
+        self.apply_constraints_now(node);
+        Ok(())
+    }
+    /// Remove all prescribed velocities of a node.
+    pub fn release_prescribed(&mut self, node: usize) {
+        self.pres[node] = 0;
+    }
+    /// Before the first step, make the stored velocity obey the constraints; later the
+    /// new values take effect in the next velocity update (the stored v(n-1/2) is
+    /// still needed by the stress update).
+    fn apply_constraints_now(&mut self, n: usize) {
+        if self.started {
+            return;
+        }
+        for d in 0..3 {
+            if bit(self.fixed[n], d) {
+                self.v[n][d] = 0.0;
+            }
+            if bit(self.fixed[n], d + 3) {
+                self.w[n][d] = 0.0;
+            }
+            if bit(self.pres[n], d) {
+                self.v[n][d] = self.vpres[n][d];
+            }
+            if bit(self.pres[n], d + 3) {
+                self.w[n][d] = self.vpres[n][d + 3];
+            }
+        }
+    }
+    /// Set the (initial) velocity of a node.
+    pub fn set_velocity(&mut self, node: usize, v: DVec3) {
+        self.v[node] = v;
+        self.apply_constraints_now(node);
+        if !self.started {
+            self.energy.initial_kinetic = self.kinetic_energy_now();
+        }
+    }
+    /// Set the (initial) angular velocity of a node.
+    pub fn set_angular_velocity(&mut self, node: usize, w: DVec3) {
+        self.w[node] = w;
+        self.apply_constraints_now(node);
+        if !self.started {
+            self.energy.initial_kinetic = self.kinetic_energy_now();
+        }
+    }
+    fn kinetic_energy_now(&self) -> f64 {
+        (0..self.x.len())
+            .map(|i| {
+                0.5 * (self.mass[i] * self.v[i].length_squared()
+                    + self.inertia[i] * self.w[i].length_squared())
+            })
+            .sum()
+    }
+    /// Uniform pressure on a shell (positive pushes against its normal `r31 x r42`).
+    pub fn set_pressure(&mut self, shell: usize, p: f64) {
+        self.shell_pressure[shell] = p;
+    }
+    /// Same pressure on all shells.
+    pub fn set_pressure_all(&mut self, p: f64) {
+        self.shell_pressure.iter_mut().for_each(|x| *x = p);
+    }
+    /// Mass-proportional damping coefficient alpha (1/s): force -alpha m v (dynamic relaxation).
+    pub fn set_damping(&mut self, alpha: f64) {
+        self.damping = alpha;
+    }
+    /// A stable step below `floor` makes [`Model::step`] fail with [`FeError::TimeStepBelowFloor`].
+    pub fn set_dt_floor(&mut self, floor: f64) {
+        self.dt_floor = floor;
+    }
+    /// Smallest element stable step of the current configuration (no safety factor).
+    pub fn stable_dt(&self) -> f64 {
+        self.dt_stable
+    }
+    /// Element controlling [`Model::stable_dt`].
+    pub fn stable_dt_element(&self) -> usize {
+        self.dt_element
+    }
+    /// Nodes of shell e.
+    pub fn shell_nodes(&self, e: usize) -> [usize; 4] {
+        self.shell_nodes[e].map(|n| n as usize)
+    }
+    /// Nodes of hex h (0-based among hexes).
+    pub fn hex_nodes(&self, h: usize) -> [usize; 8] {
+        self.hex_nodes[h].map(|n| n as usize)
+    }
+    /// Through-thickness points of shell e.
+    pub fn shell_integration_points(&self, e: usize) -> usize {
+        self.sec_const[self.shell_sec[e] as usize].nip
+    }
+    /// Stress [s_xx, s_yy, s_xy] (local frame) at thickness point k of shell e.
+    pub fn shell_stress(&self, e: usize, k: usize) -> [f64; 3] {
+        self.shell_sig[e * MAX_IP + k]
+    }
+    /// Co-rotational frame [e1, e2, e3] of shell e at the current configuration
+    /// (the frame its stresses are stored in); `None` if degenerate.
+    pub fn shell_frame(&self, e: usize) -> Option<[DVec3; 3]> {
+        let x = self.shell_nodes(e).map(|n| self.x[n]);
+        shell::quad_geom(&x).map(|g| g.e)
+    }
+    /// Hourglass generalised stresses of shell e.
+    pub fn shell_hourglass(&self, e: usize) -> [f64; 5] {
+        self.shell_hg[e]
+    }
+    /// Transverse shear stresses [t_xz, t_yz] of shell e.
+    pub fn shell_transverse_shear(&self, e: usize) -> [f64; 2] {
+        self.shell_tau[e]
+    }
+    /// Equivalent plastic strain at thickness point k of shell e.
+    pub fn shell_plastic_strain(&self, e: usize, k: usize) -> f64 {
+        self.shell_ep[e * MAX_IP + k]
+    }
+    /// Thickness coordinate (m, from the mid-surface) of point k of shell e.
+    pub fn shell_point_z(&self, e: usize, k: usize) -> f64 {
+        self.sec_const[self.shell_sec[e] as usize].z[k]
+    }
+    /// Cauchy stress [xx, yy, zz, xy, yz, zx] of hex h.
+    pub fn hex_stress(&self, h: usize) -> [f64; 6] {
+        self.hex_sig[h]
+    }
+    /// Outer faces for contact: every shell (its 4 nodes, normal `r31 x r42`) and every
+    /// hex face not shared by two hexes (nodes ordered with an outward normal).
+    pub fn outer_faces(&self) -> Vec<[usize; 4]> {
+        let mut out: Vec<[usize; 4]> = (0..self.n_shells()).map(|e| self.shell_nodes(e)).collect();
+        out.extend(hex::boundary_faces(&self.hex_nodes));
+        out
+    }
+    /// Materials in use.
+    pub fn materials(&self) -> &[Material] {
+        &self.materials
+    }
+
+    /// Internal forces of every element at the current configuration; updates the
+    /// element state with the strain increments of the last step (`dt_prev`).
+    fn element_pass(&mut self) -> Result<(), FeError> {
+        let dt = self.dt_prev;
+        self.f_int.iter_mut().for_each(|f| *f = DVec3::ZERO);
+        self.m_int.iter_mut().for_each(|f| *f = DVec3::ZERO);
+        self.f_load.iter_mut().for_each(|f| *f = DVec3::ZERO);
+        let mut de_int = 0.0;
+        let mut de_hg = 0.0;
+        let mut dt_min = f64::INFINITY;
+        let mut dt_el = 0;
+        for e in 0..self.shell_nodes.len() {
+            let nd = self.shell_nodes[e];
+            let s = self.shell_sec[e] as usize;
+            let x = nd.map(|n| self.x[n as usize]);
+            let v = nd.map(|n| self.v[n as usize]);
+            let w = nd.map(|n| self.w[n as usize]);
+            let sc = &self.sec_const[s];
+            let mat = &self.materials[self.sec_mat[s]];
+            let (sig, ep) = (
+                &mut self.shell_sig[e * MAX_IP..(e + 1) * MAX_IP],
+                &mut self.shell_ep[e * MAX_IP..(e + 1) * MAX_IP],
+            );
+            let st = ShellStateMut {
+                sig,
+                ep,
+                tau: &mut self.shell_tau[e],
+                hg: &mut self.shell_hg[e],
+            };
+            let out =
+                shell::bt_shell(&x, &v, &w, dt, sc, mat, st).ok_or(FeError::ElementInverted {
+                    element: e,
+                    step: self.steps,
+                    time: self.time,
+                })?;
+            for i in 0..4 {
+                let n = nd[i] as usize;
+                self.f_int[n] += out.f[i];
+                self.m_int[n] += out.m[i];
+            }
+            let p = self.shell_pressure[e];
+            if p != 0.0 {
+                let f = out.normal * (-p * out.area * 0.25);
+                for i in 0..4 {
+                    self.f_load[nd[i] as usize] += f;
+                }
+            }
+            de_int += out.de_int;
+            de_hg += out.de_hg;
+            if out.dt < dt_min {
+                dt_min = out.dt;
+                dt_el = e;
+            }
+        }
+        let ns = self.shell_nodes.len();
+        for h in 0..self.hex_nodes.len() {
+            let nd = self.hex_nodes[h];
+            let s = self.hex_sec[h] as usize;
+            let x = nd.map(|n| self.x[n as usize]);
+            let v = nd.map(|n| self.v[n as usize]);
+            let hc = &self.hex_const[s];
+            let out = hex::hex8(&x, &v, dt, hc, &mut self.hex_sig[h], &mut self.hex_hg[h]).ok_or(
+                FeError::ElementInverted {
+                    element: ns + h,
+                    step: self.steps,
+                    time: self.time,
+                },
+            )?;
+            for i in 0..8 {
+                self.f_int[nd[i] as usize] += out.f[i];
+            }
+            de_int += out.de_int;
+            de_hg += out.de_hg;
+            if out.dt < dt_min {
+                dt_min = out.dt;
+                dt_el = ns + h;
+            }
+        }
+        self.energy.internal += de_int;
+        self.energy.hourglass += de_hg;
+        self.dt_stable = dt_min;
+        self.dt_element = dt_el;
+        Ok(())
+    }
+
+    /// One explicit step of size `dt`: internal forces at x(n) (stress updated with the
+    /// velocities of the previous step), then central differences
+    /// `v(n+1/2) = v(n-1/2) + dt a(n)`, `x(n+1) = x(n) + dt v(n+1/2)`
+    /// (Belytschko, Liu & Moran 2000, *Nonlinear Finite Elements*, Box 6.1), with
+    /// fixed and prescribed DOFs applied to v(n+1/2). Mass-proportional damping, when
+    /// set, is applied at the midpoint: `(1 + a dt/2) v+ = (1 - a dt/2) v- + dt F/m`.
+    pub fn step(&mut self, dt: f64) -> Result<(), FeError> {
+        if self.started {
+            self.element_pass()?;
+        }
+        if self.dt_stable < self.dt_floor {
+            return Err(FeError::TimeStepBelowFloor {
+                element: self.dt_element,
+                dt: self.dt_stable,
+                floor: self.dt_floor,
+            });
+        }
+        self.started = true;
+        let a = self.damping;
+        let c1 = 1.0 - 0.5 * a * dt;
+        let c2 = 1.0 / (1.0 + 0.5 * a * dt);
+        let dtp = self.dt_prev;
+        let (mut ke, mut wext_old, mut wext_new, mut dmp) = (0.0, 0.0, 0.0, 0.0);
+        for i in 0..self.x.len() {
+            let m = self.mass[i];
+            let j = self.inertia[i];
+            let fe = self.f_ext[i] + self.f_load[i];
+            let me = self.m_ext[i];
+            let ft = fe - self.f_int[i];
+            let mt = me - self.m_int[i];
+            let vo = self.v[i];
+            let wo = self.w[i];
+            let vf = (vo * c1 + ft * (dt / m)) * c2;
+            let wf = (wo * c1 + mt * (dt / j)) * c2;
+            let mut vn = vf;
+            let mut wn = wf;
+            let (fx, pr) = (self.fixed[i], self.pres[i]);
+            if fx | pr != 0 {
+                for d in 0..3 {
+                    if bit(fx, d) {
+                        vn[d] = 0.0;
+                    } else if bit(pr, d) {
+                        vn[d] = self.vpres[i][d];
+                    }
+                    if bit(fx, d + 3) {
+                        wn[d] = 0.0;
+                    } else if bit(pr, d + 3) {
+                        wn[d] = self.vpres[i][d + 3];
+                    }
+                }
+            }
+            // reactions of the constraints: (vn - vf) m (1 + a dt / 2) / dt
+            let rf = (vn - vf) * (m / (dt * c2));
+            let rm = (wn - wf) * (j / (dt * c2));
+            let ff = fe + rf;
+            let mf = me + rm;
+            wext_old += 0.5 * dtp * (ff.dot(vo) + mf.dot(wo));
+            wext_new += 0.5 * dt * (ff.dot(vn) + mf.dot(wn));
+            ke += 0.5 * (m * vo.dot(vn) + j * wo.dot(wn));
+            if a != 0.0 {
+                let va = (vo + vn) * 0.5;
+                let wa = (wo + wn) * 0.5;
+                dmp += a * dt * (m * va.length_squared() + j * wa.length_squared());
+            }
+            self.v[i] = vn;
+            self.w[i] = wn;
+            self.x[i] += vn * dt;
+        }
+        self.energy.kinetic = ke;
+        self.energy.external_work += self.pend_ext + wext_old;
+        self.pend_ext = wext_new;
+        self.energy.damping += self.pend_damp + 0.5 * dmp;
+        self.pend_damp = 0.5 * dmp;
+        self.dt_prev = dt;
+        self.time += dt;
+        self.steps += 1;
+        Ok(())
+    }
+
+    /// Run `n` steps of `safety * stable_dt()` with constant external loads.
+    pub fn run_steps(&mut self, n: usize, safety: f64) -> Result<(), FeError> {
+        for _ in 0..n {
+            let dt = safety * self.stable_dt();
+            self.step(dt)?;
+        }
+        Ok(())
+    }
+
+    /// Element force evaluation for reference solves: (linear) element stiffness
+    /// columns by probing the kernel with unit velocities over a unit step from the
+    /// current state, at the current geometry. Returns the 24x24 matrix of shell e
+    /// (DOF order: node-major, [ux, uy, uz, rx, ry, rz]).
+    pub(crate) fn shell_stiffness(&self, e: usize) -> [[f64; 24]; 24] {
+        let nd = self.shell_nodes[e];
+        let s = self.shell_sec[e] as usize;
+        let sc = &self.sec_const[s];
+        let mat = &self.materials[self.sec_mat[s]];
+        let x = nd.map(|n| self.x[n as usize]);
+        let mut k = [[0.0; 24]; 24];
+        // probe with a tiny rate over a unit step on the fixed current geometry: the
+        // response is then exactly linear in the rate (elastic range)
+        let g = shell::quad_geom(&x).expect("valid element");
+        let eps = 1e-10;
+        for j in 0..24 {
+            let mut v = [DVec3::ZERO; 4];
+            let mut w = [DVec3::ZERO; 4];
+            let (node, d) = (j / 6, j % 6);
+            if d < 3 {
+                v[node][d] = eps;
+            } else {
+                w[node][d - 3] = eps;
+            }
+            let mut sig = [[0.0; 3]; MAX_IP];
+            let mut ep = [0.0; MAX_IP];
+            let mut tau = [0.0; 2];
+            let mut hg = [0.0; 5];
+            let st = ShellStateMut {
+                sig: &mut sig,
+                ep: &mut ep,
+                tau: &mut tau,
+                hg: &mut hg,
+            };
+            let mut sc1 = sc.clone();
+            if let Hourglass::Viscous(_) = sc1.hg {
+                sc1.hg = Hourglass::Stiffness(0.0);
+            }
+            let out = shell::bt_core(&x, &g, Some(&g), &v, &w, 1.0, &sc1, mat, st);
+            for i in 0..4 {
+                for c in 0..3 {
+                    k[6 * i + c][j] = out.f[i][c] / eps;
+                    k[6 * i + 3 + c][j] = out.m[i][c] / eps;
+                }
+            }
+        }
+        k
+    }
+
+    /// Hex 24x24 stiffness (translations only), probed like [`Model::shell_stiffness`].
+    pub(crate) fn hex_stiffness(&self, h: usize) -> [[f64; 24]; 24] {
+        let nd = self.hex_nodes[h];
+        let hc = &self.hex_const[self.hex_sec[h] as usize];
+        let x = nd.map(|n| self.x[n as usize]);
+        let mut k = [[0.0; 24]; 24];
+        let eps = 1e-9;
+        let mut hc1 = hc.clone();
+        if let Hourglass::Viscous(_) = hc1.hg {
+            hc1.hg = Hourglass::Stiffness(0.0);
+        }
+        for j in 0..24 {
+            let mut v = [DVec3::ZERO; 8];
+            v[j / 3][j % 3] = eps;
+            let xs: [DVec3; 8] = std::array::from_fn(|i| x[i] + v[i]);
+            let mut sig = [0.0; 6];
+            let mut hg = [0.0; 12];
+            let out = hex::hex8(&xs, &v, 1.0, &hc1, &mut sig, &mut hg).expect("valid element");
+            for i in 0..8 {
+                for c in 0..3 {
+                    k[3 * i + c][j] = out.f[i][c] / eps;
+                }
+            }
+        }
+        k
+    }
+
+    /// Fixed-DOF masks of the nodes.
+    pub(crate) fn fixed_masks(&self) -> &[u8] {
+        &self.fixed
+    }
+    /// Prescribed-DOF masks.
+    pub(crate) fn prescribed_masks(&self) -> &[u8] {
+        &self.pres
+    }
+    /// Shell pressures.
+    pub(crate) fn pressures(&self) -> &[f64] {
+        &self.shell_pressure
+    }
+    /// External forces currently applied.
+    pub(crate) fn external_forces(&self) -> (&[DVec3], &[DVec3]) {
+        (&self.f_ext, &self.m_ext)
+    }
+}

@@ -1,0 +1,187 @@
+//! Implicit reference solutions on the same mesh, with faer: the assembled linear
+//! stiffness (element matrices probed from the explicit kernels at the current
+//! geometry, so the same element formulation and hourglass stiffness), a sparse
+//! Cholesky for static checks, and a dense generalised eigen solve
+//! `K phi = omega^2 M phi` with the lumped mass for modal checks.
+//!
+//! Fixed and prescribed DOFs are removed (prescribed ones held at zero). Zero-energy
+//! DOFs (e.g. drilling rotations of a flat plate, membrane hourglass modes with
+//! viscous control) must be constrained, or the Cholesky fails with a clear error.
+
+use std::collections::BTreeMap;
+
+use faer::prelude::*;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+
+use ditch_math::DVec3;
+
+use crate::error::FeError;
+use crate::model::Model;
+use crate::shell::quad_geom;
+
+/// Numbering of the free DOFs (6 per node: ux, uy, uz, rx, ry, rz).
+#[derive(Clone, Debug)]
+pub struct DofMap {
+    /// Equation number of node DOF `6 n + d`, or `None` if constrained.
+    pub eq: Vec<Option<usize>>,
+    /// Number of free DOFs.
+    pub n_free: usize,
+}
+
+impl DofMap {
+    /// Free DOFs of a model (not fixed, not prescribed).
+    pub fn new(m: &Model) -> Self {
+        let fx = m.fixed_masks();
+        let pr = m.prescribed_masks();
+        let mut eq = Vec::with_capacity(6 * m.n_nodes());
+        let mut k = 0;
+        for n in 0..m.n_nodes() {
+            for d in 0..6 {
+                if (fx[n] | pr[n]) & (1 << d) != 0 {
+                    eq.push(None);
+                } else {
+                    eq.push(Some(k));
+                    k += 1;
+                }
+            }
+        }
+        Self { eq, n_free: k }
+    }
+}
+
+/// Assembled stiffness of the free DOFs as (row, col) -> value, summed.
+pub fn stiffness_entries(m: &Model, map: &DofMap) -> BTreeMap<(usize, usize), f64> {
+    let mut k: BTreeMap<(usize, usize), f64> = BTreeMap::new();
+    for e in 0..m.n_shells() {
+        let ke = m.shell_stiffness(e);
+        let nd = m.shell_nodes(e);
+        let g: Vec<Option<usize>> = (0..24).map(|i| map.eq[6 * nd[i / 6] + i % 6]).collect();
+        for i in 0..24 {
+            let Some(r) = g[i] else { continue };
+            for j in 0..24 {
+                let Some(c) = g[j] else { continue };
+                if ke[i][j] != 0.0 {
+                    *k.entry((r, c)).or_insert(0.0) += ke[i][j];
+                }
+            }
+        }
+    }
+    for h in 0..m.n_hexes() {
+        let ke = m.hex_stiffness(h);
+        let nd = m.hex_nodes(h);
+        let g: Vec<Option<usize>> = (0..24).map(|i| map.eq[6 * nd[i / 3] + i % 3]).collect();
+        for i in 0..24 {
+            let Some(r) = g[i] else { continue };
+            for j in 0..24 {
+                let Some(c) = g[j] else { continue };
+                if ke[i][j] != 0.0 {
+                    *k.entry((r, c)).or_insert(0.0) += ke[i][j];
+                }
+            }
+        }
+    }
+    k
+}
+
+/// External load vector of the free DOFs: nodal forces and moments currently added
+/// plus shell pressures on the current geometry.
+pub fn load_vector(m: &Model, map: &DofMap) -> Vec<f64> {
+    let mut f = vec![0.0; map.n_free];
+    let (fe, me) = m.external_forces();
+    let mut fl = fe.to_vec();
+    for e in 0..m.n_shells() {
+        let p = m.pressures()[e];
+        if p == 0.0 {
+            continue;
+        }
+        let nd = m.shell_nodes(e);
+        let x = nd.map(|n| m.position(n));
+        if let Some(g) = quad_geom(&x) {
+            for n in nd {
+                fl[n] += g.e[2] * (-p * g.area * 0.25);
+            }
+        }
+    }
+    for n in 0..m.n_nodes() {
+        for d in 0..3 {
+            if let Some(r) = map.eq[6 * n + d] {
+                f[r] += fl[n][d];
+            }
+            if let Some(r) = map.eq[6 * n + 3 + d] {
+                f[r] += me[n][d];
+            }
+        }
+    }
+    f
+}
+
+/// Linear static solution `K u = f` for the current loads (sparse Cholesky).
+/// Returns per node (displacement, rotation).
+pub fn static_solve(m: &Model) -> Result<Vec<(DVec3, DVec3)>, FeError> {
+    let map = DofMap::new(m);
+    let n = map.n_free;
+    if n == 0 {
+        return Err(FeError::Solve("no free DOFs".into()));
+    }
+    let entries = stiffness_entries(m, &map);
+    let trip: Vec<Triplet<usize, usize, f64>> = entries
+        .iter()
+        .map(|(&(r, c), &v)| Triplet::new(r, c, v))
+        .collect();
+    let k = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip)
+        .map_err(|e| FeError::Solve(format!("{e:?}")))?;
+    let llt = k.sp_cholesky(Side::Lower).map_err(|e| {
+        FeError::Solve(format!("stiffness not positive definite ({e}): constrain rigid-body, drilling and zero-energy modes"))
+    })?;
+    let f = load_vector(m, &map);
+    let rhs = Mat::<f64>::from_fn(n, 1, |i, _| f[i]);
+    let u = llt.solve(&rhs);
+    let mut out = vec![(DVec3::ZERO, DVec3::ZERO); m.n_nodes()];
+    for nd in 0..m.n_nodes() {
+        for d in 0..3 {
+            if let Some(r) = map.eq[6 * nd + d] {
+                out[nd].0[d] = u[(r, 0)];
+            }
+            if let Some(r) = map.eq[6 * nd + 3 + d] {
+                out[nd].1[d] = u[(r, 0)];
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The lowest `count` natural frequencies (Hz) of the free DOFs with the lumped
+/// (explicit) masses and rotary inertias: dense symmetric eigenproblem
+/// `M^-1/2 K M^-1/2`. For small meshes (a few thousand DOFs at most).
+pub fn natural_frequencies(m: &Model, count: usize) -> Result<Vec<f64>, FeError> {
+    let map = DofMap::new(m);
+    let n = map.n_free;
+    let mut mdiag = vec![0.0; n];
+    for nd in 0..m.n_nodes() {
+        for d in 0..6 {
+            if let Some(r) = map.eq[6 * nd + d] {
+                mdiag[r] = if d < 3 {
+                    m.mass(nd)
+                } else {
+                    m.rotary_inertia(nd)
+                };
+            }
+        }
+    }
+    let entries = stiffness_entries(m, &map);
+    let mut a = Mat::<f64>::zeros(n, n);
+    for (&(r, c), &v) in &entries {
+        a[(r, c)] += 0.5 * v / (mdiag[r] * mdiag[c]).sqrt();
+        a[(c, r)] += 0.5 * v / (mdiag[r] * mdiag[c]).sqrt();
+    }
+    let mut ev = a
+        .self_adjoint_eigenvalues(Side::Lower)
+        .map_err(|e| FeError::Solve(format!("eigen: {e:?}")))?;
+    ev.sort_by(|x, y| x.total_cmp(y));
+    Ok(ev
+        .into_iter()
+        .take(count)
+        .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+        .collect())
+}

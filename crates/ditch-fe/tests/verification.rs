@@ -1,0 +1,554 @@
+//! Verification of ditch-fe against exact and analytic answers (issue 3).
+//! Heavy variants are `#[ignore]`d; run them with `cargo test -p ditch-fe -- --ignored`.
+
+use ditch_fe::cases::{self, CantileverCase, PlateCase, PlateSupport, VibrationCase};
+use ditch_fe::mesh::PlateMesh;
+use ditch_fe::{
+    BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hardening, Hourglass, Material, Model,
+    ModelBuilder, ShellSection, dof, dof2, reference,
+};
+use ditch_math::{DMat3, DVec2, DVec3};
+
+fn plate_material() -> Material {
+    Material::elastic("plate", 2700.0, 70e9, 0.3)
+}
+
+/// The MacNeal-Harder membrane patch (0.24 x 0.12, four interior nodes).
+fn patch() -> (ModelBuilder, Vec<usize>) {
+    let mut b = ModelBuilder::new();
+    b.add_material(plate_material());
+    let s = b.add_shell_section(ShellSection {
+        thickness: 0.001,
+        integration_points: 2,
+        material: "plate".into(),
+        hourglass: Hourglass::Stiffness(0.05),
+    });
+    let p = [
+        (0.0, 0.0),
+        (0.24, 0.0),
+        (0.24, 0.12),
+        (0.0, 0.12),
+        (0.04, 0.02),
+        (0.18, 0.03),
+        (0.16, 0.08),
+        (0.08, 0.08),
+    ];
+    for (x, y) in p {
+        b.add_node(DVec3::new(x, y, 0.0));
+    }
+    for q in [
+        [0, 1, 5, 4],
+        [1, 2, 6, 5],
+        [2, 3, 7, 6],
+        [3, 0, 4, 7],
+        [4, 5, 6, 7],
+    ] {
+        b.add_shell(q, s);
+    }
+    (b, vec![4, 5, 6, 7])
+}
+
+fn global_stress(m: &Model, e: usize, k: usize) -> DMat3 {
+    let [e1, e2, _] = m.shell_frame(e).unwrap();
+    let s = m.shell_stress(e, k);
+    let r = DMat3::from_cols(e1, e2, DVec3::Z);
+    let sl = DMat3::from_cols(
+        DVec3::new(s[0], s[2], 0.0),
+        DVec3::new(s[2], s[1], 0.0),
+        DVec3::ZERO,
+    );
+    r * sl * r.transpose()
+}
+
+#[test]
+fn membrane_patch_test_explicit() {
+    let (b, interior) = patch();
+    let mut m = b.build().unwrap();
+    // linear velocity field v = L x, L symmetric (pure strain rate)
+    let l = DMat3::from_cols(
+        DVec3::new(1.0, 0.5, 0.0),
+        DVec3::new(0.5, -0.3, 0.0),
+        DVec3::ZERO,
+    );
+    let dt = 1e-11;
+    for n in 0..m.n_nodes() {
+        let v = l * m.position(n);
+        for d in 0..3 {
+            m.prescribe_velocity(n, d, v[d]).unwrap();
+            m.prescribe_velocity(n, d + 3, 0.0).unwrap();
+        }
+    }
+    m.step(dt).unwrap();
+    m.step(dt).unwrap();
+    let mat = plate_material();
+    let c11 = mat.young / (1.0 - 0.09);
+    let (exx, eyy, exy) = (dt * 1.0, dt * -0.3, dt * 0.5);
+    let sxx = c11 * (exx + 0.3 * eyy);
+    let syy = c11 * (eyy + 0.3 * exx);
+    let sxy = mat.shear_modulus() * 2.0 * exy;
+    let scale = sxx.abs().max(syy.abs()).max(sxy.abs());
+    let mut err: f64 = 0.0;
+    for e in 0..m.n_shells() {
+        for k in 0..2 {
+            let s = global_stress(&m, e, k);
+            err = err
+                .max((s.x_axis.x - sxx).abs())
+                .max((s.y_axis.y - syy).abs())
+                .max((s.y_axis.x - sxy).abs());
+        }
+    }
+    let err = err / scale;
+    println!("membrane patch (explicit): max relative stress error {err:e}");
+    assert!(err < 1e-10, "{err}");
+    // interior nodes: internal forces vanish
+    let fscale = scale * 0.001 * 0.1;
+    for &n in &interior {
+        let f = m.internal_forces()[n].length() / fscale;
+        assert!(f < 1e-10, "node {n}: {f}");
+    }
+}
+
+#[test]
+fn membrane_patch_test_static_reference() {
+    let (b, _) = patch();
+    let mut m = b.build().unwrap();
+    for n in 0..m.n_nodes() {
+        m.fix(n, dof::Z | dof::ROT);
+    }
+    m.fix(0, dof::X | dof::Y);
+    m.fix(1, dof::Y);
+    // boundary tractions of a uniform stress (sx, sy, txy) on the 0.24 x 0.12 rectangle
+    let (sx, sy, txy) = (1e6, -0.4e6, 0.3e6);
+    let t = 0.001;
+    let edges = [
+        ([0usize, 1usize], DVec3::new(0.0, -1.0, 0.0)),
+        ([1, 2], DVec3::X),
+        ([2, 3], DVec3::Y),
+        ([3, 0], DVec3::new(-1.0, 0.0, 0.0)),
+    ];
+    for (ed, nrm) in edges {
+        let len = (m.position(ed[1]) - m.position(ed[0])).length();
+        let tr = DVec3::new(sx * nrm.x + txy * nrm.y, txy * nrm.x + sy * nrm.y, 0.0);
+        for n in ed {
+            m.add_force(n, tr * (0.5 * len * t));
+        }
+    }
+    let u = reference::static_solve(&m).unwrap();
+    let mat = plate_material();
+    let (e, nu, g) = (mat.young, mat.poisson, mat.shear_modulus());
+    let exx = (sx - nu * sy) / e;
+    let eyy = (sy - nu * sx) / e;
+    let gxy = txy / g;
+    let mut err: f64 = 0.0;
+    for n in 0..m.n_nodes() {
+        let p = m.position(n);
+        let ux = exx * p.x + gxy * p.y;
+        let uy = eyy * p.y;
+        err = err.max((u[n].0.x - ux).abs()).max((u[n].0.y - uy).abs());
+    }
+    let err = err / (exx.abs() * 0.24);
+    println!("membrane patch (faer static): max relative displacement error {err:e}");
+    assert!(err < 1e-10, "{err}");
+}
+
+#[test]
+fn rigid_rotation_90_degrees_gives_no_strain() {
+    // a warped-free but irregular 3 x 2 shell mesh in a tilted plane
+    let mesh = PlateMesh {
+        nx: 3,
+        ny: 2,
+        lx: 0.3,
+        ly: 0.2,
+        ..Default::default()
+    };
+    let mut b = ModelBuilder::new();
+    b.add_material(plate_material());
+    let s = b.add_shell_section(ShellSection {
+        thickness: 0.002,
+        integration_points: 3,
+        material: "plate".into(),
+        hourglass: Hourglass::Stiffness(0.1),
+    });
+    let tilt = DMat3::from_rotation_x(0.3);
+    for j in 0..=mesh.ny {
+        for i in 0..=mesh.nx {
+            let mut p = mesh.position(i, j);
+            if i == 1 && j == 1 {
+                p += DVec3::new(0.017, -0.011, 0.0);
+            }
+            b.add_node(tilt * p);
+        }
+    }
+    for j in 0..mesh.ny {
+        for i in 0..mesh.nx {
+            b.add_shell(
+                [
+                    mesh.node(i, j),
+                    mesh.node(i + 1, j),
+                    mesh.node(i + 1, j + 1),
+                    mesh.node(i, j + 1),
+                ],
+                s,
+            );
+        }
+    }
+    let mut m = b.build().unwrap();
+    let x0: Vec<DVec3> = m.positions().to_vec();
+    let axis = DVec3::new(0.2, 1.0, 0.4).normalize();
+    let c = DVec3::new(0.1, 0.05, 0.02);
+    let nsteps = 2000;
+    let dth = std::f64::consts::FRAC_PI_2 / nsteps as f64;
+    let dt = 1e-6;
+    let r = DMat3::from_axis_angle(axis, dth);
+    let w = axis * (2.0 * (0.5 * dth).tan() / dt);
+    for _ in 0..nsteps {
+        for n in 0..m.n_nodes() {
+            let v = (r * (m.position(n) - c) - (m.position(n) - c)) / dt;
+            for d in 0..3 {
+                m.prescribe_velocity(n, d, v[d]).unwrap();
+                m.prescribe_velocity(n, d + 3, w[d]).unwrap();
+            }
+        }
+        m.step(dt).unwrap();
+    }
+    let rot = DMat3::from_axis_angle(axis, std::f64::consts::FRAC_PI_2);
+    let pos_err = (0..m.n_nodes())
+        .map(|n| (m.position(n) - (c + rot * (x0[n] - c))).length())
+        .fold(0.0, f64::max);
+    m.step(dt).unwrap(); // stress update of the last increment
+    let mat = plate_material();
+    let mut worst: f64 = 0.0;
+    for e in 0..m.n_shells() {
+        for k in 0..3 {
+            for s in m.shell_stress(e, k) {
+                worst = worst.max(s.abs() / mat.young);
+            }
+        }
+        for s in m.shell_transverse_shear(e) {
+            worst = worst.max(s.abs() / mat.young);
+        }
+    }
+    println!("rigid rotation 90 deg: max strain {worst:e}, position error {pos_err:e} m");
+    assert!(worst < 1e-10, "{worst}");
+    assert!(pos_err < 1e-12);
+}
+
+#[test]
+fn one_element_uniaxial_tension_follows_hardening_curve() {
+    let hard = Hardening::Piecewise {
+        plastic_strain: vec![0.0, 0.01, 0.05, 0.2],
+        stress: vec![300e6, 340e6, 400e6, 480e6],
+    };
+    let res =
+        cases::uniaxial_shell(Material::j2("al", 2780.0, 73.1e9, 0.33, hard.clone())).unwrap();
+    println!(
+        "uniaxial shell: max |s_xx - curve|/curve = {:e} (plastic), unloading slope error {:e}, reload yield error {:e}, max ep {}",
+        res.curve_error, res.unload_error, res.reload_error, res.max_plastic_strain
+    );
+    assert!(res.max_plastic_strain > 0.02);
+    assert!(res.curve_error < 1e-6);
+    assert!(res.unload_error < 1e-6);
+    assert!(res.reload_error < 1e-6);
+    // power law too
+    let res = cases::uniaxial_shell(Material::j2(
+        "p",
+        2780.0,
+        73.1e9,
+        0.33,
+        Hardening::power_from_yield(700e6, 0.15, 340e6),
+    ))
+    .unwrap();
+    assert!(
+        res.curve_error < 1e-6 && res.unload_error < 1e-6 && res.reload_error < 1e-6,
+        "{res:?}"
+    );
+}
+
+#[test]
+fn clamped_plate_16x16_dynamic_relaxation() {
+    let c = PlateCase {
+        support: PlateSupport::Clamped,
+        ..PlateCase::default()
+    };
+    let r = cases::plate_static(&c).unwrap();
+    println!(
+        "clamped 16x16: w/(q a^4/D) = {:.6} vs 0.001265319 ({:+.3} %), faer static {:.6}, {} steps",
+        r.coeff,
+        100.0 * r.error,
+        r.reference_coeff,
+        r.steps
+    );
+    assert!(r.error.abs() < 0.02);
+    assert!(
+        (r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff,
+        "DR vs implicit on the same mesh"
+    );
+}
+
+#[test]
+fn simply_supported_plate_16x16_dynamic_relaxation() {
+    let c = PlateCase {
+        support: PlateSupport::Simple,
+        ..PlateCase::default()
+    };
+    let r = cases::plate_static(&c).unwrap();
+    println!(
+        "simply supported 16x16: w/(q a^4/D) = {:.6} vs 0.0040624 ({:+.3} %), faer static {:.6}",
+        r.coeff,
+        100.0 * r.error,
+        r.reference_coeff
+    );
+    assert!(r.error.abs() < 0.02);
+    assert!((r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff);
+}
+
+#[test]
+fn simply_supported_plate_first_frequency() {
+    let c = VibrationCase {
+        periods: 6.0,
+        ..VibrationCase::default()
+    };
+    let r = cases::plate_vibration(&c).unwrap();
+    println!(
+        "SS plate 16x16: f1 = {:.3} Hz vs 48.41 ({:+.3} %); energy drift {:.2e}, hourglass/internal {:.2e}",
+        r.frequency,
+        100.0 * r.error,
+        r.energy_drift,
+        r.hourglass_ratio
+    );
+    assert!(r.error.abs() < 0.02);
+}
+
+#[test]
+fn plate_modal_reference_matches_explicit_frequency() {
+    // 8 x 8: explicit free vibration and the faer eigen solve on the same mesh
+    let c = VibrationCase {
+        n: 8,
+        periods: 4.0,
+        ..VibrationCase::default()
+    };
+    let r = cases::plate_vibration(&c).unwrap();
+    let f = cases::plate_modal(&c).unwrap();
+    println!(
+        "SS plate 8x8: explicit f1 = {:.3} Hz, faer eigen f1 = {:.3} Hz",
+        r.frequency, f
+    );
+    assert!((r.frequency - f).abs() < 0.005 * f);
+}
+
+#[test]
+fn energy_conservation_100_periods() {
+    // 8 x 8 mesh, 100 periods of the first mode (heavier 16 x 16 variant below)
+    let c = VibrationCase {
+        n: 8,
+        periods: 100.0,
+        ..VibrationCase::default()
+    };
+    let r = cases::plate_vibration(&c).unwrap();
+    println!(
+        "100 periods 8x8: energy drift {:.3e}, hourglass/internal {:.3e}",
+        r.energy_drift, r.hourglass_ratio
+    );
+    assert!(r.energy_drift < 0.01);
+    assert!(r.hourglass_ratio < 0.05);
+}
+
+#[test]
+#[ignore = "heavy: 16 x 16 plate for 100 periods (~200k steps)"]
+fn energy_conservation_100_periods_16x16() {
+    let c = VibrationCase {
+        n: 16,
+        periods: 100.0,
+        ..VibrationCase::default()
+    };
+    let r = cases::plate_vibration(&c).unwrap();
+    println!(
+        "100 periods 16x16: drift {:.3e}, hourglass/internal {:.3e}, f1 {:.3}",
+        r.energy_drift, r.hourglass_ratio, r.frequency
+    );
+    assert!(r.energy_drift < 0.01 && r.hourglass_ratio < 0.05);
+}
+
+#[test]
+fn cantilever_beam_2d() {
+    let c = CantileverCase::default();
+    let r = cases::cantilever_2d(&c).unwrap();
+    println!(
+        "2D cantilever: tip / (P L^3 / 3 E I) = {:.6} ({:+.4} %)",
+        r.ratio,
+        100.0 * (r.ratio - 1.0)
+    );
+    assert!((r.ratio - 1.0).abs() < 0.01);
+    let strip = CantileverCase {
+        kind: BeamKind::PlateStrip,
+        ..CantileverCase::default()
+    };
+    let r = cases::cantilever_2d(&strip).unwrap();
+    println!(
+        "2D plate strip: tip / (P L^3 (1-nu^2) / 3 E I) = {:.6}",
+        r.ratio
+    );
+    assert!((r.ratio - 1.0).abs() < 0.01);
+}
+
+#[test]
+fn cantilever_shell_strip() {
+    let r = cases::cantilever_shell(&CantileverCase::default()).unwrap();
+    println!(
+        "shell cantilever strip: tip / (P L^3 / 3 E I) = {:.6} ({:+.3} %)",
+        r.ratio,
+        100.0 * (r.ratio - 1.0)
+    );
+    assert!((r.ratio - 1.0).abs() < 0.02);
+}
+
+#[test]
+fn beam_elastic_plastic_collapse_moment() {
+    // a strip bent by end moments beyond yield approaches the plastic moment M_p = s_y b t^2 / 4
+    let mut b = Frame2dBuilder::new();
+    b.add_material(Material::j2(
+        "pp",
+        7850.0,
+        210e9,
+        0.3,
+        Hardening::Linear {
+            yield_stress: 250e6,
+            modulus: 0.0,
+        },
+    ));
+    let s = b.add_section(BeamSection2d {
+        thickness: 0.01,
+        width: 0.01,
+        integration_points: 5,
+        material: "pp".into(),
+        kind: BeamKind::Beam,
+    });
+    let ids = b.add_line(DVec2::ZERO, DVec2::new(0.2, 0.0), 4, s);
+    let mut f = b.build().unwrap();
+    f.fix(ids[0], dof2::ALL);
+    let tip = *ids.last().unwrap();
+    f.prescribe_velocity(tip, 2, 0.5).unwrap(); // rotate the tip
+    f.set_damping(200.0);
+    let dt = 0.9 * f.stable_dt();
+    let mut mmax: f64 = 0.0;
+    for _ in 0..20000 {
+        f.clear_forces();
+        f.step(dt).unwrap();
+        mmax = mmax.max(f.section_forces(0)[2].abs());
+    }
+    let my = 250e6 * 0.01 * 0.01f64.powi(2) / 6.0;
+    let mp = 1.5 * my;
+    println!(
+        "elastic-plastic beam: max |M| = {:.3} N m, M_y = {my:.3}, M_p = {mp:.3} (5 Gauss fibres)",
+        mmax
+    );
+    assert!(mmax > 1.2 * my && mmax <= mp * 1.001);
+}
+
+#[test]
+fn bad_input_errors_name_the_culprit() {
+    // unknown material
+    let e = PlateMesh {
+        nx: 2,
+        ny: 2,
+        ..Default::default()
+    }
+    .builder(0.01, 3, "cheese")
+    .unwrap()
+    .build()
+    .unwrap_err();
+    assert!(
+        matches!(e, FeError::UnknownMaterial { .. }) && e.to_string().contains("cheese"),
+        "{e}"
+    );
+    // thickness <= 0
+    let e = PlateMesh {
+        nx: 2,
+        ny: 2,
+        ..Default::default()
+    }
+    .builder(0.0, 3, "steel")
+    .unwrap()
+    .build()
+    .unwrap_err();
+    assert!(matches!(e, FeError::BadSection { element: 0, .. }), "{e}");
+    // inverted element (clockwise)
+    let mut b = ModelBuilder::new();
+    let s = b.add_shell_section(ShellSection {
+        thickness: 0.01,
+        integration_points: 3,
+        material: "steel".into(),
+        hourglass: Hourglass::default(),
+    });
+    for p in [(0., 0.), (1., 0.), (1., 1.), (0., 1.), (2., 0.), (2., 1.)] {
+        b.add_node(DVec3::new(p.0, p.1, 0.0));
+    }
+    b.add_shell([0, 1, 2, 3], s);
+    b.add_shell([1, 5, 2, 4], s); // bow-tie
+    let e = b.clone().build().unwrap_err();
+    assert!(matches!(e, FeError::BadElement { element: 1, .. }), "{e}");
+    // node used by no element
+    let mut b = ModelBuilder::new();
+    let s = b.add_shell_section(ShellSection {
+        thickness: 0.01,
+        integration_points: 3,
+        material: "steel".into(),
+        hourglass: Hourglass::default(),
+    });
+    for p in [(0., 0.), (1., 0.), (1., 1.), (0., 1.), (5., 5.)] {
+        b.add_node(DVec3::new(p.0, p.1, 0.0));
+    }
+    b.add_shell([0, 1, 2, 3], s);
+    let e = b.build().unwrap_err();
+    assert_eq!(e, FeError::UnusedNode { node: 4 });
+    // stable dt below a floor
+    let mut m = PlateMesh {
+        nx: 2,
+        ny: 2,
+        ..Default::default()
+    }
+    .builder(0.01, 3, "steel")
+    .unwrap()
+    .build()
+    .unwrap();
+    m.set_dt_floor(1.0);
+    let e = m.step(1e-6).unwrap_err();
+    assert!(matches!(e, FeError::TimeStepBelowFloor { .. }), "{e}");
+    assert!(e.to_string().contains("element"));
+}
+
+#[test]
+fn element_inverting_mid_run_reports_element_and_step() {
+    let mut m = PlateMesh {
+        nx: 2,
+        ny: 1,
+        lx: 2.0,
+        ly: 1.0,
+        ..Default::default()
+    }
+    .builder(0.01, 3, "steel")
+    .unwrap()
+    .build()
+    .unwrap();
+    // crush node 1 (bottom middle) through the element at high speed
+    let mesh = PlateMesh {
+        nx: 2,
+        ny: 1,
+        lx: 2.0,
+        ly: 1.0,
+        ..Default::default()
+    };
+    let n = mesh.node(1, 1);
+    m.prescribe_velocity(n, 1, -2e4).unwrap();
+    let dt = 0.5 * m.stable_dt();
+    let mut err = None;
+    for _ in 0..10000 {
+        if let Err(e) = m.step(dt) {
+            err = Some(e);
+            break;
+        }
+    }
+    let e = err.expect("the element must invert");
+    println!("{e}");
+    assert!(matches!(e, FeError::ElementInverted { step, .. } if step > 0));
+}
