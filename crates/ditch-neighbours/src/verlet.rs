@@ -20,10 +20,16 @@ const CELL_FRACTION: f64 = 0.5;
 /// The fixed order makes sums over neighbours bit-identical whatever the
 /// number of threads. The list is symmetric: `j` is a neighbour of `i` exactly
 /// when `i` is one of `j`, so every unordered pair is stored twice.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct NeighbourList {
     offsets: Vec<u32>,
     indices: Vec<u32>,
+}
+
+impl Default for NeighbourList {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 impl NeighbourList {
