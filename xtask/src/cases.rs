@@ -236,7 +236,7 @@ fn plate_slam(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String>
     let mut noise = Vec::new();
     for (label, corr, shepard) in [
         ("none", Correction::None, Shepard::Off),
-        ("shepard20hz", Correction::None, Shepard::Hz(20.0)),
+        ("shepard_every20", Correction::None, Shepard::Steps(20)),
         ("rusanov", Correction::Rusanov { xi: 0.5 }, Shepard::Off),
     ] {
         case.fluid.correction = corr;
