@@ -722,6 +722,23 @@ fn parse<T: for<'de> Deserialize<'de>>(name: &str, text: &str) -> Result<T, Stri
     ron::from_str(text).map_err(|e| format!("cases/{name}.ron: {e}"))
 }
 
+/// Parse (only) the RON text of an fe_ case: checks a case file without running it.
+pub fn check_case(name: &str, text: &str) -> Result<(), String> {
+    match name {
+        "fe_clamped_plate" | "fe_simply_supported_plate" => {
+            parse::<PlateCase>(name, text).map(|_| ())
+        }
+        "fe_plate_frequency" => parse::<VibrationCase>(name, text).map(|_| ()),
+        "fe_cantilever_beam" | "fe_cantilever_shell" => {
+            parse::<CantileverCase>(name, text).map(|_| ())
+        }
+        "fe_uniaxial_hardening" => {
+            parse::<Material>(name, text).and_then(|m| m.validate().map_err(|e| e.to_string()))
+        }
+        _ => Err(format!("not an fe case: {name}")),
+    }
+}
+
 /// Run an fe_ case from its RON text. `quick` shortens long runs (fewer periods).
 /// `None` if `name` is not an fe_ case.
 pub fn run_case(name: &str, ron_text: &str, quick: bool) -> Option<Result<CaseOutcome, String>> {

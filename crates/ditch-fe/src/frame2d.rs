@@ -601,6 +601,19 @@ impl Frame2d {
                 .sum();
         }
     }
+    /// Set an initial angular velocity.
+    pub fn set_angular_velocity(&mut self, node: usize, w: f64) {
+        self.w[node] = w;
+        self.constrain_now(node);
+        if !self.started {
+            self.energy.initial_kinetic = (0..self.x.len())
+                .map(|i| {
+                    0.5 * (self.mass[i] * self.v[i].length_squared()
+                        + self.inertia[i] * self.w[i] * self.w[i])
+                })
+                .sum();
+        }
+    }
     /// Mass-proportional damping (1/s).
     pub fn set_damping(&mut self, alpha: f64) {
         self.damping = alpha;
@@ -733,6 +746,12 @@ impl Frame2d {
         self.time += dt;
         self.steps += 1;
         Ok(())
+    }
+
+    /// Only the element pass at the current configuration (total co-rotational
+    /// strains: no time step needed). For benchmarks.
+    pub fn update_internal_forces(&mut self) -> Result<(), FeError> {
+        self.element_pass()
     }
 
     /// Run `n` steps of `safety * stable_dt()`.

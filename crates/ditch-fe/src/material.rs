@@ -367,30 +367,28 @@ impl Material {
         let s23 = (2.0f64 / 3.0).sqrt();
         // residual f(dg) and its derivative
         let eval = |dg: f64| -> (f64, f64, f64) {
-            let d1 = 1.0 + ce * dg;
-            let d2 = 1.0 + 2.0 * g * dg;
-            let phi2 = a1 / (6.0 * d1 * d1) + a23 / (d2 * d2);
-            let dphi2 = -a1 * ce / (3.0 * d1 * d1 * d1) - 4.0 * g * a23 / (d2 * d2 * d2);
+            let r1 = 1.0 / (1.0 + ce * dg);
+            let r2 = 1.0 / (1.0 + 2.0 * g * dg);
+            let p1 = a1 * r1 * r1 / 6.0;
+            let p2 = a23 * r2 * r2;
+            let phi2 = p1 + p2;
+            let dphi2 = -2.0 * ce * p1 * r1 - 4.0 * g * p2 * r2;
             let phi = phi2.sqrt();
             let epn = ep0 + s23 * dg * phi;
             let (syn, h) = hard.eval(epn);
             let f = 0.5 * phi2 - syn * syn / 3.0;
-            let dphi = if phi > 0.0 { 0.5 * dphi2 / phi } else { 0.0 };
+            let dphi = 0.5 * dphi2 / phi;
             let df = 0.5 * dphi2 - (2.0 / 3.0) * syn * h * s23 * (phi + dg * dphi);
             (f, df, epn)
         };
-        // bracket [lo, hi] with f(lo) > 0 > f(hi)
-        let mut lo = 0.0;
-        let mut hi = (seq2.sqrt() / sy - 1.0).max(1e-12) / (2.0 * g);
-        let mut fh = eval(hi).0;
-        let mut guard = 0;
-        while fh > 0.0 && guard < 200 {
-            lo = hi;
-            hi *= 2.0;
-            fh = eval(hi).0;
-            guard += 1;
-        }
-        let mut dg = 0.5 * (lo + hi);
+        // initial guess from the radial return of the 3D problem:
+        // d eps_p ~ (q_tr - sigma_y) / (3 G + H), dg = 1.5 d eps_p / sigma_y
+        let (_, h0) = hard.eval(ep0);
+        let dep0 = (seq2.sqrt() - sy) / (3.0 * g + h0.max(0.0));
+        let mut dg = 1.5 * dep0 / hard.eval(ep0 + dep0).0;
+        // safeguarded Newton on [lo, hi], f(lo) > 0 > f(hi) (Simo & Hughes 1998 Sec. 3.4:
+        // f is decreasing in dg; convex for linear hardening)
+        let (mut lo, mut hi) = (0.0, f64::INFINITY);
         let mut epn = ep0;
         for _ in 0..100 {
             let (f, df, en) = eval(dg);
@@ -400,18 +398,24 @@ impl Material {
             } else {
                 hi = dg;
             }
-            if f.abs() <= 1e-15 * sy * sy || (hi - lo) <= 1e-16 * hi {
+            let mut next = if df < 0.0 { dg - f / df } else { f64::NAN };
+            if !(next > lo && next < hi) {
+                next = if hi.is_finite() {
+                    0.5 * (lo + hi)
+                } else {
+                    2.0 * dg.max(1e-300)
+                };
+            }
+            if f.abs() <= 1e-16 * sy * sy {
                 break;
             }
-            let mut next = if df < 0.0 {
-                dg - f / df
-            } else {
-                0.5 * (lo + hi)
-            };
-            if !(next > lo && next < hi) {
-                next = 0.5 * (lo + hi);
-            }
-            if next == dg {
+            if (next - dg).abs() <= 1e-8 * dg && next > lo && next < hi {
+                // quadratic convergence: the error of `next` is below 1e-15 relative;
+                // accept it and update the plastic strain without another residual
+                dg = next;
+                let r1 = 1.0 / (1.0 + ce * dg);
+                let r2 = 1.0 / (1.0 + 2.0 * g * dg);
+                epn = ep0 + s23 * dg * (a1 * r1 * r1 / 6.0 + a23 * r2 * r2).sqrt();
                 break;
             }
             dg = next;

@@ -128,6 +128,75 @@ impl PlateMesh {
     }
 }
 
+/// A box of `nx` x `ny` x `nz` hexahedra, corner at `origin`. Node (i, j, k) has id
+/// `(k (ny + 1) + j) (nx + 1) + i`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxMesh {
+    /// Elements along x.
+    pub nx: usize,
+    /// Elements along y.
+    pub ny: usize,
+    /// Elements along z.
+    pub nz: usize,
+    /// Sides (m).
+    pub size: [f64; 3],
+    /// Corner (m).
+    #[serde(default)]
+    pub origin: [f64; 3],
+}
+
+impl BoxMesh {
+    /// Id of node (i, j, k).
+    pub fn node(&self, i: usize, j: usize, k: usize) -> usize {
+        (k * (self.ny + 1) + j) * (self.nx + 1) + i
+    }
+    /// Add nodes and hexes with the given solid section; returns the first node id.
+    pub fn add_to(&self, b: &mut ModelBuilder, section: usize) -> Result<usize, FeError> {
+        if self.nx == 0 || self.ny == 0 || self.nz == 0 || self.size.iter().any(|s| !(*s > 0.0)) {
+            return Err(FeError::Mesh(format!(
+                "box mesh {}x{}x{} of {:?} m",
+                self.nx, self.ny, self.nz, self.size
+            )));
+        }
+        let first = b.n_nodes();
+        let o = DVec3::from_array(self.origin);
+        for k in 0..=self.nz {
+            for j in 0..=self.ny {
+                for i in 0..=self.nx {
+                    let f = DVec3::new(
+                        i as f64 / self.nx as f64,
+                        j as f64 / self.ny as f64,
+                        k as f64 / self.nz as f64,
+                    );
+                    b.add_node(o + f * DVec3::from_array(self.size));
+                }
+            }
+        }
+        for k in 0..self.nz {
+            for j in 0..self.ny {
+                for i in 0..self.nx {
+                    let n = |a, bb, c| first + self.node(i + a, j + bb, k + c);
+                    b.add_hex(
+                        [
+                            n(0, 0, 0),
+                            n(1, 0, 0),
+                            n(1, 1, 0),
+                            n(0, 1, 0),
+                            n(0, 0, 1),
+                            n(1, 0, 1),
+                            n(1, 1, 1),
+                            n(0, 1, 1),
+                        ],
+                        section,
+                    );
+                }
+            }
+        }
+        Ok(first)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -821,6 +821,15 @@ impl Model {
         Ok(())
     }
 
+    /// Only the element pass: stress update with the stored velocities over `dt` and
+    /// internal forces at the current positions (no time integration). For
+    /// benchmarks and for drivers that need the forces without advancing; calling it
+    /// between steps counts the increment twice in the stress and energies.
+    pub fn update_internal_forces(&mut self, dt: f64) -> Result<(), FeError> {
+        self.dt_prev = dt;
+        self.element_pass()
+    }
+
     /// Run `n` steps of `safety * stable_dt()` with constant external loads.
     pub fn run_steps(&mut self, n: usize, safety: f64) -> Result<(), FeError> {
         for _ in 0..n {

@@ -552,3 +552,37 @@ fn element_inverting_mid_run_reports_element_and_step() {
     println!("{e}");
     assert!(matches!(e, FeError::ElementInverted { step, .. } if step > 0));
 }
+
+#[test]
+fn case_files_parse() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for name in cases::CASES {
+        let path = root.join("cases").join(format!("{name}.ron"));
+        let text =
+            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        cases::check_case(name, &text).unwrap();
+        assert!(
+            root.join("validation")
+                .join(name)
+                .join("README.md")
+                .is_file(),
+            "{name}: README"
+        );
+    }
+}
+
+#[test]
+fn uniaxial_case_file_runs() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let text = std::fs::read_to_string(root.join("cases/fe_uniaxial_hardening.ron")).unwrap();
+    let o = cases::run_case("fe_uniaxial_hardening", &text, true)
+        .unwrap()
+        .unwrap();
+    for m in &o.metrics {
+        println!(
+            "fe_uniaxial_hardening {} = {:e} (limit {:?})",
+            m.name, m.value, m.limit
+        );
+        assert!(m.value <= m.limit.unwrap());
+    }
+}
