@@ -60,9 +60,11 @@ pub mod mesh;
 pub mod model;
 pub mod reference;
 pub mod shell;
+pub mod structure;
 
 pub use error::FeError;
 pub use frame2d::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder, dof2};
 pub use material::{Hardening, Material, MaterialModel};
 pub use model::{Energies, Model, ModelBuilder, ShellSection, dof};
 pub use shell::Hourglass;
+pub use structure::Structure;

@@ -345,6 +345,7 @@ impl ModelBuilder {
             hex_sig: vec![[0.0; 6]; nh],
             hex_hg: vec![[0.0; 12]; nh],
             damping: 0.0,
+            gravity: DVec3::ZERO,
             dt_prev: 0.0,
             time: 0.0,
             steps: 0,
@@ -406,6 +407,7 @@ pub struct Model {
     hex_sig: Vec<[f64; 6]>,
     hex_hg: Vec<[f64; 12]>,
     damping: f64,
+    gravity: DVec3,
     dt_prev: f64,
     time: f64,
     steps: u64,
@@ -586,6 +588,11 @@ impl Model {
     /// Same pressure on all shells.
     pub fn set_pressure_all(&mut self, p: f64) {
         self.shell_pressure.iter_mut().for_each(|x| *x = p);
+    }
+    /// Uniform acceleration of gravity (m/s^2), e.g. (0, 0, -9.81): a body force m g on
+    /// every node, counted in the external work.
+    pub fn set_gravity(&mut self, g: DVec3) {
+        self.gravity = g;
     }
     /// Mass-proportional damping coefficient alpha (1/s): force -alpha m v (dynamic relaxation).
     pub fn set_damping(&mut self, alpha: f64) {
@@ -768,7 +775,7 @@ impl Model {
         for i in 0..self.x.len() {
             let m = self.mass[i];
             let j = self.inertia[i];
-            let fe = self.f_ext[i] + self.f_load[i];
+            let fe = self.f_ext[i] + self.f_load[i] + self.gravity * m;
             let me = self.m_ext[i];
             let ft = fe - self.f_int[i];
             let mt = me - self.m_int[i];
@@ -894,7 +901,9 @@ impl Model {
         let hc = &self.hex_const[self.hex_sec[h] as usize];
         let x = nd.map(|n| self.x[n as usize]);
         let mut k = [[0.0; 24]; 24];
-        let eps = 1e-9;
+        // a tiny rate: the geometry change (x + eps/2 at the mid-step) is then below
+        // round-off relative to the element size, the response exactly linear
+        let eps = 1e-13;
         let mut hc1 = hc.clone();
         if let Hourglass::Viscous(_) = hc1.hg {
             hc1.hg = Hourglass::Stiffness(0.0);

@@ -2,7 +2,7 @@
 //! Heavy variants are `#[ignore]`d; run them with `cargo test -p ditch-fe -- --ignored`.
 
 use ditch_fe::cases::{self, CantileverCase, PlateCase, PlateSupport, VibrationCase};
-use ditch_fe::mesh::PlateMesh;
+use ditch_fe::mesh::{BoxMesh, PlateMesh};
 use ditch_fe::{
     BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hardening, Hourglass, Material, Model,
     ModelBuilder, ShellSection, dof, dof2, reference,
@@ -585,4 +585,178 @@ fn uniaxial_case_file_runs() {
         );
         assert!(m.value <= m.limit.unwrap());
     }
+}
+
+fn box_model(material: Material, perturb: bool) -> (Model, BoxMesh) {
+    let bm = BoxMesh {
+        nx: 2,
+        ny: 2,
+        nz: 2,
+        size: [0.2, 0.3, 0.25],
+        origin: [0.0; 3],
+    };
+    let mut b = ModelBuilder::new();
+    let name = material.name.clone();
+    b.add_material(material);
+    let s = b.add_solid_section(&name, Hourglass::Stiffness(0.05));
+    bm.add_to(&mut b, s).unwrap();
+    if perturb {
+        // move the centre node: irregular hexes
+        let c = bm.node(1, 1, 1);
+        let mut b2 = ModelBuilder::new();
+        for n in 0..b.n_nodes() {
+            let p = b.node(n)
+                + if n == c {
+                    DVec3::new(0.013, -0.021, 0.017)
+                } else {
+                    DVec3::ZERO
+                };
+            b2.add_node(p);
+        }
+        let mut m = b2;
+        m.add_material(Material::elastic("solid", 7850.0, 210e9, 0.3));
+        let s = m.add_solid_section("solid", Hourglass::Stiffness(0.05));
+        for k in 0..2 {
+            for j in 0..2 {
+                for i in 0..2 {
+                    let n = |a: usize, bb: usize, cc: usize| bm.node(i + a, j + bb, k + cc);
+                    m.add_hex(
+                        [
+                            n(0, 0, 0),
+                            n(1, 0, 0),
+                            n(1, 1, 0),
+                            n(0, 1, 0),
+                            n(0, 0, 1),
+                            n(1, 0, 1),
+                            n(1, 1, 1),
+                            n(0, 1, 1),
+                        ],
+                        s,
+                    );
+                }
+            }
+        }
+        return (m.build().unwrap(), bm);
+    }
+    (b.build().unwrap(), bm)
+}
+
+#[test]
+fn hex_patch_test_explicit() {
+    let (mut m, bm) = box_model(Material::elastic("solid", 7850.0, 210e9, 0.3), true);
+    let l = DMat3::from_cols(
+        DVec3::new(1.0, 0.2, -0.1),
+        DVec3::new(0.2, -0.5, 0.3),
+        DVec3::new(-0.1, 0.3, 0.7),
+    );
+    let dt = 1e-11;
+    for n in 0..m.n_nodes() {
+        let v = l * m.position(n);
+        for d in 0..3 {
+            m.prescribe_velocity(n, d, v[d]).unwrap();
+        }
+    }
+    m.step(dt).unwrap();
+    m.step(dt).unwrap();
+    let mat = Material::elastic("solid", 7850.0, 210e9, 0.3);
+    let (g, k) = (mat.shear_modulus(), mat.bulk_modulus());
+    let lam = k - 2.0 * g / 3.0;
+    let tr = (1.0 - 0.5 + 0.7) * dt;
+    let want = [
+        lam * tr + 2.0 * g * dt,
+        lam * tr - 2.0 * g * 0.5 * dt,
+        lam * tr + 2.0 * g * 0.7 * dt,
+        2.0 * g * 0.2 * dt,
+        2.0 * g * 0.3 * dt,
+        -2.0 * g * 0.1 * dt,
+    ];
+    let scale = want.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let mut err: f64 = 0.0;
+    for h in 0..m.n_hexes() {
+        let s = m.hex_stress(h);
+        for i in 0..6 {
+            err = err.max((s[i] - want[i]).abs() / scale);
+        }
+    }
+    let c = bm.node(1, 1, 1);
+    let f = m.internal_forces()[c].length() / (scale * 0.01);
+    println!("hex patch test: stress error {err:e}, interior node force {f:e}");
+    assert!(err < 1e-10 && f < 1e-10);
+}
+
+#[test]
+fn hex_static_reference_uniaxial() {
+    let mat = Material::elastic("solid", 7850.0, 210e9, 0.3);
+    let (mut m, bm) = box_model(mat.clone(), false);
+    // symmetry planes x = 0, y = 0, z = 0; traction p on z = 0.25
+    for k in 0..=2 {
+        for j in 0..=2 {
+            for i in 0..=2 {
+                let n = bm.node(i, j, k);
+                if i == 0 {
+                    m.fix(n, dof::X);
+                }
+                if j == 0 {
+                    m.fix(n, dof::Y);
+                }
+                if k == 0 {
+                    m.fix(n, dof::Z);
+                }
+            }
+        }
+    }
+    let p = 1e6;
+    let w = [0.25, 0.5, 0.25];
+    for j in 0..=2 {
+        for i in 0..=2 {
+            m.add_force(
+                bm.node(i, j, 2),
+                DVec3::new(0.0, 0.0, p * 0.2 * 0.3 * w[i] * w[j]),
+            );
+        }
+    }
+    let u = reference::static_solve(&m).unwrap();
+    let top = u[bm.node(2, 2, 2)].0;
+    let ez = p / mat.young;
+    let err = ((top.z - ez * 0.25) / (ez * 0.25))
+        .abs()
+        .max(((top.x + mat.poisson * ez * 0.2) / (ez * 0.2)).abs());
+    println!("hex faer static uniaxial: relative error {err:e}");
+    assert!(err < 1e-10);
+}
+
+#[test]
+fn hex_elastic_fluid_compression_pressure() {
+    let water = Material::preset("water").unwrap();
+    let (mut m, bm) = box_model(water.clone(), false);
+    // uniaxial compression along z at constant rate; lateral faces fixed
+    let rate = -1.0; // 1/s
+    for k in 0..=2 {
+        for j in 0..=2 {
+            for i in 0..=2 {
+                let n = bm.node(i, j, k);
+                let z = m.position(n).z;
+                m.fix(n, dof::X | dof::Y);
+                m.prescribe_velocity(n, 2, rate * z).unwrap();
+            }
+        }
+    }
+    let dt = 0.5 * m.stable_dt();
+    for _ in 0..200 {
+        m.step(dt).unwrap();
+    }
+    // stress of the last pass used the velocities of step 199; the volume ratio at that pass
+    let k = water.bulk_modulus();
+    let s = m.hex_stress(0);
+    let zt = m.position(bm.node(0, 0, 1)).z;
+    let vol_ratio = zt / 0.125;
+    let want = k * vol_ratio.ln();
+    // stress update lags one step behind the positions: compare with the state one step back
+    let lagged = k * (vol_ratio / (1.0 + rate * dt)).ln();
+    println!(
+        "elastic fluid: s_zz = {:e}, K ln(V/V0) = {want:e} (lagged {lagged:e}), shear {:e}",
+        s[2], s[3]
+    );
+    assert!((s[2] - lagged).abs() < 1e-3 * lagged.abs());
+    assert!((s[0] - s[2]).abs() < 1e-12 * k && s[3].abs() < 1e-12 * k);
 }

@@ -1,0 +1,162 @@
+//! The common face of the 2D and 3D structures for a driver and a contact: nodes,
+//! external forces, the step, energies and outer surfaces as plain geometry.
+
+use ditch_math::{DVec2, DVec3, Segment, Vector};
+
+use crate::error::FeError;
+use crate::frame2d::Frame2d;
+use crate::model::{Energies, Model};
+
+/// A structure on the explicit clock, generic over the dimension (`DVec2` (x, z) or `DVec3`).
+///
+/// Per step: [`Structure::clear_forces`], [`Structure::add_force`] for the contact
+/// forces, then [`Structure::step`] with `dt <= safety * stable_dt()`.
+pub trait Structure {
+    /// Vector type of the positions.
+    type V: Vector;
+    /// Node count.
+    fn n_nodes(&self) -> usize;
+    /// Position of node i.
+    fn node_position(&self, i: usize) -> Self::V;
+    /// Velocity of node i (half step).
+    fn node_velocity(&self, i: usize) -> Self::V;
+    /// Lumped mass of node i.
+    fn node_mass(&self, i: usize) -> f64;
+    /// Zero the external forces.
+    fn clear_forces(&mut self);
+    /// Add an external force to node i.
+    fn add_node_force(&mut self, i: usize, f: Self::V);
+    /// Smallest element stable step (no safety factor).
+    fn stable_dt(&self) -> f64;
+    /// Advance by dt.
+    fn step(&mut self, dt: f64) -> Result<(), FeError>;
+    /// Energies.
+    fn energies(&self) -> Energies;
+    /// Simulated time.
+    fn time(&self) -> f64;
+    /// Outer surface for contact: node ids of each facet (2 for a segment in 2D; 4 for a
+    /// quad in 3D, a triangle repeats its last node).
+    fn surface(&self) -> Vec<Vec<usize>>;
+}
+
+impl Structure for Model {
+    type V = DVec3;
+    fn n_nodes(&self) -> usize {
+        Model::n_nodes(self)
+    }
+    fn node_position(&self, i: usize) -> DVec3 {
+        self.position(i)
+    }
+    fn node_velocity(&self, i: usize) -> DVec3 {
+        self.velocity(i)
+    }
+    fn node_mass(&self, i: usize) -> f64 {
+        self.mass(i)
+    }
+    fn clear_forces(&mut self) {
+        Model::clear_forces(self)
+    }
+    fn add_node_force(&mut self, i: usize, f: DVec3) {
+        self.add_force(i, f)
+    }
+    fn stable_dt(&self) -> f64 {
+        Model::stable_dt(self)
+    }
+    fn step(&mut self, dt: f64) -> Result<(), FeError> {
+        Model::step(self, dt)
+    }
+    fn energies(&self) -> Energies {
+        Model::energies(self)
+    }
+    fn time(&self) -> f64 {
+        Model::time(self)
+    }
+    fn surface(&self) -> Vec<Vec<usize>> {
+        self.outer_faces().into_iter().map(|f| f.to_vec()).collect()
+    }
+}
+
+impl Structure for Frame2d {
+    type V = DVec2;
+    fn n_nodes(&self) -> usize {
+        Frame2d::n_nodes(self)
+    }
+    fn node_position(&self, i: usize) -> DVec2 {
+        self.position(i)
+    }
+    fn node_velocity(&self, i: usize) -> DVec2 {
+        self.velocity(i)
+    }
+    fn node_mass(&self, i: usize) -> f64 {
+        self.mass(i)
+    }
+    fn clear_forces(&mut self) {
+        Frame2d::clear_forces(self)
+    }
+    fn add_node_force(&mut self, i: usize, f: DVec2) {
+        self.add_force(i, f)
+    }
+    fn stable_dt(&self) -> f64 {
+        Frame2d::stable_dt(self)
+    }
+    fn step(&mut self, dt: f64) -> Result<(), FeError> {
+        Frame2d::step(self, dt)
+    }
+    fn energies(&self) -> Energies {
+        Frame2d::energies(self)
+    }
+    fn time(&self) -> f64 {
+        Frame2d::time(self)
+    }
+    fn surface(&self) -> Vec<Vec<usize>> {
+        self.segments().into_iter().map(|s| s.to_vec()).collect()
+    }
+}
+
+/// The segments of a 2D structure as geometry (for a contact that wants plain shapes).
+pub fn segments_geometry(f: &Frame2d) -> Vec<Segment> {
+    (0..f.n_beams()).map(|e| f.segment(e)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::PlateMesh;
+
+    fn drive<S: Structure>(s: &mut S, n: usize, f: S::V) -> f64 {
+        for _ in 0..n {
+            s.clear_forces();
+            s.add_node_force(n.min(s.n_nodes() - 1), f);
+            let dt = 0.9 * s.stable_dt();
+            s.step(dt).unwrap();
+        }
+        s.energies().external_work
+    }
+
+    #[test]
+    fn generic_driving_of_2d_and_3d() {
+        let mut m = PlateMesh {
+            nx: 2,
+            ny: 2,
+            ..Default::default()
+        }
+        .builder(0.01, 3, "steel")
+        .unwrap()
+        .build()
+        .unwrap();
+        assert!(drive(&mut m, 5, DVec3::new(0.0, 0.0, 1.0)) > 0.0);
+        assert_eq!(m.surface().len(), 4);
+        let mut b = crate::Frame2dBuilder::new();
+        let s = b.add_section(crate::BeamSection2d {
+            thickness: 0.01,
+            width: 1.0,
+            integration_points: 3,
+            material: "steel".into(),
+            kind: crate::BeamKind::PlateStrip,
+        });
+        b.add_line(DVec2::ZERO, DVec2::new(1.0, 0.0), 4, s);
+        let mut f = b.build().unwrap();
+        assert!(drive(&mut f, 3, DVec2::new(0.0, 1.0)) > 0.0);
+        assert_eq!(segments_geometry(&f).len(), 4);
+    }
+}
