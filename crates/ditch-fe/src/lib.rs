@@ -52,6 +52,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod cases;
+pub mod discrete;
 pub mod error;
 pub mod frame2d;
 pub mod hex;
@@ -62,6 +63,7 @@ pub mod reference;
 pub mod shell;
 pub mod structure;
 
+pub use discrete::{LinkSpec, RigidBodySpec, SpringSpec};
 pub use error::FeError;
 pub use frame2d::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder, dof2};
 pub use material::{Hardening, Material, MaterialModel};

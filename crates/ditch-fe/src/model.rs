@@ -1,8 +1,9 @@
 //! The 3D model: nodes with 6 DOF, shells (and solids), constraints, the explicit step.
 
-use ditch_math::DVec3;
+use ditch_math::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
+use crate::discrete::{self, LinkSpec, Rigid, RigidBodySpec, SpringSpec};
 use crate::error::FeError;
 use crate::hex::{self, HexConst};
 use crate::material::Material;
@@ -81,9 +82,43 @@ pub struct ModelBuilder {
     solid_materials: Vec<(String, Hourglass)>,
     hexes: Vec<([usize; 8], usize)>,
     point_masses: Vec<(usize, f64, f64)>,
+    springs: Vec<SpringSpec>,
+    links: Vec<LinkSpec>,
+    rigids: Vec<RigidBodySpec>,
+}
+
+const NONE: u32 = u32::MAX;
+
+/// State of a 6-DOF link.
+#[derive(Clone, Debug)]
+struct Link {
+    nodes: [u32; 2],
+    k: DVec3,
+    kr: DVec3,
+    c: DVec3,
+    cr: DVec3,
+    f: DVec3,
+    m: DVec3,
 }
 
 impl ModelBuilder {
+    /// Add an axial spring-damper; returns its index among springs (element id:
+    /// shells + hexes + index).
+    pub fn add_spring(&mut self, s: SpringSpec) -> usize {
+        self.springs.push(s);
+        self.springs.len() - 1
+    }
+    /// Add a 6-DOF point link; returns its index among links (element id: shells +
+    /// hexes + springs + index).
+    pub fn add_link(&mut self, l: LinkSpec) -> usize {
+        self.links.push(l);
+        self.links.len() - 1
+    }
+    /// Add a rigid body; returns its index.
+    pub fn add_rigid_body(&mut self, r: RigidBodySpec) -> usize {
+        self.rigids.push(r);
+        self.rigids.len() - 1
+    }
     /// An empty builder.
     pub fn new() -> Self {
         Self::default()
@@ -302,7 +337,161 @@ impl ModelBuilder {
                 used[n] = true;
             }
         }
-        if let Some(n) = (0..nn).find(|&n| !used[n] || !(mass[n] > 0.0)) {
+        // rigid bodies
+        let mut rigid_of = vec![NONE; nn];
+        let mut rigid = Vec::new();
+        for (bi, r) in self.rigids.iter().enumerate() {
+            if r.nodes.is_empty() {
+                return Err(FeError::BadNode {
+                    node: usize::MAX,
+                    why: format!("rigid body {bi} has no nodes"),
+                });
+            }
+            for &n in &r.nodes {
+                if n >= nn {
+                    return Err(FeError::BadNode {
+                        node: n,
+                        why: format!("rigid body {bi}: no such node"),
+                    });
+                }
+                if rigid_of[n] != NONE {
+                    return Err(FeError::BadNode {
+                        node: n,
+                        why: format!("in rigid bodies {} and {bi}", rigid_of[n]),
+                    });
+                }
+                rigid_of[n] = bi as u32;
+                used[n] = true;
+            }
+            let mtot: f64 = r
+                .mass
+                .unwrap_or_else(|| r.nodes.iter().map(|&n| mass[n]).sum());
+            if !(mtot > 0.0) {
+                return Err(FeError::BadNode {
+                    node: r.nodes[0],
+                    why: format!("rigid body {bi} has no mass"),
+                });
+            }
+            let centre = match r.centre {
+                Some(c) => DVec3::from_array(c),
+                None => {
+                    let ms: f64 = r.nodes.iter().map(|&n| mass[n]).sum();
+                    if ms > 0.0 {
+                        r.nodes
+                            .iter()
+                            .map(|&n| self.nodes[n] * mass[n])
+                            .fold(DVec3::ZERO, |a, b| a + b)
+                            / ms
+                    } else {
+                        r.nodes
+                            .iter()
+                            .map(|&n| self.nodes[n])
+                            .fold(DVec3::ZERO, |a, b| a + b)
+                            / r.nodes.len() as f64
+                    }
+                }
+            };
+            let inertia0 = match r.inertia {
+                Some(t) => DMat3::from_cols_array_2d(&t).transpose(),
+                None => {
+                    let mut t = DMat3::ZERO;
+                    for &n in &r.nodes {
+                        let d = self.nodes[n] - centre;
+                        t += (DMat3::IDENTITY * d.length_squared()
+                            - DMat3::from_cols(d * d.x, d * d.y, d * d.z))
+                            * mass[n]
+                            + DMat3::IDENTITY * inertia[n];
+                    }
+                    t
+                }
+            };
+            if !(inertia0.determinant() > 0.0) {
+                return Err(FeError::BadNode {
+                    node: r.nodes[0],
+                    why: format!("rigid body {bi}: singular inertia tensor (give `inertia`)"),
+                });
+            }
+            rigid.push(Rigid {
+                nodes: r.nodes.iter().map(|&n| n as u32).collect(),
+                mass: mtot,
+                centre,
+                inertia0,
+                rot: DMat3::IDENTITY,
+                offsets: r.nodes.iter().map(|&n| self.nodes[n] - centre).collect(),
+                v: DVec3::ZERO,
+                w: DVec3::ZERO,
+                fixed: 0,
+                pres: 0,
+                vpres: [0.0; 6],
+            });
+        }
+        // discrete elements
+        let n_el0 = ns + nh;
+        let mut spring_nodes = Vec::new();
+        let mut spring_kc = Vec::new();
+        let mut spring_l0 = Vec::new();
+        for (i, sp) in self.springs.iter().enumerate() {
+            for &n in &sp.nodes {
+                if n >= nn {
+                    return Err(FeError::NoSuchNode {
+                        element: n_el0 + i,
+                        node: n,
+                        n_nodes: nn,
+                    });
+                }
+            }
+            if !(sp.stiffness >= 0.0 && sp.damping >= 0.0) || sp.nodes[0] == sp.nodes[1] {
+                return Err(FeError::BadElement {
+                    element: n_el0 + i,
+                    why: "spring needs two nodes, k >= 0, c >= 0".into(),
+                });
+            }
+            let l0 = (self.nodes[sp.nodes[1]] - self.nodes[sp.nodes[0]]).length();
+            if !(l0 > 0.0) {
+                return Err(FeError::BadElement {
+                    element: n_el0 + i,
+                    why: "spring of zero length (use a link)".into(),
+                });
+            }
+            spring_nodes.push([sp.nodes[0] as u32, sp.nodes[1] as u32]);
+            spring_kc.push([sp.stiffness, sp.damping]);
+            spring_l0.push(l0);
+        }
+        let mut links = Vec::new();
+        for (i, l) in self.links.iter().enumerate() {
+            let id = n_el0 + self.springs.len() + i;
+            for &n in &l.nodes {
+                if n >= nn {
+                    return Err(FeError::NoSuchNode {
+                        element: id,
+                        node: n,
+                        n_nodes: nn,
+                    });
+                }
+            }
+            let all = [
+                l.stiffness,
+                l.rotational_stiffness,
+                l.damping,
+                l.rotational_damping,
+            ];
+            if all.iter().flatten().any(|v| !(*v >= 0.0)) || l.nodes[0] == l.nodes[1] {
+                return Err(FeError::BadElement {
+                    element: id,
+                    why: "link needs two nodes and non-negative constants".into(),
+                });
+            }
+            links.push(Link {
+                nodes: [l.nodes[0] as u32, l.nodes[1] as u32],
+                k: DVec3::from_array(l.stiffness),
+                kr: DVec3::from_array(l.rotational_stiffness),
+                c: DVec3::from_array(l.damping),
+                cr: DVec3::from_array(l.rotational_damping),
+                f: DVec3::ZERO,
+                m: DVec3::ZERO,
+            });
+        }
+        if let Some(n) = (0..nn).find(|&n| !used[n] || (rigid_of[n] == NONE && !(mass[n] > 0.0))) {
             return Err(FeError::UnusedNode { node: n });
         }
         // nodes with only solids carry no rotary inertia: fix their rotations
@@ -311,6 +500,9 @@ impl ModelBuilder {
             if inertia[n] == 0.0 {
                 fixed[n] |= dof::ROT;
                 inertia[n] = 1.0;
+            }
+            if mass[n] == 0.0 {
+                mass[n] = 1.0; // massless rigid-body node: moved by its body only
             }
         }
         let z3 = vec![DVec3::ZERO; nn];
@@ -344,6 +536,13 @@ impl ModelBuilder {
             hex_sec,
             hex_sig: vec![[0.0; 6]; nh],
             hex_hg: vec![[0.0; 12]; nh],
+            spring_nodes,
+            spring_kc,
+            spring_l0,
+            spring_e: vec![0.0; self.springs.len()],
+            links,
+            rigid,
+            rigid_of,
             damping: 0.0,
             gravity: DVec3::ZERO,
             dt_prev: 0.0,
@@ -406,6 +605,13 @@ pub struct Model {
     hex_sec: Vec<u16>,
     hex_sig: Vec<[f64; 6]>,
     hex_hg: Vec<[f64; 12]>,
+    spring_nodes: Vec<[u32; 2]>,
+    spring_kc: Vec<[f64; 2]>,
+    spring_l0: Vec<f64>,
+    spring_e: Vec<f64>,
+    links: Vec<Link>,
+    rigid: Vec<Rigid>,
+    rigid_of: Vec<u32>,
     damping: f64,
     gravity: DVec3,
     dt_prev: f64,
@@ -574,12 +780,22 @@ impl Model {
         }
     }
     fn kinetic_energy_now(&self) -> f64 {
-        (0..self.x.len())
+        let nodes: f64 = (0..self.x.len())
+            .filter(|&i| self.rigid_of[i] == NONE)
             .map(|i| {
                 0.5 * (self.mass[i] * self.v[i].length_squared()
                     + self.inertia[i] * self.w[i].length_squared())
             })
-            .sum()
+            .sum();
+        let bodies: f64 = self
+            .rigid
+            .iter()
+            .map(|r| {
+                0.5 * (r.mass * r.v.length_squared()
+                    + r.w.dot(r.rot * r.inertia0 * r.rot.transpose() * r.w))
+            })
+            .sum();
+        nodes + bodies
     }
     /// Uniform pressure on a shell (positive pushes against its normal `r31 x r42`).
     pub fn set_pressure(&mut self, shell: usize, p: f64) {
@@ -588,6 +804,42 @@ impl Model {
     /// Same pressure on all shells.
     pub fn set_pressure_all(&mut self, p: f64) {
         self.shell_pressure.iter_mut().for_each(|x| *x = p);
+    }
+    /// Number of rigid bodies.
+    pub fn n_rigid_bodies(&self) -> usize {
+        self.rigid.len()
+    }
+    /// Centre, rotation (body to global), velocity and angular velocity of rigid body b.
+    pub fn rigid_body_state(&self, b: usize) -> (DVec3, DMat3, DVec3, DVec3) {
+        let r = &self.rigid[b];
+        (r.centre, r.rot, r.v, r.w)
+    }
+    /// Mass of rigid body b.
+    pub fn rigid_body_mass(&self, b: usize) -> f64 {
+        self.rigid[b].mass
+    }
+    /// Fix DOFs of rigid body b (global axes, [`dof`] mask: translations of the centre, rotations).
+    pub fn fix_rigid_body(&mut self, b: usize, mask: u8) {
+        self.rigid[b].fixed |= mask;
+    }
+    /// Prescribe the velocity of DOF d (0-2 centre velocity, 3-5 angular velocity) of rigid body b.
+    pub fn prescribe_rigid_velocity(&mut self, b: usize, d: usize, value: f64) {
+        self.rigid[b].pres |= 1 << d;
+        self.rigid[b].vpres[d] = value;
+    }
+    /// Initial velocity and angular velocity of rigid body b (sets its nodes too).
+    pub fn set_rigid_velocity(&mut self, b: usize, v: DVec3, w: DVec3) {
+        let r = &mut self.rigid[b];
+        r.v = v;
+        r.w = w;
+        for &n in &r.nodes {
+            let n = n as usize;
+            self.v[n] = v + w.cross(self.x[n] - r.centre);
+            self.w[n] = w;
+        }
+        if !self.started {
+            self.energy.initial_kinetic = self.kinetic_energy_now();
+        }
     }
     /// Uniform acceleration of gravity (m/s^2), e.g. (0, 0, -9.81): a body force m g on
     /// every node, counted in the external work.
@@ -742,6 +994,70 @@ impl Model {
                 dt_el = ns + h;
             }
         }
+        let mut id = ns + self.hex_nodes.len();
+        for e in 0..self.spring_nodes.len() {
+            let [a, b] = self.spring_nodes[e].map(|n| n as usize);
+            let [k, c] = self.spring_kc[e];
+            let (f, l) = discrete::spring_force(
+                self.x[a],
+                self.x[b],
+                self.v[a],
+                self.v[b],
+                self.spring_l0[e],
+                k,
+                c,
+            );
+            self.f_int[b] -= f;
+            self.f_int[a] += f;
+            let en = 0.5 * k * (l - self.spring_l0[e]).powi(2);
+            let vr = if l > 0.0 {
+                (self.v[b] - self.v[a]).dot(self.x[b] - self.x[a]) / l
+            } else {
+                0.0
+            };
+            de_int += en - self.spring_e[e] + c * vr * vr * dt;
+            self.spring_e[e] = en;
+            let d = discrete::discrete_dt(k, c, self.mass[a], self.mass[b]);
+            if d < dt_min {
+                dt_min = d;
+                dt_el = id;
+            }
+            id += 1;
+        }
+        for l in self.links.iter_mut() {
+            let [a, b] = l.nodes.map(|n| n as usize);
+            let dv = self.v[b] - self.v[a];
+            let dw = self.w[b] - self.w[a];
+            let (fo, mo) = (l.f, l.m);
+            l.f += l.k * dv * dt;
+            l.m += l.kr * dw * dt;
+            let ft = l.f + l.c * dv;
+            let mt = l.m + l.cr * dw;
+            self.f_int[b] += ft;
+            self.f_int[a] -= ft;
+            self.m_int[b] += mt;
+            self.m_int[a] -= mt;
+            de_int += (0.5 * (fo + l.f) + l.c * dv).dot(dv * dt)
+                + (0.5 * (mo + l.m) + l.cr * dw).dot(dw * dt);
+            let kmax = l.k.max_element();
+            let cmax = l.c.max_element();
+            let mut d = discrete::discrete_dt(kmax, cmax, self.mass[a], self.mass[b]);
+            let (ja, jb) = (self.inertia[a], self.inertia[b]);
+            let rot_free = |n: usize| self.fixed[n] & dof::ROT != dof::ROT;
+            if rot_free(a) || rot_free(b) {
+                d = d.min(discrete::discrete_dt(
+                    l.kr.max_element(),
+                    l.cr.max_element(),
+                    ja,
+                    jb,
+                ));
+            }
+            if d < dt_min {
+                dt_min = d;
+                dt_el = id;
+            }
+            id += 1;
+        }
         self.energy.internal += de_int;
         self.energy.hourglass += de_hg;
         self.dt_stable = dt_min;
@@ -772,7 +1088,65 @@ impl Model {
         let c2 = 1.0 / (1.0 + 0.5 * a * dt);
         let dtp = self.dt_prev;
         let (mut ke, mut wext_old, mut wext_new, mut dmp) = (0.0, 0.0, 0.0, 0.0);
+        for body in self.rigid.iter_mut() {
+            let (mut fe, mut fi, mut me, mut mi) =
+                (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+            for &n in &body.nodes {
+                let n = n as usize;
+                let r = self.x[n] - body.centre;
+                let f_e = self.f_ext[n] + self.f_load[n];
+                fe += f_e;
+                fi += self.f_int[n];
+                me += r.cross(f_e) + self.m_ext[n];
+                mi += r.cross(self.f_int[n]) + self.m_int[n];
+            }
+            fe += self.gravity * body.mass;
+            let ig = body.rot * body.inertia0 * body.rot.transpose();
+            let igi = ig.inverse();
+            let (vo, wo) = (body.v, body.w);
+            let vf = (vo * c1 + (fe - fi) * (dt / body.mass)) * c2;
+            let wf = (wo * c1 + igi * (me - mi - wo.cross(ig * wo)) * dt) * c2;
+            let (mut vn, mut wn) = (vf, wf);
+            for d in 0..3 {
+                if bit(body.fixed, d) {
+                    vn[d] = 0.0;
+                } else if bit(body.pres, d) {
+                    vn[d] = body.vpres[d];
+                }
+                if bit(body.fixed, d + 3) {
+                    wn[d] = 0.0;
+                } else if bit(body.pres, d + 3) {
+                    wn[d] = body.vpres[d + 3];
+                }
+            }
+            let rf = (vn - vf) * (body.mass / (dt * c2));
+            let rm = ig * (wn - wf) * (1.0 / (dt * c2));
+            let ff = fe + rf;
+            let mf = me + rm;
+            wext_old += 0.5 * dtp * (ff.dot(vo) + mf.dot(wo));
+            wext_new += 0.5 * dt * (ff.dot(vn) + mf.dot(wn));
+            ke += 0.5 * (body.mass * vo.dot(vn) + wo.dot(ig * wn));
+            if a != 0.0 {
+                let va = (vo + vn) * 0.5;
+                let wa = (wo + wn) * 0.5;
+                dmp += a * dt * (body.mass * va.length_squared() + wa.dot(ig * wa));
+            }
+            body.v = vn;
+            body.w = wn;
+            body.centre += vn * dt;
+            body.rot = discrete::exp_so3(wn * dt) * body.rot;
+            for (k, &n) in body.nodes.iter().enumerate() {
+                let n = n as usize;
+                let xn = body.centre + body.rot * body.offsets[k];
+                self.v[n] = (xn - self.x[n]) / dt;
+                self.w[n] = wn;
+                self.x[n] = xn;
+            }
+        }
         for i in 0..self.x.len() {
+            if self.rigid_of[i] != NONE {
+                continue;
+            }
             let m = self.mass[i];
             let j = self.inertia[i];
             let fe = self.f_ext[i] + self.f_load[i] + self.gravity * m;

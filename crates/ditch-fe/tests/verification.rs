@@ -760,3 +760,130 @@ fn hex_elastic_fluid_compression_pressure() {
     assert!((s[2] - lagged).abs() < 1e-3 * lagged.abs());
     assert!((s[0] - s[2]).abs() < 1e-12 * k && s[3].abs() < 1e-12 * k);
 }
+
+#[test]
+fn spring_and_link_oscillators() {
+    use ditch_fe::{LinkSpec, SpringSpec};
+    // node 0 fixed, node 1 of mass 2 kg on a spring k = 800 N/m along x; node 2 on a
+    // link ky = 200 N/m to node 0 (coincident): periods 2 pi sqrt(m/k)
+    let mut b = ModelBuilder::new();
+    let a = b.add_node(DVec3::ZERO);
+    let n1 = b.add_node(DVec3::new(1.0, 0.0, 0.0));
+    let n2 = b.add_node(DVec3::ZERO);
+    for n in [a, n1, n2] {
+        b.add_point_mass(n, 2.0, 0.1);
+    }
+    b.add_spring(SpringSpec {
+        nodes: [a, n1],
+        stiffness: 800.0,
+        damping: 0.0,
+    });
+    b.add_link(LinkSpec {
+        nodes: [a, n2],
+        stiffness: [0.0, 200.0, 0.0],
+        rotational_stiffness: [0.0, 0.0, 10.0],
+        damping: [0.0; 3],
+        rotational_damping: [0.0; 3],
+    });
+    let mut m = b.build().unwrap();
+    m.fix(a, dof::ALL);
+    m.set_velocity(n1, DVec3::new(0.1, 0.0, 0.0));
+    m.set_velocity(n2, DVec3::new(0.0, 0.1, 0.0));
+    m.set_angular_velocity(n2, DVec3::new(0.0, 0.0, 0.3));
+    // leap-frog period error (w dt)^2 / 24: small steps for a 2e-3 check
+    let dt = 0.02 * m.stable_dt();
+    let (mut c1, mut c2) = (Vec::new(), Vec::new());
+    let (mut p1, mut p2) = (0.0, 0.0);
+    let e0 = m.energies().initial_kinetic;
+    let mut drift: f64 = 0.0;
+    for _ in 0..20000 {
+        let t = m.time();
+        m.step(dt).unwrap();
+        let u1 = m.displacement(n1).x;
+        let u2 = m.displacement(n2).y;
+        if (u1 > 0.0) != (p1 > 0.0) && p1 != 0.0 {
+            c1.push(t + dt * p1 / (p1 - u1));
+        }
+        if (u2 > 0.0) != (p2 > 0.0) && p2 != 0.0 {
+            c2.push(t + dt * p2 / (p2 - u2));
+        }
+        p1 = u1;
+        p2 = u2;
+        drift = drift.max(m.energies().balance().abs() / e0);
+    }
+    let period = |c: &Vec<f64>| 2.0 * (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64;
+    let (t1, t2) = (period(&c1), period(&c2));
+    let (e1, e2) = (
+        2.0 * std::f64::consts::PI * (2.0f64 / 800.0).sqrt(),
+        2.0 * std::f64::consts::PI * (2.0f64 / 200.0).sqrt(),
+    );
+    println!(
+        "spring period {t1:.6} vs {e1:.6}; link period {t2:.6} vs {e2:.6}; energy drift {drift:e}"
+    );
+    assert!((t1 / e1 - 1.0).abs() < 2e-3 && (t2 / e2 - 1.0).abs() < 2e-3);
+    assert!(drift < 1e-3);
+}
+
+#[test]
+fn rigid_body_free_fall_and_torque_free_spin() {
+    use ditch_fe::RigidBodySpec;
+    // a 3 x 2 steel plate made rigid, with an explicit asymmetric inertia tensor
+    let mesh = PlateMesh {
+        nx: 3,
+        ny: 2,
+        lx: 0.3,
+        ly: 0.2,
+        ..Default::default()
+    };
+    let b0 = mesh.builder(0.002, 3, "steel").unwrap();
+    let mut b = b0.clone();
+    b.add_rigid_body(RigidBodySpec {
+        nodes: (0..mesh.n_nodes()).collect(),
+        mass: Some(10.0),
+        centre: None,
+        inertia: Some([[0.5, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.4]]),
+    });
+    let mut m = b.build().unwrap();
+    let g = DVec3::new(0.0, 0.0, -9.81);
+    m.set_gravity(g);
+    let w0 = DVec3::new(0.3, 2.0, 0.1); // near the intermediate axis: tumbling
+    m.set_rigid_velocity(0, DVec3::new(1.0, 0.0, 0.0), w0);
+    let (c0, _, _, _) = m.rigid_body_state(0);
+    let dt = 1e-4;
+    let i0 = DMat3::from_cols(
+        DVec3::new(0.5, 0.0, 0.0),
+        DVec3::new(0.0, 1.0, 0.0),
+        DVec3::new(0.0, 0.0, 1.4),
+    );
+    let h0 = i0 * w0;
+    let ke_rot0 = 0.5 * w0.dot(i0 * w0);
+    let mut worst_shape: f64 = 0.0;
+    let x0: Vec<DVec3> = m.positions().to_vec();
+    for _ in 0..10000 {
+        m.step(dt).unwrap();
+        // shape preserved
+        let d0 = (x0[0] - x0[11]).length();
+        let d = (m.position(0) - m.position(11)).length();
+        worst_shape = worst_shape.max((d - d0).abs());
+    }
+    let (c, r, v, w) = m.rigid_body_state(0);
+    let t = m.time();
+    // centre: x = c0 + v0 t + g t^2 / 2 (the leap-frog puts v at half steps: exact for constant g
+    // up to the half-step start v(-1/2) = v0)
+    let want = c0 + DVec3::new(1.0, 0.0, 0.0) * t + g * (0.5 * t * t + 0.5 * dt * t);
+    let ig = r * i0 * r.transpose();
+    let h = ig * w;
+    let ke_rot = 0.5 * w.dot(ig * w);
+    println!(
+        "rigid body: centre error {:e} m, |H - H0|/|H0| {:e}, rot. KE change {:e}, shape error {:e} m, v {:?}",
+        (c - want).length(),
+        (h - h0).length() / h0.length(),
+        (ke_rot / ke_rot0 - 1.0).abs(),
+        worst_shape,
+        v
+    );
+    assert!((c - want).length() < 1e-9);
+    assert!((h - h0).length() / h0.length() < 5e-3);
+    assert!((ke_rot / ke_rot0 - 1.0).abs() < 5e-3);
+    assert!(worst_shape < 1e-12);
+}
