@@ -139,7 +139,8 @@ mod tests {
     fn rodrigues_and_dt() {
         let r = exp_so3(DVec3::new(0.0, 0.0, std::f64::consts::FRAC_PI_2));
         assert!((r * DVec3::X - DVec3::Y).length() < 1e-15);
-        assert!((discrete_dt(4.0, 0.0, 2.0, 2.0) - 2.0 / 2.0f64.sqrt()).abs() < 1e-15);
+        // omega^2 = 4 (1/2 + 1/2) = 4: dt = 2 / omega = 1
+        assert!((discrete_dt(4.0, 0.0, 2.0, 2.0) - 1.0).abs() < 1e-15);
         let (f, l) = spring_force(
             DVec3::ZERO,
             DVec3::new(2.0, 0.0, 0.0),
