@@ -55,6 +55,7 @@ pub mod cases;
 pub mod discrete;
 pub mod error;
 pub mod frame2d;
+pub mod gmsh;
 pub mod hex;
 pub mod material;
 pub mod mesh;

@@ -150,6 +150,11 @@ impl ModelBuilder {
         self.shells.push((nodes, section));
         self.shells.len() - 1
     }
+    /// Add a 3-node shell (counter-clockwise); stored as a Belytschko-Tsay quad with
+    /// its last node repeated (see [`crate::shell`]); returns its shell id.
+    pub fn add_triangle(&mut self, nodes: [usize; 3], section: usize) -> usize {
+        self.add_shell([nodes[0], nodes[1], nodes[2], nodes[2]], section)
+    }
     /// Add a solid section (material name, hourglass); returns its id.
     pub fn add_solid_section(&mut self, material: &str, hourglass: Hourglass) -> usize {
         self.solid_materials.push((material.into(), hourglass));
@@ -274,8 +279,16 @@ impl ModelBuilder {
                 why: "shell with zero area, a repeated node, non-convex or bow-tie corners".into(),
             })?;
             let sc = &sec_const[*s];
-            let mn = sc.rho * sc.t * g.area * 0.25;
-            for &n in nd {
+            let tri = nd[2] == nd[3];
+            if tri != g.tri || (tri && (nd[0] == nd[1] || nd[1] == nd[2] || nd[0] == nd[2])) {
+                return Err(FeError::BadElement {
+                    element: e,
+                    why: "repeated nodes (a triangle repeats only its last node)".into(),
+                });
+            }
+            let nodes_distinct: &[usize] = if tri { &nd[..3] } else { &nd[..] };
+            let mn = sc.rho * sc.t * g.area / nodes_distinct.len() as f64;
+            for &n in nodes_distinct {
                 used[n] = true;
                 mass[n] += mn;
                 // scaled rotary inertia (BL&T 1984 Sec. 5: rotary inertia scaled so that

@@ -143,6 +143,8 @@ pub(crate) struct QuadGeom {
     pub area: f64,
     pub b1: [f64; 4],
     pub b2: [f64; 4],
+    /// A triangle stored as a quad with nodes 3 = 4.
+    pub tri: bool,
 }
 
 /// Frame, local coordinates, area and B of a quad; `None` if degenerate, non-convex
@@ -175,8 +177,9 @@ pub(crate) fn quad_geom(x: &[DVec3; 4]) -> Option<QuadGeom> {
         yl[i] = e2.dot(d);
     }
     let area = 0.5 * ((xl[2] - xl[0]) * (yl[3] - yl[1]) - (xl[3] - xl[1]) * (yl[2] - yl[0]));
-    // corner Jacobians
-    for i in 0..4 {
+    let tri = x[2] == x[3];
+    // corner Jacobians (a triangle: those at nodes 1 and 2 and its area)
+    for i in 0..if tri { 2 } else { 4 } {
         let a = (i + 1) % 4;
         let b = (i + 3) % 4;
         let j = (xl[a] - xl[i]) * (yl[b] - yl[i]) - (yl[a] - yl[i]) * (xl[b] - xl[i]);
@@ -204,6 +207,7 @@ pub(crate) fn quad_geom(x: &[DVec3; 4]) -> Option<QuadGeom> {
         area,
         b1,
         b2,
+        tri,
     })
 }
 
@@ -297,6 +301,12 @@ pub(crate) fn bt_core(
     st: ShellStateMut<'_>,
 ) -> ShellOut {
     let gc = *gc;
+    // centre values of the shape functions: 1/4 each, or 1/3 for a triangle (node 3 twice)
+    let nw = if gc.tri {
+        [1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 1.0 / 6.0]
+    } else {
+        [0.25; 4]
+    };
     let mut out = ShellOut {
         area: gc.area,
         normal: gc.e[2],
@@ -306,7 +316,19 @@ pub(crate) fn bt_core(
     let t = sc.t;
     let a = gc.area;
     let g = sc.k.g;
-    let ks = sc.shear_factor;
+    let mut lmax2: f64 = 0.0;
+    for i in 0..4 {
+        lmax2 = lmax2.max((x[(i + 1) % 4] - x[i]).length_squared());
+    }
+    // the one-point linear triangle locks in transverse shear; its shear stiffness is
+    // reduced by t^2 / (t^2 + alpha h^2) (Lyly, Stenberg & Vihinen 1993, Comput. Mech.
+    // 11, 423-437, stabilisation; alpha = 1, h the longest side): our choice, measured
+    // +5 % on a 2 x 16 x 16 clamped plate; not a verified element for bending
+    let ks = if gc.tri {
+        sc.shear_factor * t * t / (t * t + 1.0 * lmax2)
+    } else {
+        sc.shear_factor
+    };
     let c_m = sc.young * t * a * bb / 8.0;
     let c_w = ks * g * t * t * t * bb / 12.0;
     let c_t = sc.young * t * t * t * a * bb / 192.0;
@@ -316,7 +338,7 @@ pub(crate) fn bt_core(
         let [e1, e2, e3] = gm.e;
         let (mut dxx, mut dyy, mut gxy, mut kxx, mut kyy, mut kxy, mut gxz, mut gyz) =
             (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let (mut swx, mut swy) = (0.0, 0.0);
+        let (mut swx, mut swy) = (0.0, 0.0); // N-weighted sums of the rotation rates
         for i in 0..4 {
             let (vx, vy, vz) = (e1.dot(v[i]), e2.dot(v[i]), e3.dot(v[i]));
             let (wx, wy) = (e1.dot(w[i]), e2.dot(w[i]));
@@ -329,8 +351,8 @@ pub(crate) fn bt_core(
             kxy += b2 * wy - b1 * wx;
             gxz += b1 * vz;
             gyz += b2 * vz;
-            swx += wx;
-            swy += wy;
+            swx += nw[i] * wx;
+            swy += nw[i] * wy;
             // hourglass rates on the mid-step geometry
             qv[0] += gamm[i] * vx;
             qv[1] += gamm[i] * vy;
@@ -338,8 +360,11 @@ pub(crate) fn bt_core(
             qv[3] += gamm[i] * wx;
             qv[4] += gamm[i] * wy;
         }
-        gxz += 0.25 * swy;
-        gyz -= 0.25 * swx;
+        gxz += swy;
+        gyz -= swx;
+        if gc.tri {
+            qv = [0.0; 5]; // a triangle has no hourglass modes
+        }
         // through-thickness stress update
         let mut de_int = 0.0;
         for k in 0..sc.nip {
@@ -414,17 +439,14 @@ pub(crate) fn bt_core(
         let fx = a * (b1 * n[0] + b2 * n[2]) + gam[i] * hq[0];
         let fy = a * (b2 * n[1] + b1 * n[2]) + gam[i] * hq[1];
         let fz = a * (b1 * qx + b2 * qy) + gam[i] * hq[2];
-        let mx = a * (-b2 * mm[1] - b1 * mm[2] - 0.25 * qy) + gam[i] * hq[3];
-        let my = a * (b1 * mm[0] + b2 * mm[2] + 0.25 * qx) + gam[i] * hq[4];
+        let mx = a * (-b2 * mm[1] - b1 * mm[2] - nw[i] * qy) + gam[i] * hq[3];
+        let my = a * (b1 * mm[0] + b2 * mm[2] + nw[i] * qx) + gam[i] * hq[4];
         out.f[i] = e1 * fx + e2 * fy + e3 * fz;
         out.m[i] = e1 * mx + e2 * my;
     }
     // stable step: characteristic length = area / longest side (Hallquist 2006, Sec. 7)
-    let mut lmax2: f64 = 0.0;
-    for i in 0..4 {
-        lmax2 = lmax2.max((x[(i + 1) % 4] - x[i]).length_squared());
-    }
-    out.dt = a / lmax2.sqrt() / sc.c_wave;
+    // triangle: 2 A / longest side (its smallest altitude)
+    out.dt = if gc.tri { 2.0 * a } else { a } / lmax2.sqrt() / sc.c_wave;
     out
 }
 

@@ -887,3 +887,117 @@ fn rigid_body_free_fall_and_torque_free_spin() {
     assert!((ke_rot / ke_rot0 - 1.0).abs() < 5e-3);
     assert!(worst_shape < 1e-12);
 }
+
+#[test]
+fn triangle_shell_membrane_patch_and_rotation() {
+    // the MacNeal-Harder patch with each quad split into two 3-node shells
+    let (b, interior) = patch();
+    let mut bt = ModelBuilder::new();
+    bt.add_material(plate_material());
+    let s = bt.add_shell_section(ShellSection {
+        thickness: 0.001,
+        integration_points: 2,
+        material: "plate".into(),
+        hourglass: Hourglass::Stiffness(0.05),
+    });
+    let quads = [
+        [0, 1, 5, 4],
+        [1, 2, 6, 5],
+        [2, 3, 7, 6],
+        [3, 0, 4, 7],
+        [4, 5, 6, 7],
+    ];
+    for n in 0..b.n_nodes() {
+        bt.add_node(b.node(n));
+    }
+    for q in quads {
+        bt.add_triangle([q[0], q[1], q[2]], s);
+        bt.add_triangle([q[0], q[2], q[3]], s);
+    }
+    let mut m = bt.build().unwrap();
+    assert!((m.total_mass() - 2700.0 * 0.001 * 0.24 * 0.12).abs() < 1e-12);
+    let l = DMat3::from_cols(
+        DVec3::new(1.0, 0.5, 0.0),
+        DVec3::new(0.5, -0.3, 0.0),
+        DVec3::ZERO,
+    );
+    let dt = 1e-11;
+    for n in 0..m.n_nodes() {
+        let v = l * m.position(n);
+        for d in 0..3 {
+            m.prescribe_velocity(n, d, v[d]).unwrap();
+            m.prescribe_velocity(n, d + 3, 0.0).unwrap();
+        }
+    }
+    m.step(dt).unwrap();
+    m.step(dt).unwrap();
+    let mat = plate_material();
+    let c11 = mat.young / (1.0 - 0.09);
+    let sxx = c11 * dt * (1.0 - 0.3 * 0.3);
+    let mut err: f64 = 0.0;
+    for e in 0..m.n_shells() {
+        let s = global_stress(&m, e, 0);
+        err = err.max((s.x_axis.x - sxx).abs() / sxx.abs());
+    }
+    let fscale = sxx * 0.001 * 0.1;
+    let fmax = interior
+        .iter()
+        .map(|&n| m.internal_forces()[n].length() / fscale)
+        .fold(0.0, f64::max);
+    println!("triangle patch: stress error {err:e}, interior force {fmax:e}");
+    assert!(err < 1e-10 && fmax < 1e-10);
+}
+
+#[test]
+fn clamped_plate_with_triangles_reported() {
+    // 3-node shells (degenerate BT with stabilised shear): reported, loose bound only
+    for nel in [8usize, 16, 32] {
+        let c = tri_clamped(nel);
+        println!(
+            "clamped plate, 2 x {nel} x {nel} triangles (faer static): coefficient {c:.6} vs 0.001265 ({:+.1} %)",
+            100.0 * (c / 0.001265319 - 1.0)
+        );
+        assert!(c > 0.0008 && c < 0.0018);
+    }
+}
+
+fn tri_clamped(nel: usize) -> f64 {
+    let mesh = PlateMesh {
+        nx: nel,
+        ny: nel,
+        lx: 1.0,
+        ly: 1.0,
+        origin: [0.0; 3],
+    };
+    let mut b = ModelBuilder::new();
+    b.add_material(plate_material());
+    let s = b.add_shell_section(ShellSection {
+        thickness: 0.01,
+        integration_points: 3,
+        material: "plate".into(),
+        hourglass: Hourglass::Stiffness(0.05),
+    });
+    for j in 0..=nel {
+        for i in 0..=nel {
+            b.add_node(mesh.position(i, j));
+        }
+    }
+    for j in 0..nel {
+        for i in 0..nel {
+            let n = |a: usize, c: usize| mesh.node(i + a, j + c);
+            b.add_triangle([n(0, 0), n(1, 0), n(1, 1)], s);
+            b.add_triangle([n(0, 0), n(1, 1), n(0, 1)], s);
+        }
+    }
+    let mut m = b.build().unwrap();
+    for n in 0..m.n_nodes() {
+        m.fix(n, dof::RZ);
+    }
+    for n in mesh.edge_nodes() {
+        m.fix(n, dof::ALL);
+    }
+    m.set_pressure_all(50.0);
+    let u = reference::static_solve(&m).unwrap();
+    let d = 70e9 * 1e-6 / (12.0 * 0.91);
+    u[mesh.node(nel / 2, nel / 2)].0.z.abs() * d / 50.0
+}
