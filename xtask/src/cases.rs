@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use ditch_io::case::Case;
+use ditch_io::plot::Series;
 use ditch_io::run::{RunOptions, RunOutcome, run_case};
 use ditch_sph::{Correction, Shepard};
 
@@ -12,7 +13,9 @@ use crate::report::{CaseRow, Metric};
 /// Cases in the order they run.
 pub const NAMES: &[&str] = &[
     "hydrostatic_2d",
+    "hydrostatic_3d",
     "dam_break_2d",
+    "dam_break_lobovsky_2d",
     "plate_slam_2d",
     "wedge_entry_2d",
     "wedge_entry_2d_30deg",
@@ -23,8 +26,9 @@ pub fn run(name: &str, mode: Mode, root: &Path) -> Result<CaseRow, String> {
     let case =
         Case::load(&root.join("cases").join(format!("{name}.ron"))).map_err(|e| e.to_string())?;
     match name {
-        "hydrostatic_2d" => hydrostatic(name, case, mode),
+        "hydrostatic_2d" | "hydrostatic_3d" => hydrostatic(name, case, mode),
         "dam_break_2d" => dam_break(name, case, mode, root),
+        "dam_break_lobovsky_2d" => lobovsky(name, case, mode),
         "plate_slam_2d" => plate_slam(name, case, mode),
         "wedge_entry_2d" | "wedge_entry_2d_30deg" => wedge(name, case, mode),
         _ => Err(format!("no analysis for {name}")),
@@ -81,7 +85,7 @@ fn hydrostatic(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
     let o = go(&case, Some(t_end), vec![])?;
     let t = col(&o, "t")?;
     let (rho0, g) = (case.water.rho0, case.gravity);
-    let h = case.blocks[0].max[1];
+    let h = case.blocks[0].max[case.dim - 1];
     let t0 = 0.9 * t_end;
     let floor = mean_over(&t, &col(&o, "floor_p")?, t0, t_end);
     let (mut num, mut den) = (0.0, 0.0);
@@ -181,6 +185,21 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
     let sph_z: Vec<f64> = mt.iter().map(|&t| interp(&tt, &z, t - dt_best)).collect();
     let sph_speed = slope(&mt, &sph_z);
     let r = "Martin & Moyce 1952, n^2=2";
+    let shifted: Vec<f64> = tt.iter().map(|t| t + dt_best).collect();
+    let plot = root.join("target/validation/dam_break_2d_front.png");
+    std::fs::create_dir_all(plot.parent().unwrap()).map_err(|e| e.to_string())?;
+    ditch_io::plot::plot_series(
+        &plot,
+        "Dam break n^2 = 2: surge front",
+        "T = t (2g/a)^1/2 [-]",
+        "Z = x/a [-]",
+        &[
+            Series::new("ditch", &tt, &z),
+            Series::new("ditch, shifted by dT", &shifted, &z),
+        ],
+        Some(&Series::new("Martin & Moyce 1952", te, ze)),
+    )
+    .map_err(|e| e.to_string())?;
     let shifted_limit = if mode == Mode::Quick { 0.06 } else { 0.04 };
     Ok(CaseRow::new(
         name,
@@ -406,4 +425,64 @@ fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
         o.wall_s,
         metrics,
     ))
+}
+
+fn lobovsky(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
+    if mode == Mode::Full {
+        case.dx *= 0.5;
+    }
+    let (rho, g) = (case.water.rho0, case.gravity);
+    let h = case.blocks[0].max[1];
+    let (p_ref, t_ref) = (2.843, 2.45);
+    let src = "Lobovsky et al. 2014, H = 300 mm, sensor 1";
+    let mut metrics = Vec::new();
+    let (mut particles, mut steps, mut wall) = (0, 0, 0.0);
+    for (label, corr, shepard) in [
+        ("none", Correction::None, Shepard::Off),
+        ("shepard", Correction::None, Shepard::Steps(20)),
+        ("rusanov", Correction::Rusanov { xi: 0.5 }, Shepard::Off),
+    ] {
+        case.fluid.correction = corr;
+        case.fluid.shepard = shepard;
+        let o = go(&case, None, vec![])?;
+        (particles, steps, wall) = (o.particles, steps + o.steps as usize, wall + o.wall_s);
+        let t = col(&o, "t")?;
+        let faces = [
+            col(&o, "s1_low_p")?,
+            col(&o, "s1_mid_p")?,
+            col(&o, "s1_high_p")?,
+        ];
+        let face: Vec<f64> = (0..t.len())
+            .map(|k| faces.iter().map(|f| f[k]).sum::<f64>() / 3.0)
+            .collect();
+        let (mut peak, mut t_peak) = (f64::NEG_INFINITY, 0.0);
+        for k in 0..t.len() {
+            let m = mean_over(&t, &face, t[k] - 0.5e-3, t[k] + 0.5e-3);
+            if m > peak {
+                (peak, t_peak) = (m, t[k]);
+            }
+        }
+        let (pn, tn) = (peak / (rho * g * h), t_peak * (g / h).sqrt());
+        metrics.push(Metric::at_most(
+            &format!("peak_error_{label}"),
+            (pn / p_ref - 1.0).abs(),
+            0.25,
+            "-",
+            src,
+        ));
+        metrics.push(Metric::report(
+            &format!("peak_over_rho_g_H_{label}"),
+            pn,
+            "-",
+            "experiment: 2.843",
+        ));
+        metrics.push(Metric::at_most(
+            &format!("peak_time_error_{label}"),
+            (tn / t_ref - 1.0).abs(),
+            0.15,
+            "-",
+            src,
+        ));
+    }
+    Ok(CaseRow::new(name, 2, particles, steps, wall, metrics))
 }

@@ -278,13 +278,14 @@ impl Case {
     }
 
     fn check(&self, path: &Path, text: &str) -> Result<(), CaseError> {
-        let err = |field: &str, value: String, msg: &str| CaseError::Value {
+        let err_in = |section: &str, field: &str, value: String, msg: &str| CaseError::Value {
             path: path.into(),
-            line: line_of(text, field),
+            line: line_of_in(text, section, field),
             field: field.into(),
             value,
             msg: msg.into(),
         };
+        let err = |field: &str, value: String, msg: &str| err_in("", field, value, msg);
         if self.dim != 2 && self.dim != 3 {
             return Err(err("dim", self.dim.to_string(), "must be 2 or 3"));
         }
@@ -308,9 +309,10 @@ impl Case {
                 "a case needs at least one block of water",
             ));
         }
-        let vec_ok = |f: &str, v: &[f64]| {
+        let vec_in = |section: &str, f: &str, v: &[f64]| {
             if v.len() != self.dim || v.iter().any(|x| !x.is_finite()) {
-                Err(err(
+                Err(err_in(
+                    section,
                     f,
                     format!("{v:?}"),
                     &format!("needs {} finite components", self.dim),
@@ -319,6 +321,7 @@ impl Case {
                 Ok(())
             }
         };
+        let vec_ok = |f: &str, v: &[f64]| vec_in("", f, v);
         for b in &self.blocks {
             vec_ok("min", &b.min)?;
             vec_ok("max", &b.max)?;
@@ -334,8 +337,8 @@ impl Case {
             }
         }
         if let Some(t) = &self.tank {
-            vec_ok("min", &t.min)?;
-            vec_ok("max", &t.max)?;
+            vec_in("tank", "min", &t.min)?;
+            vec_in("tank", "max", &t.max)?;
             for b in &self.blocks {
                 if (0..self.dim).any(|a| b.min[a] < t.min[a] - 1e-12 || b.max[a] > t.max[a] + 1e-12)
                 {
@@ -358,7 +361,7 @@ impl Case {
         }
         for b in &self.bodies {
             if let Some(v) = &b.velocity {
-                vec_ok("velocity", v)?;
+                vec_in("bodies", "velocity", v)?;
             }
             match &b.shape {
                 Shape::Plate {
@@ -408,7 +411,7 @@ impl Case {
             }
         }
         for g in &self.gauges {
-            vec_ok("point", &g.point)?;
+            vec_in("gauges", "point", &g.point)?;
             if let Some(b) = &g.body
                 && !self.bodies.iter().any(|x| &x.name == b)
             {
@@ -419,15 +422,28 @@ impl Case {
     }
 }
 
-/// 1-based line of the first `field:` in the text, 0 when absent.
-fn line_of(text: &str, field: &str) -> usize {
+/// 1-based line of the first `field:` at or after the line of `section:` (the
+/// whole text when `section` is empty), 0 when absent.
+fn line_of_in(text: &str, section: &str, field: &str) -> usize {
+    let from = if section.is_empty() {
+        0
+    } else {
+        line_of(text, section, 0).saturating_sub(1)
+    };
+    line_of(text, field, from)
+}
+
+/// 1-based line of the first `field:` from line index `from` on, 0 when absent.
+fn line_of(text: &str, field: &str, from: usize) -> usize {
     let pat = format!("{field}:");
     text.lines()
-        .position(|l| {
+        .enumerate()
+        .skip(from)
+        .find(|(_, l)| {
             let l = l.trim_start();
             l.starts_with(&pat) || l.contains(&format!(" {pat}")) || l.contains(&format!("({pat}"))
         })
-        .map_or(0, |k| k + 1)
+        .map_or(0, |(k, _)| k + 1)
 }
 
 #[cfg(test)]

@@ -99,8 +99,7 @@ struct Recorder {
     row_dt: f64,
     snap_times: Vec<f64>,
     snapshots: Vec<Snapshot>,
-    progress: Option<(Instant, f64)>,
-    last_print: Instant,
+    progress: Option<(indicatif::ProgressBar, Instant, f64)>,
 }
 
 fn columns<V: Vector, K: Kernel>(scene: &Scene<V, K>) -> Vec<(String, String)> {
@@ -252,20 +251,15 @@ impl Recorder {
             self.snap_times.remove(0);
             self.snapshot(s);
         }
-        if let Some((start, t_end)) = self.progress
-            && self.last_print.elapsed().as_secs_f64() > 1.0
+        if let Some((bar, start, t_end)) = &self.progress
+            && s.step % 20 == 0
         {
-            self.last_print = Instant::now();
-            let el = start.elapsed().as_secs_f64();
-            let eta = el * (t_end - s.t) / s.t.max(1e-30);
-            eprint!(
-                "\r  t = {:.4e} / {:.3e} s   dt = {:.2e} s   {:.0} steps/s   ETA {:.0} s    ",
-                s.t,
-                t_end,
-                s.dt,
-                s.step as f64 / el,
-                eta
-            );
+            bar.set_position((s.t / t_end * 1000.0) as u64);
+            let rate = s.step as f64 / start.elapsed().as_secs_f64().max(1e-9);
+            bar.set_message(format!(
+                "t = {:.4e} s  dt = {:.2e} s  {rate:.0} steps/s",
+                s.t, s.dt
+            ));
         }
         Ok(())
     }
@@ -310,15 +304,24 @@ fn run<V: Geometry, K: Kernel>(case: &Case, opts: RunOptions) -> Result<RunOutco
         row_dt: case.output.history_interval,
         snap_times,
         snapshots: Vec::new(),
-        progress: opts.progress.then(|| (Instant::now(), t_end)),
-        last_print: Instant::now(),
+        progress: opts.progress.then(|| {
+            let bar = indicatif::ProgressBar::new(1000);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "  [{bar:30}] {percent:>3}%  {msg}  ETA {eta}",
+                )
+                .expect("a valid template")
+                .progress_chars("=> "),
+            );
+            (bar, Instant::now(), t_end)
+        }),
     };
     rec.record(&scene).map_err(|e| e.to_string())?;
     let start = Instant::now();
     let result = scene.run(t_end, &mut rec);
     let wall_s = start.elapsed().as_secs_f64();
-    if opts.progress {
-        eprintln!();
+    if let Some((bar, _, _)) = &rec.progress {
+        bar.finish();
     }
     if let Some(h) = &mut rec.history {
         h.flush().map_err(|e| e.to_string())?;

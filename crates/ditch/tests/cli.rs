@@ -334,8 +334,6 @@ fn water_outside_the_tank_is_refused_naming_blocks() {
 }
 
 #[test]
-#[ignore = "bug: Case::check finds a field's line by its first `name:` in the file, so a bad \
-            tank `min` is reported on the blocks' line (crates/ditch-io/src/case.rs, line_of)"]
 fn a_bad_tank_corner_is_reported_on_the_tank_line() {
     let msg = both_refuse(&edit(
         "tank: Some((min: [0.0, 0.0]",
