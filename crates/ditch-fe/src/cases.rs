@@ -409,6 +409,9 @@ impl Default for CantileverCase {
 pub struct CantileverResult {
     /// Tip deflection / (P L^3 / (3 E I)) (E / (1 - nu^2) for a plate strip).
     pub ratio: f64,
+    /// Strain gauge at the root element centre (shell: top surface; beam: outer fibre)
+    /// over beam theory `M(x) z / (E I)`.
+    pub gauge_ratio: f64,
     /// Steps run.
     pub steps: usize,
     /// Elements.
@@ -445,8 +448,15 @@ pub fn cantilever_2d(c: &CantileverCase) -> Result<CantileverResult, FeError> {
         Ok(f.displacement(tip).y)
     })?;
     let exact = c.load * c.length.powi(3) / (3.0 * e_eff * i);
+    let le = c.length / c.elements as f64;
+    let z =
+        0.5 * c.thickness * crate::shell::gauss(c.integration_points).0[c.integration_points - 1];
+    let gauge = c.load * (c.length - 0.5 * le) * z / (e_eff * i);
+    // the fibre strain eps = eps0 - z kappa: tension on top (z > 0) for a downward tip load
+    let gauge_ratio = f.fibre_strain(0, c.integration_points - 1) / gauge;
     Ok(CantileverResult {
         ratio: f.displacement(tip).y.abs() / exact,
+        gauge_ratio,
         steps,
         elements: c.elements,
     })
@@ -517,8 +527,12 @@ pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError>
     })?;
     let exact = c.load * c.length.powi(3) / (3.0 * c.young * i);
     let w: f64 = tips.iter().map(|&n| m.displacement(n).z).sum::<f64>() / 3.0;
+    let le = c.length / c.elements as f64;
+    let gauge = c.load * (c.length - 0.5 * le) * (0.5 * c.thickness) / (c.young * i);
+    let gauge_ratio = m.shell_strain(0, 0.5 * c.thickness)[0] / gauge;
     Ok(CantileverResult {
         ratio: w.abs() / exact,
+        gauge_ratio,
         steps,
         elements: m.n_shells(),
     })

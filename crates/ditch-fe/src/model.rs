@@ -543,6 +543,7 @@ impl ModelBuilder {
             shell_ep: vec![0.0; ns * MAX_IP],
             shell_tau: vec![[0.0; 2]; ns],
             shell_hg: vec![[0.0; 5]; ns],
+            shell_strain: vec![[0.0; 6]; ns],
             shell_pressure: vec![0.0; ns],
             hex_const,
             hex_nodes,
@@ -612,6 +613,7 @@ pub struct Model {
     shell_ep: Vec<f64>,
     shell_tau: Vec<[f64; 2]>,
     shell_hg: Vec<[f64; 5]>,
+    shell_strain: Vec<[f64; 6]>,
     shell_pressure: Vec<f64>,
     hex_const: Vec<HexConst>,
     hex_nodes: Vec<[u32; 8]>,
@@ -897,6 +899,17 @@ impl Model {
         let x = self.shell_nodes(e).map(|n| self.x[n]);
         shell::quad_geom(&x).map(|g| g.e)
     }
+    /// Strain [e_xx, e_yy, g_xy] (engineering shear, element frame) at depth z of shell
+    /// e: what a strain gauge bonded at z reads (z = +-t/2: the outer and inner
+    /// surfaces). Accumulated co-rotational increments (logarithmic-like strain).
+    pub fn shell_strain(&self, e: usize, z: f64) -> [f64; 3] {
+        let s = self.shell_strain[e];
+        [s[0] + z * s[3], s[1] + z * s[4], s[2] + z * s[5]]
+    }
+    /// Thickness of shell e.
+    pub fn shell_thickness(&self, e: usize) -> f64 {
+        self.sec_const[self.shell_sec[e] as usize].t
+    }
     /// Hourglass generalised stresses of shell e.
     pub fn shell_hourglass(&self, e: usize) -> [f64; 5] {
         self.shell_hg[e]
@@ -957,6 +970,7 @@ impl Model {
                 ep,
                 tau: &mut self.shell_tau[e],
                 hg: &mut self.shell_hg[e],
+                strain: &mut self.shell_strain[e],
             };
             let out =
                 shell::bt_shell(&x, &v, &w, dt, sc, mat, st).ok_or(FeError::ElementInverted {
@@ -1266,6 +1280,7 @@ impl Model {
                 ep: &mut ep,
                 tau: &mut tau,
                 hg: &mut hg,
+                strain: &mut [0.0; 6],
             };
             let mut sc1 = sc.clone();
             if let Hourglass::Viscous(_) = sc1.hg {

@@ -237,6 +237,9 @@ pub(crate) struct ShellStateMut<'a> {
     pub tau: &'a mut [f64; 2],
     /// Hourglass generalised stresses: membrane x, y; transverse; rotation x, y.
     pub hg: &'a mut [f64; 5],
+    /// Accumulated mid-surface strain [e_xx, e_yy, g_xy] and curvature [k_xx, k_yy, 2 k_xy]
+    /// (sums of the co-rotational increments; the strain at depth z is `e + z k`).
+    pub strain: &'a mut [f64; 6],
 }
 
 /// Output of one shell evaluation.
@@ -364,6 +367,9 @@ pub(crate) fn bt_core(
         gyz -= swx;
         if gc.tri {
             qv = [0.0; 5]; // a triangle has no hourglass modes
+        }
+        for (acc, r) in st.strain.iter_mut().zip([dxx, dyy, gxy, kxx, kyy, kxy]) {
+            *acc += dt * r;
         }
         // through-thickness stress update
         let mut de_int = 0.0;

@@ -379,6 +379,11 @@ fn cantilever_beam_2d() {
         100.0 * (r.ratio - 1.0)
     );
     assert!((r.ratio - 1.0).abs() < 0.01);
+    println!(
+        "2D cantilever: outer-fibre gauge at the root / beam theory = {:.6}",
+        r.gauge_ratio
+    );
+    assert!((r.gauge_ratio - 1.0).abs() < 0.01);
     let strip = CantileverCase {
         kind: BeamKind::PlateStrip,
         ..CantileverCase::default()
@@ -400,6 +405,11 @@ fn cantilever_shell_strip() {
         100.0 * (r.ratio - 1.0)
     );
     assert!((r.ratio - 1.0).abs() < 0.02);
+    println!(
+        "shell strip: top-surface gauge at the root element / beam theory = {:.6}",
+        r.gauge_ratio
+    );
+    assert!((r.gauge_ratio - 1.0).abs() < 0.01);
 }
 
 #[test]
