@@ -85,6 +85,7 @@ pub struct ModelBuilder {
     springs: Vec<SpringSpec>,
     links: Vec<LinkSpec>,
     rigids: Vec<RigidBodySpec>,
+    mass_scaling: Option<f64>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -113,6 +114,13 @@ impl ModelBuilder {
     pub fn add_link(&mut self, l: LinkSpec) -> usize {
         self.links.push(l);
         self.links.len() - 1
+    }
+    /// Mass scaling (off by default): shells and hexes whose stable step is below
+    /// `target_dt` get their density raised by `(target_dt / dt)^2`; the added mass is
+    /// reported by [`Model::added_mass`]. Changes the dynamics: use it for quasi-static
+    /// runs or after measuring its effect.
+    pub fn set_mass_scaling(&mut self, target_dt: Option<f64>) {
+        self.mass_scaling = target_dt;
     }
     /// Add a rigid body; returns its index.
     pub fn add_rigid_body(&mut self, r: RigidBodySpec) -> usize {
@@ -247,6 +255,9 @@ impl ModelBuilder {
             mat_index(m);
         }
         let mut used = vec![false; nn];
+        let mut added_mass = 0.0;
+        let mut shell_dt_scale = Vec::with_capacity(self.shells.len());
+        let mut hex_dt_scale = Vec::with_capacity(self.hexes.len());
         let mut mass = vec![0.0; nn];
         let mut inertia = vec![0.0; nn];
         let ns = self.shells.len();
@@ -287,7 +298,21 @@ impl ModelBuilder {
                 });
             }
             let nodes_distinct: &[usize] = if tri { &nd[..3] } else { &nd[..] };
-            let mn = sc.rho * sc.t * g.area / nodes_distinct.len() as f64;
+            let mut mn = sc.rho * sc.t * g.area / nodes_distinct.len() as f64;
+            // mass scaling: raise the element's density so that its step reaches the target
+            let lmax = (0..4)
+                .map(|i| (x[(i + 1) % 4] - x[i]).length())
+                .fold(0.0, f64::max);
+            let dte = if tri { 2.0 } else { 1.0 } * g.area / lmax / sc.c_wave;
+            let mut scale = 1.0;
+            if let Some(target) = self.mass_scaling {
+                if dte < target {
+                    scale = (target / dte).powi(2);
+                    added_mass += (scale - 1.0) * mn * nodes_distinct.len() as f64;
+                    mn *= scale;
+                }
+            }
+            shell_dt_scale.push(scale.sqrt());
             for &n in nodes_distinct {
                 used[n] = true;
                 mass[n] += mn;
@@ -323,7 +348,21 @@ impl ModelBuilder {
                 element: id,
                 why: why.into(),
             })?;
-            let mn = hex_const[*s].rho * vol / 8.0;
+            let mut mn = hex_const[*s].rho * vol / 8.0;
+            let mut amax: f64 = 0.0;
+            for fc in hex::FACES {
+                amax = amax.max(0.5 * (x[fc[2]] - x[fc[0]]).cross(x[fc[3]] - x[fc[1]]).length());
+            }
+            let dte = vol / amax / hex_const[*s].c_wave;
+            let mut scale = 1.0;
+            if let Some(target) = self.mass_scaling {
+                if dte < target {
+                    scale = (target / dte).powi(2);
+                    added_mass += (scale - 1.0) * mn * 8.0;
+                    mn *= scale;
+                }
+            }
+            hex_dt_scale.push(scale.sqrt());
             for &n in nd {
                 used[n] = true;
                 mass[n] += mn;
@@ -550,6 +589,10 @@ impl ModelBuilder {
             hex_sec,
             hex_sig: vec![[0.0; 6]; nh],
             hex_hg: vec![[0.0; 12]; nh],
+            shell_dt_scale,
+            hex_dt_scale,
+            added_mass,
+            mass_scaling: self.mass_scaling,
             spring_nodes,
             spring_kc,
             spring_l0,
@@ -620,6 +663,10 @@ pub struct Model {
     hex_sec: Vec<u16>,
     hex_sig: Vec<[f64; 6]>,
     hex_hg: Vec<[f64; 12]>,
+    shell_dt_scale: Vec<f64>,
+    hex_dt_scale: Vec<f64>,
+    added_mass: f64,
+    mass_scaling: Option<f64>,
     spring_nodes: Vec<[u32; 2]>,
     spring_kc: Vec<[f64; 2]>,
     spring_l0: Vec<f64>,
@@ -820,6 +867,14 @@ impl Model {
     pub fn set_pressure_all(&mut self, p: f64) {
         self.shell_pressure.iter_mut().for_each(|x| *x = p);
     }
+    /// Mass added by mass scaling (kg; 0 when off).
+    pub fn added_mass(&self) -> f64 {
+        self.added_mass
+    }
+    /// The mass-scaling target step, if on.
+    pub fn mass_scaling(&self) -> Option<f64> {
+        self.mass_scaling
+    }
     /// Number of rigid bodies.
     pub fn n_rigid_bodies(&self) -> usize {
         self.rigid.len()
@@ -992,8 +1047,9 @@ impl Model {
             }
             de_int += out.de_int;
             de_hg += out.de_hg;
-            if out.dt < dt_min {
-                dt_min = out.dt;
+            let out_dt = out.dt * self.shell_dt_scale[e];
+            if out_dt < dt_min {
+                dt_min = out_dt;
                 dt_el = e;
             }
         }
@@ -1016,8 +1072,9 @@ impl Model {
             }
             de_int += out.de_int;
             de_hg += out.de_hg;
-            if out.dt < dt_min {
-                dt_min = out.dt;
+            let out_dt = out.dt * self.hex_dt_scale[h];
+            if out_dt < dt_min {
+                dt_min = out_dt;
                 dt_el = ns + h;
             }
         }

@@ -1011,3 +1011,29 @@ fn tri_clamped(nel: usize) -> f64 {
     let d = 70e9 * 1e-6 / (12.0 * 0.91);
     u[mesh.node(nel / 2, nel / 2)].0.z.abs() * d / 50.0
 }
+
+#[test]
+fn mass_scaling_is_off_by_default_and_reported_when_on() {
+    let mesh = PlateMesh {
+        nx: 4,
+        ny: 4,
+        ..Default::default()
+    };
+    let m = mesh.builder(0.002, 3, "steel").unwrap().build().unwrap();
+    assert_eq!(m.added_mass(), 0.0);
+    assert_eq!(m.mass_scaling(), None);
+    let dt0 = m.stable_dt();
+    let mut b = mesh.builder(0.002, 3, "steel").unwrap();
+    b.set_mass_scaling(Some(3.0 * dt0));
+    let ms = b.build().unwrap();
+    println!(
+        "mass scaling to 3 dt0: stable dt {:.3e} (target {:.3e}), added mass {:.3} kg of {:.3}",
+        ms.stable_dt(),
+        3.0 * dt0,
+        ms.added_mass(),
+        m.total_mass()
+    );
+    assert!((ms.stable_dt() / (3.0 * dt0) - 1.0).abs() < 1e-12);
+    assert!((ms.added_mass() - 8.0 * m.total_mass()).abs() < 1e-9 * m.total_mass());
+    assert!((ms.total_mass() - 9.0 * m.total_mass()).abs() < 1e-9 * m.total_mass());
+}
