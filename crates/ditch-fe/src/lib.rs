@@ -51,6 +51,7 @@
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod beam3d;
 pub mod cases;
 pub mod discrete;
 pub mod error;
@@ -64,6 +65,7 @@ pub mod reference;
 pub mod shell;
 pub mod structure;
 
+pub use beam3d::BeamSection3d;
 pub use discrete::{LinkSpec, RigidBodySpec, SpringSpec};
 pub use error::FeError;
 pub use frame2d::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder, dof2};

@@ -3,6 +3,7 @@
 use ditch_math::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
+use crate::beam3d::{self, Beam3Const, BeamSection3d};
 use crate::discrete::{self, LinkSpec, Rigid, RigidBodySpec, SpringSpec};
 use crate::error::FeError;
 use crate::hex::{self, HexConst};
@@ -86,6 +87,8 @@ pub struct ModelBuilder {
     links: Vec<LinkSpec>,
     rigids: Vec<RigidBodySpec>,
     mass_scaling: Option<f64>,
+    beam_sections: Vec<BeamSection3d>,
+    beams: Vec<([usize; 2], usize, DVec3)>,
 }
 
 const NONE: u32 = u32::MAX;
@@ -121,6 +124,18 @@ impl ModelBuilder {
     /// runs or after measuring its effect.
     pub fn set_mass_scaling(&mut self, target_dt: Option<f64>) {
         self.mass_scaling = target_dt;
+    }
+    /// Add a 3D beam section; returns its id.
+    pub fn add_beam_section(&mut self, s: BeamSection3d) -> usize {
+        self.beam_sections.push(s);
+        self.beam_sections.len() - 1
+    }
+    /// Add a 3D beam; `orientation` is any vector in the local e1-e2 plane (not along
+    /// the beam). Returns its index among beams (element id: shells + hexes + springs +
+    /// links + index).
+    pub fn add_beam(&mut self, nodes: [usize; 2], section: usize, orientation: DVec3) -> usize {
+        self.beams.push((nodes, section, orientation));
+        self.beams.len() - 1
     }
     /// Add a rigid body; returns its index.
     pub fn add_rigid_body(&mut self, r: RigidBodySpec) -> usize {
@@ -543,6 +558,88 @@ impl ModelBuilder {
                 m: DVec3::ZERO,
             });
         }
+        let mut beam_const = Vec::new();
+        for (si, bs) in self.beam_sections.iter().enumerate() {
+            let first = self
+                .beams
+                .iter()
+                .position(|b| b.1 == si)
+                .map(|i| n_el0 + self.springs.len() + self.links.len() + i)
+                .unwrap_or(usize::MAX);
+            let m = self.material(&bs.material)?;
+            m.validate()?;
+            if m.model != crate::material::MaterialModel::Elastic {
+                return Err(FeError::BadSection {
+                    element: first,
+                    why: format!("3D beams are elastic; material `{}` is not", m.name),
+                });
+            }
+            if [bs.area, bs.i2, bs.i3, bs.j, bs.shear_factor]
+                .iter()
+                .any(|v| !(*v > 0.0))
+            {
+                return Err(FeError::BadSection {
+                    element: first,
+                    why: "beam area, i2, i3, j and shear_factor must be > 0".into(),
+                });
+            }
+            beam_const.push(Beam3Const {
+                ea: m.young * bs.area,
+                gas: bs.shear_factor * m.shear_modulus() * bs.area,
+                gj: m.shear_modulus() * bs.j,
+                ei2: m.young * bs.i2,
+                ei3: m.young * bs.i3,
+                rho_a: m.density * bs.area,
+                rho_i: m.density * (bs.i2 + bs.i3),
+                c: m.bar_wave_speed(),
+            });
+        }
+        let mut beam_nodes = Vec::new();
+        let mut beam_sec = Vec::new();
+        let mut beam_e2 = Vec::new();
+        for (i, (nd, si, o)) in self.beams.iter().enumerate() {
+            let id = n_el0 + self.springs.len() + self.links.len() + i;
+            for &n in nd {
+                if n >= nn {
+                    return Err(FeError::NoSuchNode {
+                        element: id,
+                        node: n,
+                        n_nodes: nn,
+                    });
+                }
+            }
+            if *si >= beam_const.len() {
+                return Err(FeError::BadSection {
+                    element: id,
+                    why: format!("beam section {si} does not exist"),
+                });
+            }
+            let d = self.nodes[nd[1]] - self.nodes[nd[0]];
+            let l = d.length();
+            if !(l > 0.0) {
+                return Err(FeError::BadElement {
+                    element: id,
+                    why: "beam of zero length".into(),
+                });
+            }
+            let e1 = d / l;
+            let p = *o - e1 * o.dot(e1);
+            if !(p.length() > 1e-6 * o.length()) {
+                return Err(FeError::BadElement {
+                    element: id,
+                    why: "beam orientation vector along the beam".into(),
+                });
+            }
+            let bc = &beam_const[*si];
+            for &n in nd {
+                used[n] = true;
+                mass[n] += 0.5 * bc.rho_a * l;
+                inertia[n] += 0.5 * l * (bc.rho_i.max(bc.rho_a * l * l / 8.0));
+            }
+            beam_nodes.push([nd[0] as u32, nd[1] as u32]);
+            beam_sec.push(*si as u16);
+            beam_e2.push(p.normalize());
+        }
         if let Some(n) = (0..nn).find(|&n| !used[n] || (rigid_of[n] == NONE && !(mass[n] > 0.0))) {
             return Err(FeError::UnusedNode { node: n });
         }
@@ -589,6 +686,11 @@ impl ModelBuilder {
             hex_sec,
             hex_sig: vec![[0.0; 6]; nh],
             hex_hg: vec![[0.0; 12]; nh],
+            beam_res: vec![[0.0; 6]; beam_nodes.len()],
+            beam_const,
+            beam_nodes,
+            beam_sec,
+            beam_e2,
             shell_dt_scale,
             hex_dt_scale,
             added_mass,
@@ -663,6 +765,11 @@ pub struct Model {
     hex_sec: Vec<u16>,
     hex_sig: Vec<[f64; 6]>,
     hex_hg: Vec<[f64; 12]>,
+    beam_const: Vec<Beam3Const>,
+    beam_nodes: Vec<[u32; 2]>,
+    beam_sec: Vec<u16>,
+    beam_e2: Vec<DVec3>,
+    beam_res: Vec<[f64; 6]>,
     shell_dt_scale: Vec<f64>,
     hex_dt_scale: Vec<f64>,
     added_mass: f64,
@@ -874,6 +981,22 @@ impl Model {
     /// The mass-scaling target step, if on.
     pub fn mass_scaling(&self) -> Option<f64> {
         self.mass_scaling
+    }
+    /// Number of 3D beams.
+    pub fn n_beams(&self) -> usize {
+        self.beam_nodes.len()
+    }
+    /// Section forces of 3D beam b, local frame: [N, V2, V3, T, M2, M3] (N, N m): what a
+    /// load cell modelled as a beam measures.
+    pub fn beam_forces(&self, b: usize) -> [f64; 6] {
+        self.beam_res[b]
+    }
+    /// Local frame [e1, e2, e3] of 3D beam b at the current configuration.
+    pub fn beam_frame(&self, b: usize) -> [DVec3; 3] {
+        let [a, c] = self.beam_nodes[b].map(|n| n as usize);
+        let e1 = (self.x[c] - self.x[a]).normalize();
+        let e2 = self.beam_e2[b];
+        [e1, e2, e1.cross(e2)]
     }
     /// Number of rigid bodies.
     pub fn n_rigid_bodies(&self) -> usize {
@@ -1138,6 +1261,34 @@ impl Model {
             }
             if d < dt_min {
                 dt_min = d;
+                dt_el = id;
+            }
+            id += 1;
+        }
+        for b in 0..self.beam_nodes.len() {
+            let [a, c] = self.beam_nodes[b].map(|n| n as usize);
+            let bc = &self.beam_const[self.beam_sec[b] as usize];
+            let out = beam3d::beam3d(
+                [self.x[a], self.x[c]],
+                [self.v[a], self.v[c]],
+                [self.w[a], self.w[c]],
+                dt,
+                &mut self.beam_e2[b],
+                bc,
+                &mut self.beam_res[b],
+            )
+            .ok_or(FeError::ElementInverted {
+                element: id,
+                step: self.steps,
+                time: self.time,
+            })?;
+            self.f_int[a] += out.f[0];
+            self.f_int[c] += out.f[1];
+            self.m_int[a] += out.m[0];
+            self.m_int[c] += out.m[1];
+            de_int += out.de;
+            if out.dt < dt_min {
+                dt_min = out.dt;
                 dt_el = id;
             }
             id += 1;

@@ -1037,3 +1037,107 @@ fn mass_scaling_is_off_by_default_and_reported_when_on() {
     assert!((ms.added_mass() - 8.0 * m.total_mass()).abs() < 1e-9 * m.total_mass());
     assert!((ms.total_mass() - 9.0 * m.total_mass()).abs() < 1e-9 * m.total_mass());
 }
+
+#[test]
+fn beam3d_cantilever_bending_torsion_and_rigid_rotation() {
+    use ditch_fe::BeamSection3d;
+    let (l, n) = (1.0, 20);
+    let sec = BeamSection3d::rectangle(0.01, 0.02, "steel");
+    let build = || {
+        let mut b = ModelBuilder::new();
+        let s = b.add_beam_section(sec.clone());
+        let ids: Vec<usize> = (0..=n)
+            .map(|i| b.add_node(DVec3::new(l * i as f64 / n as f64, 0.0, 0.0)))
+            .collect();
+        for i in 0..n {
+            b.add_beam([ids[i], ids[i + 1]], s, DVec3::Y);
+        }
+        let mut m = b.build().unwrap();
+        m.fix(ids[0], dof::ALL);
+        (m, ids)
+    };
+    let steel = Material::preset("steel").unwrap();
+    let (e, g) = (steel.young, steel.shear_modulus());
+    let mut results = Vec::new();
+    for (load, moment) in [
+        (DVec3::new(0.0, 0.0, -1.0), DVec3::ZERO),
+        (DVec3::new(0.0, 1.0, 0.0), DVec3::ZERO),
+        (DVec3::ZERO, DVec3::new(0.5, 0.0, 0.0)),
+    ] {
+        let (mut m, ids) = build();
+        let tip = ids[n];
+        m.add_force(tip, load);
+        m.add_moment(tip, moment);
+        let w1 = 3.516 / (l * l) * (e * sec.i3.min(sec.i2) / (7850.0 * sec.area)).sqrt();
+        m.set_damping(2.0 * w1);
+        let dt = 0.9 * m.stable_dt();
+        let mut last = 0.0;
+        for k in 1..400_000 {
+            m.step(dt).unwrap();
+            if k % 2000 == 0 {
+                let u = m.displacement(tip).length();
+                if k > 40_000 && (u - last).abs() < 1e-10 * u.abs().max(1e-30) {
+                    break;
+                }
+                last = u;
+            }
+        }
+        results.push((m, tip));
+    }
+    let wz =
+        results[0].0.displacement(results[0].1).z.abs() / (1.0 * l.powi(3) / (3.0 * e * sec.i2));
+    let wy =
+        results[1].0.displacement(results[1].1).y.abs() / (1.0 * l.powi(3) / (3.0 * e * sec.i3));
+    // twist (nodal rotations are not stored): from the internal energy, E = T phi / 2
+    let et = results[2].0.energies().internal;
+    let phi = 2.0 * et / 0.5;
+    let twist = phi / (0.5 * l / (g * sec.j));
+    let t_res = results[2].0.beam_forces(0)[3];
+    println!(
+        "3D beam: w_z / theory {wz:.5}, w_y / theory {wy:.5}, twist / theory {twist:.5}, root torque {t_res:.5} N m"
+    );
+    assert!((wz - 1.0).abs() < 0.01 && (wy - 1.0).abs() < 0.01);
+    assert!((twist - 1.0).abs() < 0.01 && (t_res - 0.5).abs() < 1e-3);
+    // load cell reading: root section shear force and moment balance the tip load
+    let f0 = results[0].0.beam_forces(0);
+    println!("root section forces (tip load z): {f0:?}");
+    assert!((f0[2].abs() - 1.0).abs() < 1e-3 && (f0[4].abs() - 0.975).abs() < 2e-3);
+
+    // rigid rotation through 90 deg: no section forces
+    let mut m2 = {
+        let mut b = ModelBuilder::new();
+        let s = b.add_beam_section(sec.clone());
+        let ids: Vec<usize> = (0..=4)
+            .map(|i| b.add_node(DVec3::new(0.1 * i as f64, 0.05, 0.0)))
+            .collect();
+        for i in 0..4 {
+            b.add_beam([ids[i], ids[i + 1]], s, DVec3::new(0.0, 1.0, 1.0));
+        }
+        b.build().unwrap()
+    };
+    let axis = DVec3::new(0.3, 0.5, 1.0).normalize();
+    let nsteps = 1000;
+    let dth = std::f64::consts::FRAC_PI_2 / nsteps as f64;
+    let dt = 1e-6;
+    let r = DMat3::from_axis_angle(axis, dth);
+    let w = axis * (2.0 * (0.5 * dth).tan() / dt);
+    for _ in 0..=nsteps {
+        for k in 0..m2.n_nodes() {
+            let p = m2.position(k);
+            let v = (r * p - p) / dt;
+            for d in 0..3 {
+                m2.prescribe_velocity(k, d, v[d]).unwrap();
+                m2.prescribe_velocity(k, d + 3, w[d]).unwrap();
+            }
+        }
+        m2.step(dt).unwrap();
+    }
+    let worst = (0..m2.n_beams())
+        .flat_map(|b| m2.beam_forces(b))
+        .fold(0.0f64, |a, f| a.max(f.abs()));
+    println!(
+        "3D beam rigid rotation: max section force {worst:e} (E A = {:e})",
+        e * sec.area
+    );
+    assert!(worst < 1e-9 * e * sec.area);
+}
