@@ -3,49 +3,59 @@
 //! What it is for: thin aluminium and steel structures hit by water, on the same
 //! explicit clock as a leap-frog fluid. It stands alone (no SPH inside): a driver
 //! adds external nodal forces (contact) each step and reads node positions and
-//! velocities back.
+//! velocities back, through [`Structure`] or the concrete types.
 //!
-//! * [`Model`] (3D, nodes with 6 DOF): Belytschko-Tsay 4-node shells ([`shell`]) with
-//!   1-5 Gauss points through the thickness and stiffness or viscous hourglass
-//!   control, 8-node one-point hexahedra ([`hex`]) with elastic or elastic-fluid
-//!   material, point masses, fixed and prescribed-velocity DOFs, pressure loads,
-//!   mass-proportional damping (dynamic relaxation) and energies.
+//! * [`Model`] (3D, nodes with 6 DOF: velocity and angular velocity, lumped mass and
+//!   scaled rotary inertia): Belytschko-Tsay 4-node shells and 3-node shells
+//!   ([`shell`]) with 1-5 Gauss points through the thickness and stiffness or viscous
+//!   hourglass control; 8-node one-point hexahedra ([`hex`]) with elastic or
+//!   elastic-fluid material; 3D co-rotational resultant beams ([`beam3d`]) with
+//!   section forces (load cells); spring-dampers, 6-DOF point links and rigid bodies
+//!   ([`discrete`]); point masses, fixed and prescribed-velocity DOFs, pressure loads,
+//!   gravity, mass-proportional damping (dynamic relaxation), optional mass scaling
+//!   (off by default, the added mass reported), energies.
 //! * [`Frame2d`] (2D, the x-z plane, nodes with x, z, rotation): co-rotational
 //!   Timoshenko beams with through-thickness fibres, as beams or as plate strips per
-//!   unit width; this is the 2D structure of the 2D ditching cases.
+//!   unit width; this is the 2D structure of the 2D ditching cases ([`frame2d`]
+//!   documents the choice).
 //! * [`Material`]: linear elastic, J2 plasticity with isotropic hardening
 //!   (linear, piecewise-linear, power law) and plane-stress / uniaxial return maps,
-//!   elastic fluid; presets `al2024_t3`, `steel`, `water`.
+//!   elastic fluid; presets `al2024_t3`, `al2024_t3_elastic`, `steel`, `water`.
 //! * [`reference`]: assembled linear stiffness with faer's sparse Cholesky (static
 //!   checks) and a dense generalised eigen solve (modal checks) on the same mesh.
-//! * [`mesh`]: structured plate generator; [`cases`]: the fe_ verification cases
-//!   (parameters from RON files) used by `cargo xtask validate`.
+//! * [`mesh`]: structured plate and box generators; [`gmsh`]: Gmsh 4 ASCII import;
+//!   [`cases`]: the fe_ verification cases (RON parameters) used by `cargo xtask validate`.
 //!
-//! Not for: implicit nonlinear analysis, composites, contact (ditch-contact), output
-//! files (ditch-io).
+//! Not for: implicit nonlinear analysis, composites, contact search (ditch-contact),
+//! output files (ditch-io).
 //!
 //! Units SI, f64. The step is central differences
-//! `v(n+1/2) = v(n-1/2) + dt a(n)`, `x(n+1) = x(n) + dt v(n+1/2)`.
+//! `v(n+1/2) = v(n-1/2) + dt a(n)`, `x(n+1) = x(n) + dt v(n+1/2)`; the element pass
+//! of step n+1 updates the stresses with v(n+1/2) on the mid-step geometry and
+//! computes the internal forces at x(n+1). Serial loops with a fixed order: results
+//! do not depend on the thread count.
 //!
 //! ```
-//! use ditch_fe::{mesh::PlateMesh, Model, dof};
+//! use ditch_fe::{mesh::PlateMesh, dof, Structure};
 //! use ditch_math::DVec3;
 //! // 4 x 4 aluminium plate, 1 m x 1 m, 2 mm, clamped edges, a point load at the centre
-//! let mut b = PlateMesh { nx: 4, ny: 4, lx: 1.0, ly: 1.0, ..Default::default() }
-//!     .builder(0.002, 3, "al2024_t3_elastic").unwrap();
-//! let mut m: Model = b.build().unwrap();
 //! let mesh = PlateMesh { nx: 4, ny: 4, lx: 1.0, ly: 1.0, ..Default::default() };
-//! for n in mesh.edge_nodes() { m.fix(n, dof::ALL); }
+//! let mut m = mesh.builder(0.002, 3, "al2024_t3_elastic").unwrap().build().unwrap();
+//! for n in mesh.edge_nodes() {
+//!     m.fix(n, dof::ALL);
+//! }
 //! let c = mesh.node(2, 2);
 //! for _ in 0..100 {
-//!     m.clear_forces();
+//!     m.clear_forces();                          // the contact's forces of this step ...
 //!     m.add_force(c, DVec3::new(0.0, 0.0, -10.0));
-//!     let dt = 0.9 * m.stable_dt();
+//!     let dt = 0.9 * m.stable_dt();              // ... and the scene's dt
 //!     m.step(dt).unwrap();
 //! }
 //! assert!(m.displacement(c).z < 0.0);
 //! let e = m.energies();
-//! assert!(e.balance().abs() < 1e-3 * e.external_work.abs().max(1e-30));
+//! assert!(e.balance().abs() < 1e-6 * e.external_work.abs());
+//! // outer faces for contact: 16 quads (node ids), positions and velocities by node
+//! assert_eq!(m.surface().len(), 16);
 //! ```
 
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.

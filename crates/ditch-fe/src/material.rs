@@ -10,7 +10,9 @@
 //!   *Computational Inelasticity*, Sec. 3.4 (plane stress J2 flow theory): the trial
 //!   stress is projected with `Xi(dgamma) = [C^-1 + dgamma P]^-1` and the consistency
 //!   condition `0.5 sigma^T P sigma - sigma_y(eps_p)^2 / 3 = 0` is a scalar equation in
-//!   `dgamma`, solved here by a bracketed (safeguarded) Newton iteration.
+//!   `dgamma`, solved here in the equivalent form `phi - sqrt(2/3) sigma_y = 0`
+//!   (`phi^2 = sigma^T P sigma`) by a safeguarded Newton iteration from the 3D
+//!   radial-return estimate.
 //! * [`Material::uniaxial_update`]: the one-dimensional radial return (Simo & Hughes
 //!   1998, Sec. 1.4, Box 1.5) for beam fibres.
 
@@ -376,9 +378,11 @@ impl Material {
             let phi = phi2.sqrt();
             let epn = ep0 + s23 * dg * phi;
             let (syn, h) = hard.eval(epn);
-            let f = 0.5 * phi2 - syn * syn / 3.0;
+            // residual in stress form, phi - sqrt(2/3) sigma_y: same root as
+            // 0.5 phi^2 - sigma_y^2 / 3, closer to linear in dg
             let dphi = 0.5 * dphi2 / phi;
-            let df = 0.5 * dphi2 - (2.0 / 3.0) * syn * h * s23 * (phi + dg * dphi);
+            let f = phi - s23 * syn;
+            let df = dphi - (2.0 / 3.0) * h * (phi + dg * dphi);
             (f, df, epn)
         };
         // initial guess from the radial return of the 3D problem:
@@ -406,7 +410,7 @@ impl Material {
                     2.0 * dg.max(1e-300)
                 };
             }
-            if f.abs() <= 1e-16 * sy * sy {
+            if f.abs() <= 1e-16 * sy {
                 break;
             }
             if (next - dg).abs() <= 1e-8 * dg && next > lo && next < hi {
