@@ -412,6 +412,8 @@ pub struct CantileverResult {
     /// Strain gauge at the root element centre (shell: top surface; beam: outer fibre)
     /// over beam theory `M(x) z / (E I)`.
     pub gauge_ratio: f64,
+    /// The tip deflection of the faer implicit solve of the same mesh over beam theory.
+    pub reference_ratio: f64,
     /// Steps run.
     pub steps: usize,
     /// Elements.
@@ -442,6 +444,7 @@ pub fn cantilever_2d(c: &CantileverCase) -> Result<CantileverResult, FeError> {
     let w1 = 3.516 / (c.length * c.length) * (e_eff * i / (c.density * area)).sqrt();
     f.set_damping(2.0 * w1);
     f.add_force(tip, DVec2::new(0.0, -c.load));
+    let u_ref = reference::static_solve_2d(&f)?[tip].0.y;
     let dt = 0.9 * f.stable_dt();
     let (steps, _) = relax(c.max_steps, (8.0 * PI / w1 / dt) as usize, |_| {
         f.step(dt)?;
@@ -457,6 +460,7 @@ pub fn cantilever_2d(c: &CantileverCase) -> Result<CantileverResult, FeError> {
     Ok(CantileverResult {
         ratio: f.displacement(tip).y.abs() / exact,
         gauge_ratio,
+        reference_ratio: u_ref.abs() / exact,
         steps,
         elements: c.elements,
     })
@@ -520,6 +524,8 @@ pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError>
     let area = c.shell_width * c.thickness;
     let w1 = 3.516 / (c.length * c.length) * (c.young * i / (c.density * area)).sqrt();
     m.set_damping(2.0 * w1);
+    let u_ref = reference::static_solve(&m)?;
+    let w_ref: f64 = tips.iter().map(|&n| u_ref[n].0.z).sum::<f64>() / 3.0;
     let dt = 0.9 * m.stable_dt();
     let (steps, _) = relax(c.max_steps, (8.0 * PI / w1 / dt) as usize, |_| {
         m.step(dt)?;
@@ -533,6 +539,7 @@ pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError>
     Ok(CantileverResult {
         ratio: w.abs() / exact,
         gauge_ratio,
+        reference_ratio: w_ref.abs() / exact,
         steps,
         elements: m.n_shells(),
     })
@@ -762,6 +769,32 @@ pub fn run_case(name: &str, ron_text: &str, quick: bool) -> Option<Result<CaseOu
     Some(run_case_inner(name, ron_text, quick))
 }
 
+fn cantilever_metrics(r: &CantileverResult, limit: f64, src: &str) -> Vec<CaseMetric> {
+    vec![
+        CaseMetric::at_most(
+            "tip_deflection_error",
+            (r.ratio - 1.0).abs(),
+            limit,
+            "-",
+            src,
+        ),
+        CaseMetric::at_most(
+            "dr_vs_implicit_same_mesh",
+            (r.ratio / r.reference_ratio - 1.0).abs(),
+            1e-3,
+            "-",
+            "faer sparse Cholesky, same mesh",
+        ),
+        CaseMetric::at_most(
+            "root_gauge_error",
+            (r.gauge_ratio - 1.0).abs(),
+            0.01,
+            "-",
+            "M(x) z / (E I) at the gauge depth",
+        ),
+    ]
+}
+
 fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, String> {
     let e2s = |e: FeError| e.to_string();
     match name {
@@ -843,13 +876,7 @@ fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, St
                 dim: 2,
                 elements: r.elements,
                 steps: r.steps,
-                metrics: vec![CaseMetric::at_most(
-                    "tip_deflection_error",
-                    (r.ratio - 1.0).abs(),
-                    0.01,
-                    "-",
-                    "P L^3 / (3 E I)",
-                )],
+                metrics: cantilever_metrics(&r, 0.01, "P L^3 / (3 E I)"),
             })
         }
         "fe_cantilever_shell" => {
@@ -859,13 +886,7 @@ fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, St
                 dim: 3,
                 elements: r.elements,
                 steps: r.steps,
-                metrics: vec![CaseMetric::at_most(
-                    "tip_deflection_error",
-                    (r.ratio - 1.0).abs(),
-                    0.02,
-                    "-",
-                    "P L^3 / (3 E I), nu = 0",
-                )],
+                metrics: cantilever_metrics(&r, 0.02, "P L^3 / (3 E I), nu = 0"),
             })
         }
         "fe_uniaxial_hardening" => {

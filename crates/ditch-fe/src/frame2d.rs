@@ -754,6 +754,61 @@ impl Frame2d {
         self.element_pass()
     }
 
+    /// Element stiffness of beam e at the current geometry (elastic tangent from the
+    /// unstressed state), node-major [x, z, theta], by central differences of the kernel.
+    pub(crate) fn beam_stiffness(&self, e: usize) -> [[f64; 6]; 6] {
+        let [a, b] = self.beam_nodes(e);
+        let s = &self.secs[self.sec[e] as usize];
+        let sp = SecConstPub {
+            s,
+            mat: &self.materials[s.mat],
+        };
+        let l0 = self.l0[e];
+        let mut k = [[0.0; 6]; 6];
+        for j in 0..6 {
+            let h = if j % 3 == 2 { 1e-7 } else { 1e-7 * l0 };
+            let mut col = [[0.0; 6]; 2];
+            for (side, sgn) in [(0, 1.0), (1, -1.0)] {
+                let mut x = [self.x[a], self.x[b]];
+                let mut th = [self.th[a], self.th[b]];
+                let (node, d) = (j / 3, j % 3);
+                if d < 2 {
+                    x[node][d] += sgn * h;
+                } else {
+                    th[node] += sgn * h;
+                }
+                let (mut dir, mut phi) = (self.dir[e], self.phi[e]);
+                let r = e * MAX_IP..(e + 1) * MAX_IP;
+                let mut sig = [[0.0; 2]; MAX_IP];
+                let mut ep = [0.0; MAX_IP];
+                let mut eps: Vec<f64> = self.eps[r].to_vec();
+                let out = beam2d(
+                    x, th, l0, &mut dir, &mut phi, &sp, &mut sig, &mut ep, &mut eps,
+                )
+                .expect("valid beam");
+                col[side] = [
+                    out.f[0].x, out.f[0].y, out.m[0], out.f[1].x, out.f[1].y, out.m[1],
+                ];
+            }
+            for i in 0..6 {
+                k[i][j] = (col[0][i] - col[1][i]) / (2.0 * h);
+            }
+        }
+        k
+    }
+    /// Fixed and prescribed DOF masks (reference solves).
+    pub(crate) fn constrained_masks(&self) -> Vec<u8> {
+        self.fixed
+            .iter()
+            .zip(&self.pres)
+            .map(|(a, b)| a | b)
+            .collect()
+    }
+    /// External forces and moments.
+    pub(crate) fn external_loads(&self) -> (&[DVec2], &[f64]) {
+        (&self.f_ext, &self.m_ext)
+    }
+
     /// Run `n` steps of `safety * stable_dt()`.
     pub fn run_steps(&mut self, n: usize, safety: f64) -> Result<(), FeError> {
         for _ in 0..n {

@@ -991,6 +991,10 @@ impl Model {
     pub fn beam_forces(&self, b: usize) -> [f64; 6] {
         self.beam_res[b]
     }
+    /// Nodes of 3D beam b.
+    pub fn beam_nodes_of(&self, b: usize) -> [usize; 2] {
+        self.beam_nodes[b].map(|n| n as usize)
+    }
     /// Local frame [e1, e2, e3] of 3D beam b at the current configuration.
     pub fn beam_frame(&self, b: usize) -> [DVec3; 3] {
         let [a, c] = self.beam_nodes[b].map(|n| n as usize);
@@ -1503,6 +1507,64 @@ impl Model {
             }
         }
         k
+    }
+
+    /// 3D beam 12x12 stiffness (node-major [u, theta]) at the current geometry, probed
+    /// with tiny rates over a unit step from zero resultants.
+    pub(crate) fn beam_stiffness(&self, b: usize) -> [[f64; 12]; 12] {
+        let [a, c] = self.beam_nodes[b].map(|n| n as usize);
+        let bc = &self.beam_const[self.beam_sec[b] as usize];
+        let x = [self.x[a], self.x[c]];
+        let mut k = [[0.0; 12]; 12];
+        let eps = 1e-13;
+        for j in 0..12 {
+            let mut v = [DVec3::ZERO; 2];
+            let mut w = [DVec3::ZERO; 2];
+            let (node, d) = (j / 6, j % 6);
+            if d < 3 {
+                v[node][d] = eps;
+            } else {
+                w[node][d - 3] = eps;
+            }
+            let xs = [x[0] + v[0] * 0.5, x[1] + v[1] * 0.5];
+            let mut e2 = self.beam_e2[b];
+            let mut res = [0.0; 6];
+            let out = beam3d::beam3d(xs, v, w, 1.0, &mut e2, bc, &mut res).expect("valid beam");
+            for i in 0..2 {
+                for cc in 0..3 {
+                    k[6 * i + cc][j] = out.f[i][cc] / eps;
+                    k[6 * i + 3 + cc][j] = out.m[i][cc] / eps;
+                }
+            }
+        }
+        k
+    }
+
+    /// Springs and links as (node a, node b, 6x6 block K acting on [u, theta] of b - a).
+    pub(crate) fn discrete_stiffness(&self) -> Vec<(usize, usize, [[f64; 6]; 6])> {
+        let mut out = Vec::new();
+        for e in 0..self.spring_nodes.len() {
+            let [a, b] = self.spring_nodes[e].map(|n| n as usize);
+            let d = (self.x[b] - self.x[a]).normalize();
+            let k = self.spring_kc[e][0];
+            let mut m = [[0.0; 6]; 6];
+            for i in 0..3 {
+                for j in 0..3 {
+                    m[i][j] = k * d[i] * d[j];
+                }
+            }
+            out.push((a, b, m));
+        }
+        for l in &self.links {
+            let [a, b] = l.nodes.map(|n| n as usize);
+            let mut m = [[0.0; 6]; 6];
+            for i in 0..3 {
+                m[i][i] = l.k[i];
+                m[i + 3][i + 3] = l.kr[i];
+            }
+            out.push((a, b, m));
+        }
+        out
     }
 
     /// Hex 24x24 stiffness (translations only), probed like [`Model::shell_stiffness`].

@@ -17,6 +17,7 @@ use faer::{Mat, Side};
 use ditch_math::DVec3;
 
 use crate::error::FeError;
+use crate::frame2d::Frame2d;
 use crate::model::Model;
 use crate::shell::quad_geom;
 
@@ -81,7 +82,51 @@ pub fn stiffness_entries(m: &Model, map: &DofMap) -> BTreeMap<(usize, usize), f6
             }
         }
     }
+    for b in 0..m.n_beams() {
+        let ke = m.beam_stiffness(b);
+        let [na, nb] = m.beam_nodes_of(b);
+        let g: Vec<Option<usize>> = (0..12)
+            .map(|i| map.eq[6 * if i < 6 { na } else { nb } + i % 6])
+            .collect();
+        add_block(&mut k, &g, |i, j| ke[i][j], 12);
+    }
+    for (a, b, kd) in m.discrete_stiffness() {
+        // K acting on (u_b - u_a): [[K, -K], [-K, K]]
+        let g: Vec<Option<usize>> = (0..12)
+            .map(|i| map.eq[6 * if i < 6 { a } else { b } + i % 6])
+            .collect();
+        add_block(
+            &mut k,
+            &g,
+            |i, j| {
+                if (i < 6) == (j < 6) {
+                    kd[i % 6][j % 6]
+                } else {
+                    -kd[i % 6][j % 6]
+                }
+            },
+            12,
+        );
+    }
     k
+}
+
+fn add_block(
+    k: &mut BTreeMap<(usize, usize), f64>,
+    g: &[Option<usize>],
+    val: impl Fn(usize, usize) -> f64,
+    n: usize,
+) {
+    for i in 0..n {
+        let Some(r) = g[i] else { continue };
+        for j in 0..n {
+            let Some(c) = g[j] else { continue };
+            let v = val(i, j);
+            if v != 0.0 {
+                *k.entry((r, c)).or_insert(0.0) += v;
+            }
+        }
+    }
 }
 
 /// External load vector of the free DOFs: nodal forces and moments currently added
@@ -183,5 +228,64 @@ pub fn natural_frequencies(m: &Model, count: usize) -> Result<Vec<f64>, FeError>
         .into_iter()
         .take(count)
         .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+        .collect())
+}
+
+/// Linear static solution of a 2D frame for its current loads: per node
+/// (displacement (x, z), rotation). Element stiffnesses by central differences of the
+/// co-rotational kernel at the current geometry (elastic tangent).
+pub fn static_solve_2d(f: &Frame2d) -> Result<Vec<(ditch_math::DVec2, f64)>, FeError> {
+    let cm = f.constrained_masks();
+    let mut eq = Vec::with_capacity(3 * f.n_nodes());
+    let mut n = 0;
+    for mask in &cm {
+        for d in 0..3 {
+            if mask & (1 << d) != 0 {
+                eq.push(None);
+            } else {
+                eq.push(Some(n));
+                n += 1;
+            }
+        }
+    }
+    if n == 0 {
+        return Err(FeError::Solve("no free DOFs".into()));
+    }
+    let mut k: BTreeMap<(usize, usize), f64> = BTreeMap::new();
+    for e in 0..f.n_beams() {
+        let ke = f.beam_stiffness(e);
+        let [a, b] = f.beam_nodes(e);
+        let g: Vec<Option<usize>> = (0..6)
+            .map(|i| eq[3 * if i < 3 { a } else { b } + i % 3])
+            .collect();
+        add_block(&mut k, &g, |i, j| ke[i][j], 6);
+    }
+    let trip: Vec<Triplet<usize, usize, f64>> = k
+        .iter()
+        .map(|(&(r, c), &v)| Triplet::new(r, c, v))
+        .collect();
+    let km = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip)
+        .map_err(|e| FeError::Solve(format!("{e:?}")))?;
+    let llt = km.sp_cholesky(Side::Lower).map_err(|e| {
+        FeError::Solve(format!(
+            "frame stiffness not positive definite ({e}): constrain the rigid-body modes"
+        ))
+    })?;
+    let (fe, me) = f.external_loads();
+    let rhs = Mat::<f64>::from_fn(n, 1, |_, _| 0.0);
+    let mut rhs = rhs;
+    for nd in 0..f.n_nodes() {
+        for d in 0..3 {
+            if let Some(r) = eq[3 * nd + d] {
+                rhs[(r, 0)] = if d < 2 { fe[nd][d] } else { me[nd] };
+            }
+        }
+    }
+    let u = llt.solve(&rhs);
+    Ok((0..f.n_nodes())
+        .map(|nd| {
+            let g = |d: usize| eq[3 * nd + d].map_or(0.0, |r| u[(r, 0)]);
+            (ditch_math::DVec2::new(g(0), g(1)), g(2))
+        })
         .collect())
 }

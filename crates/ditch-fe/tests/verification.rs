@@ -383,6 +383,8 @@ fn cantilever_beam_2d() {
         "2D cantilever: outer-fibre gauge at the root / beam theory = {:.6}",
         r.gauge_ratio
     );
+    println!("  faer static / theory {:.6}", r.reference_ratio);
+    assert!((r.ratio / r.reference_ratio - 1.0).abs() < 1e-3);
     assert!((r.gauge_ratio - 1.0).abs() < 0.01);
     let strip = CantileverCase {
         kind: BeamKind::PlateStrip,
@@ -409,6 +411,8 @@ fn cantilever_shell_strip() {
         "shell strip: top-surface gauge at the root element / beam theory = {:.6}",
         r.gauge_ratio
     );
+    println!("  faer static / theory {:.6}", r.reference_ratio);
+    assert!((r.ratio / r.reference_ratio - 1.0).abs() < 1e-3);
     assert!((r.gauge_ratio - 1.0).abs() < 0.01);
 }
 
@@ -1097,6 +1101,13 @@ fn beam3d_cantilever_bending_torsion_and_rigid_rotation() {
         "3D beam: w_z / theory {wz:.5}, w_y / theory {wy:.5}, twist / theory {twist:.5}, root torque {t_res:.5} N m"
     );
     assert!((wz - 1.0).abs() < 0.01 && (wy - 1.0).abs() < 0.01);
+    // the faer static solve of the same mesh (beam stiffness probed from the kernel)
+    let (mut ms, ids) = build();
+    ms.add_force(ids[n], DVec3::new(0.0, 0.0, -1.0));
+    let u = reference::static_solve(&ms).unwrap();
+    let wref = u[ids[n]].0.z.abs() / (1.0 * l.powi(3) / (3.0 * e * sec.i2));
+    println!("3D beam: faer static w_z / theory {wref:.5}");
+    assert!((wref / wz - 1.0).abs() < 1e-3);
     assert!((twist - 1.0).abs() < 0.01 && (t_res - 0.5).abs() < 1e-3);
     // load cell reading: root section shear force and moment balance the tip load
     let f0 = results[0].0.beam_forces(0);
