@@ -545,6 +545,81 @@ pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError>
     })
 }
 
+/// Clamped square plate under rising pressure: load of first yield.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FirstYieldCase {
+    /// Elements per side.
+    pub n: usize,
+    /// Side (m).
+    pub side: f64,
+    /// Thickness (m).
+    pub thickness: f64,
+    /// Young's modulus (Pa).
+    pub young: f64,
+    /// Poisson's ratio (the 0.0513 moment coefficient is for 0.3).
+    pub poisson: f64,
+    /// Initial yield stress (Pa).
+    pub yield_stress: f64,
+}
+
+impl Default for FirstYieldCase {
+    fn default() -> Self {
+        Self {
+            n: 64,
+            side: 1.0,
+            thickness: 0.01,
+            young: 70e9,
+            poisson: 0.3,
+            yield_stress: 345e6,
+        }
+    }
+}
+
+/// First-yield load of a clamped plate over plate theory.
+///
+/// Before yield the response is linear, so the first-yield load is `sigma_y` over the
+/// largest von Mises stress per unit pressure of the elastic solution: the faer
+/// static solve of the shell mesh, surface strains at the element centres. Plate
+/// theory: `|M| = 0.0513 q a^2` at the middle of the edges (Timoshenko &
+/// Woinowsky-Krieger 1959, Table 35, nu = 0.3), `s_x = 6 M / h^2`, `s_y = nu s_x`
+/// (eps_y = 0 along a clamped edge), so
+/// `q_y = sigma_y h^2 / (6 * 0.0513 a^2 sqrt(1 - nu + nu^2))`. The element centres sit
+/// half an element from the edge, so the ratio converges from above as O(h).
+pub fn first_yield_ratio(c: &FirstYieldCase) -> Result<(f64, usize), FeError> {
+    let (a, h, nu, sy) = (c.side, c.thickness, c.poisson, c.yield_stress);
+    let mat = Material::elastic("plate", 2700.0, c.young, nu);
+    let (mut m, _) = plate_model(
+        c.n,
+        a,
+        h,
+        &mat,
+        3,
+        Hourglass::Stiffness(0.05),
+        PlateSupport::Clamped,
+    )?;
+    let q = 1.0;
+    m.set_pressure_all(q);
+    let u = reference::static_solve(&m)?;
+    for i in 0..m.n_nodes() {
+        m.set_velocity(i, u[i].0);
+        m.set_angular_velocity(i, u[i].1);
+    }
+    m.update_internal_forces(1.0)?;
+    let mut smax: f64 = 0.0;
+    for e in 0..m.n_shells() {
+        for z in [-0.5 * h, 0.5 * h] {
+            let mut sig = [0.0; 3];
+            let mut ep = 0.0;
+            mat.plane_stress_update(&mut sig, &mut ep, m.shell_strain(e, z));
+            smax = smax.max(crate::material::von_mises_plane(sig));
+        }
+    }
+    let q_fe = sy * q / smax;
+    let q_theory = sy * h * h / (6.0 * 0.0513 * a * a * (1.0 - nu + nu * nu).sqrt());
+    Ok((q_fe / q_theory, m.n_shells()))
+}
+
 /// Result of [`uniaxial_shell`].
 #[derive(Clone, Debug)]
 pub struct UniaxialResult {
@@ -737,6 +812,7 @@ pub const CASES: &[&str] = &[
     "fe_cantilever_beam",
     "fe_cantilever_shell",
     "fe_uniaxial_hardening",
+    "fe_clamped_plate_first_yield",
 ];
 
 fn parse<T: for<'de> Deserialize<'de>>(name: &str, text: &str) -> Result<T, String> {
@@ -756,6 +832,7 @@ pub fn check_case(name: &str, text: &str) -> Result<(), String> {
         "fe_uniaxial_hardening" => {
             parse::<Material>(name, text).and_then(|m| m.validate().map_err(|e| e.to_string()))
         }
+        "fe_clamped_plate_first_yield" => parse::<FirstYieldCase>(name, text).map(|_| ()),
         _ => Err(format!("not an fe case: {name}")),
     }
 }
@@ -887,6 +964,22 @@ fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, St
                 elements: r.elements,
                 steps: r.steps,
                 metrics: cantilever_metrics(&r, 0.02, "P L^3 / (3 E I), nu = 0"),
+            })
+        }
+        "fe_clamped_plate_first_yield" => {
+            let c: FirstYieldCase = parse(name, text)?;
+            let (r, ne) = first_yield_ratio(&c).map_err(e2s)?;
+            Ok(CaseOutcome {
+                dim: 3,
+                elements: ne,
+                steps: 0,
+                metrics: vec![CaseMetric::at_most(
+                    "first_yield_load_error",
+                    (r - 1.0).abs(),
+                    0.10,
+                    "-",
+                    "q_y = s_y h^2 / (6 0.0513 a^2 sqrt(1 - nu + nu^2)), Timoshenko & Woinowsky-Krieger Table 35",
+                )],
             })
         }
         "fe_uniaxial_hardening" => {

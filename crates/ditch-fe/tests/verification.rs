@@ -1152,3 +1152,20 @@ fn beam3d_cantilever_bending_torsion_and_rigid_rotation() {
     );
     assert!(worst < 1e-9 * e * sec.area);
 }
+
+#[test]
+fn clamped_plate_first_yield_load() {
+    let ratio = |n| {
+        cases::first_yield_ratio(&cases::FirstYieldCase {
+            n,
+            ..Default::default()
+        })
+        .unwrap()
+        .0
+    };
+    let (r32, r64) = (ratio(32), ratio(64));
+    println!(
+        "clamped plate first yield load / plate theory: 32 x 32 {r32:.4}, 64 x 64 {r64:.4} (element centres, surface)"
+    );
+    assert!((r64 - 1.0).abs() < 0.10);
+}
