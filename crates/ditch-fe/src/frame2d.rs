@@ -277,6 +277,7 @@ impl Frame2dBuilder {
         let z2 = vec![DVec2::ZERO; nn];
         let mut f = Frame2d {
             x0: self.nodes.clone(),
+            x_prev: self.nodes.clone(),
             x: self.nodes,
             v: z2.clone(),
             th: vec![0.0; nn],
@@ -326,6 +327,7 @@ impl Frame2dBuilder {
 pub struct Frame2d {
     x0: Vec<DVec2>,
     x: Vec<DVec2>,
+    x_prev: Vec<DVec2>,
     v: Vec<DVec2>,
     th: Vec<f64>,
     w: Vec<f64>,
@@ -680,7 +682,14 @@ impl Frame2d {
     /// One explicit step (central differences, as [`crate::Model::step`]).
     pub fn step(&mut self, dt: f64) -> Result<(), FeError> {
         if self.started {
-            self.element_pass()?;
+            if let Err(e) = self.element_pass() {
+                // back to the last configuration in which every element was valid
+                // (stresses of the elements before the failing one hold one more increment)
+                if self.x_prev.len() == self.x.len() {
+                    self.x.clone_from(&self.x_prev);
+                }
+                return Err(e);
+            }
         }
         if self.dt_stable < self.dt_floor {
             return Err(FeError::TimeStepBelowFloor {
@@ -734,6 +743,7 @@ impl Frame2d {
             }
             self.v[i] = vn;
             self.w[i] = wn;
+            self.x_prev[i] = self.x[i];
             self.x[i] += vn * dt;
             self.th[i] += wn * dt;
         }

@@ -657,6 +657,7 @@ impl ModelBuilder {
         let z3 = vec![DVec3::ZERO; nn];
         let mut model = Model {
             x0: self.nodes.clone(),
+            x_prev: self.nodes.clone(),
             x: self.nodes,
             v: z3.clone(),
             w: z3.clone(),
@@ -737,6 +738,7 @@ impl ModelBuilder {
 pub struct Model {
     x0: Vec<DVec3>,
     x: Vec<DVec3>,
+    x_prev: Vec<DVec3>,
     v: Vec<DVec3>,
     w: Vec<DVec3>,
     mass: Vec<f64>,
@@ -892,6 +894,16 @@ impl Model {
     pub fn fix(&mut self, node: usize, mask: u8) {
         self.fixed[node] |= mask;
         self.apply_constraints_now(node);
+    }
+    /// Symmetry plane through a node, normal to global axis `axis` (0 x, 1 y, 2 z):
+    /// fixes the normal translation and the two in-plane rotations.
+    pub fn fix_symmetry(&mut self, node: usize, axis: usize) {
+        let mask = match axis {
+            0 => dof::X | dof::RY | dof::RZ,
+            1 => dof::Y | dof::RX | dof::RZ,
+            _ => dof::Z | dof::RX | dof::RY,
+        };
+        self.fix(node, mask);
     }
     /// Prescribe the velocity of one DOF (0-2 translation x, y, z; 3-5 rotation).
     pub fn prescribe_velocity(&mut self, node: usize, d: usize, value: f64) -> Result<(), FeError> {
@@ -1312,7 +1324,14 @@ impl Model {
     /// set, is applied at the midpoint: `(1 + a dt/2) v+ = (1 - a dt/2) v- + dt F/m`.
     pub fn step(&mut self, dt: f64) -> Result<(), FeError> {
         if self.started {
-            self.element_pass()?;
+            if let Err(e) = self.element_pass() {
+                // back to the last configuration in which every element was valid
+                // (stresses of the elements before the failing one hold one more increment)
+                if self.x_prev.len() == self.x.len() {
+                    self.x.clone_from(&self.x_prev);
+                }
+                return Err(e);
+            }
         }
         if self.dt_stable < self.dt_floor {
             return Err(FeError::TimeStepBelowFloor {
@@ -1379,6 +1398,7 @@ impl Model {
                 let xn = body.centre + body.rot * body.offsets[k];
                 self.v[n] = (xn - self.x[n]) / dt;
                 self.w[n] = wn;
+                self.x_prev[n] = self.x[n];
                 self.x[n] = xn;
             }
         }
@@ -1428,6 +1448,7 @@ impl Model {
             }
             self.v[i] = vn;
             self.w[i] = wn;
+            self.x_prev[i] = self.x[i];
             self.x[i] += vn * dt;
         }
         self.energy.kinetic = ke;

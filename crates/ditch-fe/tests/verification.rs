@@ -565,6 +565,8 @@ fn element_inverting_mid_run_reports_element_and_step() {
     let e = err.expect("the element must invert");
     println!("{e}");
     assert!(matches!(e, FeError::ElementInverted { step, .. } if step > 0));
+    // the model is left in the last configuration where every element was valid
+    assert!((0..m.n_shells()).all(|e| m.shell_frame(e).is_some()));
 }
 
 #[test]
@@ -1168,4 +1170,51 @@ fn clamped_plate_first_yield_load() {
         "clamped plate first yield load / plate theory: 32 x 32 {r32:.4}, 64 x 64 {r64:.4} (element centres, surface)"
     );
     assert!((r64 - 1.0).abs() < 0.10);
+}
+
+#[test]
+fn quarter_plate_with_symmetry_planes_matches_full_plate() {
+    // simply supported plate: quarter model (8 x 8 on 0.5 x 0.5) with symmetry planes
+    let full = cases::plate_static(&PlateCase {
+        support: PlateSupport::Simple,
+        ..PlateCase::default()
+    })
+    .unwrap();
+    let mesh = PlateMesh {
+        nx: 8,
+        ny: 8,
+        lx: 0.5,
+        ly: 0.5,
+        origin: [0.0; 3],
+    };
+    let mut b = ModelBuilder::new();
+    b.add_material(plate_material());
+    let s = b.add_shell_section(ShellSection {
+        thickness: 0.01,
+        integration_points: 3,
+        material: "plate".into(),
+        hourglass: Hourglass::Stiffness(0.05),
+    });
+    mesh.add_to(&mut b, s).unwrap();
+    let mut m = b.build().unwrap();
+    for n in 0..m.n_nodes() {
+        m.fix(n, dof::RZ);
+    }
+    for j in 0..=8 {
+        m.fix(mesh.node(0, j), dof::TRANS | dof::RX); // supported edge x = 0
+        m.fix_symmetry(mesh.node(8, j), 0); // x = a/2
+    }
+    for i in 0..=8 {
+        m.fix(mesh.node(i, 0), dof::TRANS | dof::RY); // supported edge y = 0
+        m.fix_symmetry(mesh.node(i, 8), 1); // y = a/2
+    }
+    m.set_pressure_all(50.0);
+    let u = reference::static_solve(&m).unwrap();
+    let d = 70e9 * 1e-6 / (12.0 * 0.91);
+    let coeff = u[mesh.node(8, 8)].0.z.abs() * d / 50.0;
+    println!(
+        "quarter plate with symmetry planes: {coeff:.7}, full plate {:.7}",
+        full.reference_coeff
+    );
+    assert!((coeff / full.reference_coeff - 1.0).abs() < 1e-9);
 }
