@@ -6,41 +6,18 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ditch_fe::mesh::{BoxMesh, PlateMesh};
-use ditch_fe::{
-    BeamKind, BeamSection2d, Frame2dBuilder, Hourglass, Material, ModelBuilder, ShellSection,
-};
+use ditch_fe::{BeamKind, BeamSection2d, Frame2dBuilder, Hourglass, Material, ModelBuilder, ShellSection};
 use ditch_math::{DVec2, DVec3};
 use std::hint::black_box;
 
 fn shells(c: &mut Criterion) {
-    let mesh = PlateMesh {
-        nx: 32,
-        ny: 32,
-        lx: 0.32,
-        ly: 0.32,
-        origin: [0.0; 3],
-    };
+    let mesh = PlateMesh { nx: 32, ny: 32, lx: 0.32, ly: 0.32, origin: [0.0; 3] };
     let mut g = c.benchmark_group("bt_shell");
     g.throughput(Throughput::Elements((mesh.nx * mesh.ny) as u64));
     for (label, mat, nip, rate) in [
-        (
-            "j2_5ip_all_points_yielding",
-            Material::preset("al2024_t3").unwrap(),
-            5,
-            1.0,
-        ),
-        (
-            "j2_5ip_elastic_state",
-            Material::preset("al2024_t3").unwrap(),
-            5,
-            1e-6,
-        ),
-        (
-            "elastic_3ip",
-            Material::preset("al2024_t3_elastic").unwrap(),
-            3,
-            1.0,
-        ),
+        ("j2_5ip_all_points_yielding", Material::preset("al2024_t3").unwrap(), 5, 1.0),
+        ("j2_5ip_elastic_state", Material::preset("al2024_t3").unwrap(), 5, 1e-6),
+        ("elastic_3ip", Material::preset("al2024_t3_elastic").unwrap(), 3, 1.0),
     ] {
         let mut b = ModelBuilder::new();
         b.add_material(mat.clone());
@@ -68,21 +45,13 @@ fn shells(c: &mut Criterion) {
         if nip == 5 && rate == 1.0 {
             assert!(m.shell_plastic_strain(0, 0) > 0.0 && m.shell_plastic_strain(500, 2) > 0.0);
         }
-        g.bench_function(label, |bch| {
-            bch.iter(|| black_box(m.update_internal_forces(dt)).unwrap())
-        });
+        g.bench_function(label, |bch| bch.iter(|| black_box(m.update_internal_forces(dt)).unwrap()));
     }
     g.finish();
 }
 
 fn hexes(c: &mut Criterion) {
-    let bm = BoxMesh {
-        nx: 16,
-        ny: 16,
-        nz: 8,
-        size: [1.0, 1.0, 0.5],
-        origin: [0.0; 3],
-    };
+    let bm = BoxMesh { nx: 16, ny: 16, nz: 8, size: [1.0, 1.0, 0.5], origin: [0.0; 3] };
     let mut b = ModelBuilder::new();
     let s = b.add_solid_section("water", Hourglass::Viscous(0.1));
     bm.add_to(&mut b, s).unwrap();
@@ -93,9 +62,7 @@ fn hexes(c: &mut Criterion) {
     }
     let mut g = c.benchmark_group("hex8");
     g.throughput(Throughput::Elements((bm.nx * bm.ny * bm.nz) as u64));
-    g.bench_function("elastic_fluid", |bch| {
-        bch.iter(|| black_box(m.update_internal_forces(1e-5)).unwrap())
-    });
+    g.bench_function("elastic_fluid", |bch| bch.iter(|| black_box(m.update_internal_forces(1e-5)).unwrap()));
     g.finish();
 }
 
@@ -132,9 +99,7 @@ fn beams(c: &mut Criterion) {
     assert!(f.fibre_plastic_strain(n / 2, 0) > 0.0);
     let mut g = c.benchmark_group("beam2d");
     g.throughput(Throughput::Elements(n as u64));
-    g.bench_function("strip_j2_5ip_step", |bch| {
-        bch.iter(|| black_box(f.step(1e-3)).unwrap())
-    });
+    g.bench_function("strip_j2_5ip_step", |bch| bch.iter(|| black_box(f.step(1e-3)).unwrap()));
     g.finish();
 }
 

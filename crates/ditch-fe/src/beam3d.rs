@@ -144,10 +144,5 @@ pub(crate) fn beam3d(
     let f2 = e1 * n + e2c * v2 + e3c * v3;
     let mb = e1 * t + e2c * m2 + e3c * m3;
     let ms = (e2c * v3 - e3c * v2) * (0.5 * l);
-    Some(Beam3Out {
-        f: [-f2, f2],
-        m: [ms - mb, ms + mb],
-        de,
-        dt: l / sc.c,
-    })
+    Some(Beam3Out { f: [-f2, f2], m: [ms - mb, ms + mb], de, dt: l / sc.c })
 }

@@ -109,13 +109,7 @@ fn plate_model(
     hg: Hourglass,
     support: PlateSupport,
 ) -> Result<(Model, PlateMesh), FeError> {
-    let mesh = PlateMesh {
-        nx: n,
-        ny: n,
-        lx: a,
-        ly: a,
-        origin: [0.0; 3],
-    };
+    let mesh = PlateMesh { nx: n, ny: n, lx: a, ly: a, origin: [0.0; 3] };
     let mut b = ModelBuilder::new();
     b.add_material(mat.clone());
     let s = b.add_shell_section(ShellSection {
@@ -150,20 +144,10 @@ fn plate_model(
 /// Square plate under uniform pressure by dynamic relaxation, plus the faer solve.
 pub fn plate_static(c: &PlateCase) -> Result<PlateResult, FeError> {
     if c.n % 2 != 0 {
-        return Err(FeError::Mesh(
-            "plate case needs an even n (centre node)".into(),
-        ));
+        return Err(FeError::Mesh("plate case needs an even n (centre node)".into()));
     }
     let mat = Material::elastic("plate", c.density, c.young, c.poisson);
-    let (mut m, mesh) = plate_model(
-        c.n,
-        c.side,
-        c.thickness,
-        &mat,
-        c.integration_points,
-        c.hourglass,
-        c.support,
-    )?;
+    let (mut m, mesh) = plate_model(c.n, c.side, c.thickness, &mat, c.integration_points, c.hourglass, c.support)?;
     let d = c.young * c.thickness.powi(3) / (12.0 * (1.0 - c.poisson * c.poisson));
     let lam = match c.support {
         PlateSupport::Clamped => 35.99,
@@ -190,15 +174,7 @@ pub fn plate_static(c: &PlateCase) -> Result<PlateResult, FeError> {
     }
     let scale = d / (c.pressure * c.side.powi(4));
     let coeff = m.displacement(centre).z.abs() * scale;
-    let (mut m0, _) = plate_model(
-        c.n,
-        c.side,
-        c.thickness,
-        &mat,
-        c.integration_points,
-        c.hourglass,
-        c.support,
-    )?;
+    let (mut m0, _) = plate_model(c.n, c.side, c.thickness, &mat, c.integration_points, c.hourglass, c.support)?;
     m0.set_pressure_all(c.pressure);
     let u = reference::static_solve(&m0)?;
     let reference_coeff = u[centre].0.z.abs() * scale;
@@ -206,13 +182,7 @@ pub fn plate_static(c: &PlateCase) -> Result<PlateResult, FeError> {
         PlateSupport::Clamped => CLAMPED_COEFF,
         PlateSupport::Simple => SIMPLE_COEFF,
     };
-    Ok(PlateResult {
-        coeff,
-        reference_coeff,
-        error: coeff / exact - 1.0,
-        steps,
-        elements: m.n_shells(),
-    })
+    Ok(PlateResult { coeff, reference_coeff, error: coeff / exact - 1.0, steps, elements: m.n_shells() })
 }
 
 /// Simply supported square plate in free vibration (first mode).
@@ -286,15 +256,8 @@ pub struct VibrationResult {
 /// Free vibration from an initial velocity in the first-mode shape.
 pub fn plate_vibration(c: &VibrationCase) -> Result<VibrationResult, FeError> {
     let mat = Material::elastic("plate", c.density, c.young, c.poisson);
-    let (mut m, mesh) = plate_model(
-        c.n,
-        c.side,
-        c.thickness,
-        &mat,
-        c.integration_points,
-        c.hourglass,
-        PlateSupport::Simple,
-    )?;
+    let (mut m, mesh) =
+        plate_model(c.n, c.side, c.thickness, &mat, c.integration_points, c.hourglass, PlateSupport::Simple)?;
     for j in 0..=c.n {
         for i in 0..=c.n {
             let p = mesh.position(i, j);
@@ -324,9 +287,7 @@ pub fn plate_vibration(c: &VibrationCase) -> Result<VibrationResult, FeError> {
         hg_max = hg_max.max(e.hourglass.abs());
     }
     if crossings.len() < 3 {
-        return Err(FeError::Solve(
-            "too few zero crossings to measure a frequency".into(),
-        ));
+        return Err(FeError::Solve("too few zero crossings to measure a frequency".into()));
     }
     let k = crossings.len() - 1;
     let frequency = 0.5 * k as f64 / (crossings[k] - crossings[0]);
@@ -343,15 +304,7 @@ pub fn plate_vibration(c: &VibrationCase) -> Result<VibrationResult, FeError> {
 /// First natural frequency of the same mesh from the faer eigen solve (Hz).
 pub fn plate_modal(c: &VibrationCase) -> Result<f64, FeError> {
     let mat = Material::elastic("plate", c.density, c.young, c.poisson);
-    let (m, _) = plate_model(
-        c.n,
-        c.side,
-        c.thickness,
-        &mat,
-        c.integration_points,
-        c.hourglass,
-        PlateSupport::Simple,
-    )?;
+    let (m, _) = plate_model(c.n, c.side, c.thickness, &mat, c.integration_points, c.hourglass, PlateSupport::Simple)?;
     Ok(reference::natural_frequencies(&m, 1)?[0])
 }
 
@@ -452,8 +405,7 @@ pub fn cantilever_2d(c: &CantileverCase) -> Result<CantileverResult, FeError> {
     })?;
     let exact = c.load * c.length.powi(3) / (3.0 * e_eff * i);
     let le = c.length / c.elements as f64;
-    let z =
-        0.5 * c.thickness * crate::shell::gauss(c.integration_points).0[c.integration_points - 1];
+    let z = 0.5 * c.thickness * crate::shell::gauss(c.integration_points).0[c.integration_points - 1];
     let gauge = c.load * (c.length - 0.5 * le) * z / (e_eff * i);
     // the fibre strain eps = eps0 - z kappa: tension on top (z > 0) for a downward tip load
     let gauge_ratio = f.fibre_strain(0, c.integration_points - 1) / gauge;
@@ -467,11 +419,7 @@ pub fn cantilever_2d(c: &CantileverCase) -> Result<CantileverResult, FeError> {
 }
 
 /// Run `step` until the watched value settles (relative change < 1e-9 over 1000 steps).
-fn relax(
-    max: usize,
-    min: usize,
-    mut step: impl FnMut(usize) -> Result<f64, FeError>,
-) -> Result<(usize, f64), FeError> {
+fn relax(max: usize, min: usize, mut step: impl FnMut(usize) -> Result<f64, FeError>) -> Result<(usize, f64), FeError> {
     let mut last = 0.0;
     let mut w = 0.0;
     for k in 1..=max {
@@ -488,13 +436,7 @@ fn relax(
 
 /// Shell cantilever strip (Belytschko-Tsay shells, `elements` x 2), tip line load along -z.
 pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError> {
-    let mesh = PlateMesh {
-        nx: c.elements,
-        ny: 2,
-        lx: c.length,
-        ly: c.shell_width,
-        origin: [0.0; 3],
-    };
+    let mesh = PlateMesh { nx: c.elements, ny: 2, lx: c.length, ly: c.shell_width, origin: [0.0; 3] };
     let mut b = ModelBuilder::new();
     b.add_material(Material::elastic("strip", c.density, c.young, 0.0));
     let s = b.add_shell_section(ShellSection {
@@ -511,11 +453,7 @@ pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError>
     for j in 0..=2 {
         m.fix(mesh.node(0, j), dof::ALL);
     }
-    let tips = [
-        mesh.node(c.elements, 0),
-        mesh.node(c.elements, 1),
-        mesh.node(c.elements, 2),
-    ];
+    let tips = [mesh.node(c.elements, 0), mesh.node(c.elements, 1), mesh.node(c.elements, 2)];
     for (k, &n) in tips.iter().enumerate() {
         let share = if k == 1 { 0.5 } else { 0.25 };
         m.add_force(n, DVec3::new(0.0, 0.0, -c.load * share));
@@ -565,14 +503,7 @@ pub struct FirstYieldCase {
 
 impl Default for FirstYieldCase {
     fn default() -> Self {
-        Self {
-            n: 64,
-            side: 1.0,
-            thickness: 0.01,
-            young: 70e9,
-            poisson: 0.3,
-            yield_stress: 345e6,
-        }
+        Self { n: 64, side: 1.0, thickness: 0.01, young: 70e9, poisson: 0.3, yield_stress: 345e6 }
     }
 }
 
@@ -589,15 +520,7 @@ impl Default for FirstYieldCase {
 pub fn first_yield_ratio(c: &FirstYieldCase) -> Result<(f64, usize), FeError> {
     let (a, h, nu, sy) = (c.side, c.thickness, c.poisson, c.yield_stress);
     let mat = Material::elastic("plate", 2700.0, c.young, nu);
-    let (mut m, _) = plate_model(
-        c.n,
-        a,
-        h,
-        &mat,
-        3,
-        Hourglass::Stiffness(0.05),
-        PlateSupport::Clamped,
-    )?;
+    let (mut m, _) = plate_model(c.n, a, h, &mat, 3, Hourglass::Stiffness(0.05), PlateSupport::Clamped)?;
     let q = 1.0;
     m.set_pressure_all(q);
     let u = reference::static_solve(&m)?;
@@ -643,22 +566,13 @@ pub struct UniaxialResult {
 /// s_yy = 0, which makes the test quasi-static and exact.
 pub fn uniaxial_shell(mat: Material) -> Result<UniaxialResult, FeError> {
     let l = 0.01;
-    let mesh = PlateMesh {
-        nx: 1,
-        ny: 1,
-        lx: l,
-        ly: l,
-        origin: [0.0; 3],
-    };
+    let mesh = PlateMesh { nx: 1, ny: 1, lx: l, ly: l, origin: [0.0; 3] };
     let mut b = ModelBuilder::new();
     let name = mat.name.clone();
     let hard = mat
         .hardening()
         .cloned()
-        .ok_or_else(|| FeError::BadMaterial {
-            name: name.clone(),
-            why: "uniaxial test needs J2".into(),
-        })?;
+        .ok_or_else(|| FeError::BadMaterial { name: name.clone(), why: "uniaxial test needs J2".into() })?;
     let young = mat.young;
     b.add_material(mat);
     let s = b.add_shell_section(ShellSection {
@@ -693,8 +607,7 @@ pub fn uniaxial_shell(mat: Material) -> Result<UniaxialResult, FeError> {
     let targets: [f64; 3] = [0.04, 0.036, 0.08];
     let mut eps: f64 = 0.0;
     let mut uy_guess = 0.0;
-    let (mut curve, mut unload, mut reload, mut lateral): (f64, f64, f64, f64) =
-        (0.0, 0.0, 0.0, 0.0);
+    let (mut curve, mut unload, mut reload, mut lateral): (f64, f64, f64, f64) = (0.0, 0.0, 0.0, 0.0);
     let mut sig_prev = [0.0; 3];
     let mut ep_prev = 0.0;
     let mut steps = 0;
@@ -780,14 +693,7 @@ impl CaseMetric {
         }
     }
     fn report(name: &str, value: f64, unit: &str, reference: &str) -> Self {
-        Self {
-            name: name.into(),
-            value,
-            limit: None,
-            at_most: true,
-            unit: unit.into(),
-            reference: reference.into(),
-        }
+        Self { name: name.into(), value, limit: None, at_most: true, unit: unit.into(), reference: reference.into() }
     }
 }
 
@@ -822,16 +728,10 @@ fn parse<T: for<'de> Deserialize<'de>>(name: &str, text: &str) -> Result<T, Stri
 /// Parse (only) the RON text of an fe_ case: checks a case file without running it.
 pub fn check_case(name: &str, text: &str) -> Result<(), String> {
     match name {
-        "fe_clamped_plate" | "fe_simply_supported_plate" => {
-            parse::<PlateCase>(name, text).map(|_| ())
-        }
+        "fe_clamped_plate" | "fe_simply_supported_plate" => parse::<PlateCase>(name, text).map(|_| ()),
         "fe_plate_frequency" => parse::<VibrationCase>(name, text).map(|_| ()),
-        "fe_cantilever_beam" | "fe_cantilever_shell" => {
-            parse::<CantileverCase>(name, text).map(|_| ())
-        }
-        "fe_uniaxial_hardening" => {
-            parse::<Material>(name, text).and_then(|m| m.validate().map_err(|e| e.to_string()))
-        }
+        "fe_cantilever_beam" | "fe_cantilever_shell" => parse::<CantileverCase>(name, text).map(|_| ()),
+        "fe_uniaxial_hardening" => parse::<Material>(name, text).and_then(|m| m.validate().map_err(|e| e.to_string())),
         "fe_clamped_plate_first_yield" => parse::<FirstYieldCase>(name, text).map(|_| ()),
         _ => Err(format!("not an fe case: {name}")),
     }
@@ -848,13 +748,7 @@ pub fn run_case(name: &str, ron_text: &str, quick: bool) -> Option<Result<CaseOu
 
 fn cantilever_metrics(r: &CantileverResult, limit: f64, src: &str) -> Vec<CaseMetric> {
     vec![
-        CaseMetric::at_most(
-            "tip_deflection_error",
-            (r.ratio - 1.0).abs(),
-            limit,
-            "-",
-            src,
-        ),
+        CaseMetric::at_most("tip_deflection_error", (r.ratio - 1.0).abs(), limit, "-", src),
         CaseMetric::at_most(
             "dr_vs_implicit_same_mesh",
             (r.ratio / r.reference_ratio - 1.0).abs(),
@@ -879,14 +773,8 @@ fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, St
             let c: PlateCase = parse(name, text)?;
             let r = plate_static(&c).map_err(e2s)?;
             let (exact, src) = match c.support {
-                PlateSupport::Clamped => (
-                    CLAMPED_COEFF,
-                    "Taylor & Govindjee 2004: 0.001265319 q a^4/D",
-                ),
-                PlateSupport::Simple => (
-                    SIMPLE_COEFF,
-                    "Timoshenko & Woinowsky-Krieger 1959: 0.0040624 q a^4/D",
-                ),
+                PlateSupport::Clamped => (CLAMPED_COEFF, "Taylor & Govindjee 2004: 0.001265319 q a^4/D"),
+                PlateSupport::Simple => (SIMPLE_COEFF, "Timoshenko & Woinowsky-Krieger 1959: 0.0040624 q a^4/D"),
             };
             Ok(CaseOutcome {
                 dim: 3,
@@ -901,12 +789,7 @@ fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, St
                         "-",
                         "faer sparse Cholesky, same mesh",
                     ),
-                    CaseMetric::report(
-                        "centre_coefficient",
-                        r.coeff,
-                        "q a^4/D",
-                        &format!("analytic {exact}"),
-                    ),
+                    CaseMetric::report("centre_coefficient", r.coeff, "q a^4/D", &format!("analytic {exact}")),
                 ],
             })
         }
@@ -928,20 +811,8 @@ fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, St
                         "-",
                         "Kirchhoff f11 = 48.41 Hz (plate_benchmarks.csv)",
                     ),
-                    CaseMetric::at_most(
-                        "energy_drift",
-                        r.energy_drift,
-                        0.01,
-                        "E/E0",
-                        "energy balance, issue 3",
-                    ),
-                    CaseMetric::at_most(
-                        "hourglass_over_internal",
-                        r.hourglass_ratio,
-                        0.05,
-                        "-",
-                        "issue 3",
-                    ),
+                    CaseMetric::at_most("energy_drift", r.energy_drift, 0.01, "E/E0", "energy balance, issue 3"),
+                    CaseMetric::at_most("hourglass_over_internal", r.hourglass_ratio, 0.05, "-", "issue 3"),
                     CaseMetric::report("first_frequency", r.frequency, "Hz", "48.41 Hz"),
                 ],
             })
@@ -990,27 +861,9 @@ fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, St
                 elements: 1,
                 steps: r.steps,
                 metrics: vec![
-                    CaseMetric::at_most(
-                        "curve_error",
-                        r.curve_error,
-                        1e-6,
-                        "sigma/sigma_y",
-                        "input hardening curve",
-                    ),
-                    CaseMetric::at_most(
-                        "unloading_error",
-                        r.unload_error,
-                        1e-6,
-                        "sigma/sigma_y",
-                        "elastic slope E",
-                    ),
-                    CaseMetric::at_most(
-                        "reloading_error",
-                        r.reload_error,
-                        1e-6,
-                        "sigma/sigma_y",
-                        "elastic slope E",
-                    ),
+                    CaseMetric::at_most("curve_error", r.curve_error, 1e-6, "sigma/sigma_y", "input hardening curve"),
+                    CaseMetric::at_most("unloading_error", r.unload_error, 1e-6, "sigma/sigma_y", "elastic slope E"),
+                    CaseMetric::at_most("reloading_error", r.reload_error, 1e-6, "sigma/sigma_y", "elastic slope E"),
                 ],
             })
         }

@@ -97,15 +97,7 @@ pub(crate) fn exp_so3(phi: DVec3) -> DMat3 {
 /// Axial spring-damper: returns the force on node b (node a gets the opposite) and
 /// the current length.
 #[inline]
-pub(crate) fn spring_force(
-    xa: DVec3,
-    xb: DVec3,
-    va: DVec3,
-    vb: DVec3,
-    l0: f64,
-    k: f64,
-    c: f64,
-) -> (DVec3, f64) {
+pub(crate) fn spring_force(xa: DVec3, xb: DVec3, va: DVec3, vb: DVec3, l0: f64, k: f64, c: f64) -> (DVec3, f64) {
     let d = xb - xa;
     let l = d.length();
     if l <= 0.0 {
@@ -141,15 +133,7 @@ mod tests {
         assert!((r * DVec3::X - DVec3::Y).length() < 1e-15);
         // omega^2 = 4 (1/2 + 1/2) = 4: dt = 2 / omega = 1
         assert!((discrete_dt(4.0, 0.0, 2.0, 2.0) - 1.0).abs() < 1e-15);
-        let (f, l) = spring_force(
-            DVec3::ZERO,
-            DVec3::new(2.0, 0.0, 0.0),
-            DVec3::ZERO,
-            DVec3::ZERO,
-            1.0,
-            10.0,
-            0.0,
-        );
+        let (f, l) = spring_force(DVec3::ZERO, DVec3::new(2.0, 0.0, 0.0), DVec3::ZERO, DVec3::ZERO, 1.0, 10.0, 0.0);
         assert_eq!(l, 2.0);
         assert_eq!(f, DVec3::new(-10.0, 0.0, 0.0));
     }

@@ -126,9 +126,7 @@ impl Frame2dBuilder {
     }
     /// A straight line of `n` beams from `a` to `b`; returns the node ids.
     pub fn add_line(&mut self, a: DVec2, b: DVec2, n: usize, section: usize) -> Vec<usize> {
-        let ids: Vec<usize> = (0..=n)
-            .map(|i| self.add_node(a + (b - a) * (i as f64 / n as f64)))
-            .collect();
+        let ids: Vec<usize> = (0..=n).map(|i| self.add_node(a + (b - a) * (i as f64 / n as f64))).collect();
         for i in 0..n {
             self.add_beam([ids[i], ids[i + 1]], section);
         }
@@ -141,21 +139,14 @@ impl Frame2dBuilder {
         let mut materials: Vec<Material> = Vec::new();
         let mut secs = Vec::new();
         for (si, s) in self.sections.iter().enumerate() {
-            let first = self
-                .beams
-                .iter()
-                .position(|e| e.1 == si)
-                .unwrap_or(usize::MAX);
+            let first = self.beams.iter().position(|e| e.1 == si).unwrap_or(usize::MAX);
             let m = match self.materials.iter().rev().find(|m| m.name == s.material) {
                 Some(m) => m.clone(),
                 None => Material::preset(&s.material)?,
             };
             m.validate()?;
             if matches!(m.model, MaterialModel::ElasticFluid { .. }) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: "beams need a solid material".into(),
-                });
+                return Err(FeError::BadSection { element: first, why: "beams need a solid material".into() });
             }
             if !(s.thickness > 0.0 && s.thickness.is_finite()) {
                 return Err(FeError::BadSection {
@@ -164,10 +155,7 @@ impl Frame2dBuilder {
                 });
             }
             if !(s.width > 0.0 && s.width.is_finite()) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("width {} must be > 0", s.width),
-                });
+                return Err(FeError::BadSection { element: first, why: format!("width {} must be > 0", s.width) });
             }
             if !(1..=MAX_IP).contains(&s.integration_points) {
                 return Err(FeError::BadSection {
@@ -212,27 +200,17 @@ impl Frame2dBuilder {
         let mut dir = Vec::with_capacity(ne);
         for (e, (nd, s)) in self.beams.iter().enumerate() {
             if *s >= secs.len() {
-                return Err(FeError::BadSection {
-                    element: e,
-                    why: format!("section {s} does not exist"),
-                });
+                return Err(FeError::BadSection { element: e, why: format!("section {s} does not exist") });
             }
             for &n in nd {
                 if n >= nn {
-                    return Err(FeError::NoSuchNode {
-                        element: e,
-                        node: n,
-                        n_nodes: nn,
-                    });
+                    return Err(FeError::NoSuchNode { element: e, node: n, n_nodes: nn });
                 }
             }
             let d = self.nodes[nd[1]] - self.nodes[nd[0]];
             let l = d.length();
             if !(l > 0.0) || nd[0] == nd[1] {
-                return Err(FeError::BadElement {
-                    element: e,
-                    why: "beam of zero length".into(),
-                });
+                return Err(FeError::BadElement { element: e, why: "beam of zero length".into() });
             }
             let sc = &secs[*s];
             let mn = sc.rho * sc.area * l * 0.5;
@@ -249,16 +227,10 @@ impl Frame2dBuilder {
         }
         for &(n, m, j) in &self.point_masses {
             if n >= nn {
-                return Err(FeError::BadNode {
-                    node: n,
-                    why: "point mass on a node that does not exist".into(),
-                });
+                return Err(FeError::BadNode { node: n, why: "point mass on a node that does not exist".into() });
             }
             if !(m >= 0.0 && j >= 0.0) {
-                return Err(FeError::BadNode {
-                    node: n,
-                    why: "negative point mass or inertia".into(),
-                });
+                return Err(FeError::BadNode { node: n, why: "negative point mass or inertia".into() });
             }
             mass[n] += m;
             inertia[n] += j;
@@ -434,12 +406,7 @@ pub(crate) fn beam2d(
     let m1 = mf - 0.5 * v * l0;
     let m2 = -mf - 0.5 * v * l0;
     let f2 = e1 * nf - n * ((m1 + m2) / l);
-    Some(BeamOut {
-        f: [-f2, f2],
-        m: [m1, m2],
-        de: de * l0,
-        nvm: [nf, v, mf],
-    })
+    Some(BeamOut { f: [-f2, f2], m: [m1, m2], de: de * l0, nvm: [nf, v, mf] })
 }
 
 pub(crate) struct SecConstPub<'a> {
@@ -560,10 +527,7 @@ impl Frame2d {
     /// Prescribe the velocity of DOF d (0 x, 1 z, 2 rotation).
     pub fn prescribe_velocity(&mut self, node: usize, d: usize, value: f64) -> Result<(), FeError> {
         if node >= self.x.len() || d > 2 {
-            return Err(FeError::BadNode {
-                node,
-                why: format!("cannot prescribe DOF {d}"),
-            });
+            return Err(FeError::BadNode { node, why: format!("cannot prescribe DOF {d}") });
         }
         self.pres[node] |= 1 << d;
         self.vpres[node][d] = value;
@@ -596,10 +560,7 @@ impl Frame2d {
         self.constrain_now(node);
         if !self.started {
             self.energy.initial_kinetic = (0..self.x.len())
-                .map(|i| {
-                    0.5 * (self.mass[i] * self.v[i].length_squared()
-                        + self.inertia[i] * self.w[i] * self.w[i])
-                })
+                .map(|i| 0.5 * (self.mass[i] * self.v[i].length_squared() + self.inertia[i] * self.w[i] * self.w[i]))
                 .sum();
         }
     }
@@ -609,10 +570,7 @@ impl Frame2d {
         self.constrain_now(node);
         if !self.started {
             self.energy.initial_kinetic = (0..self.x.len())
-                .map(|i| {
-                    0.5 * (self.mass[i] * self.v[i].length_squared()
-                        + self.inertia[i] * self.w[i] * self.w[i])
-                })
+                .map(|i| 0.5 * (self.mass[i] * self.v[i].length_squared() + self.inertia[i] * self.w[i] * self.w[i]))
                 .sum();
         }
     }
@@ -638,10 +596,7 @@ impl Frame2d {
         for e in 0..self.nodes.len() {
             let [a, b] = self.nodes[e].map(|n| n as usize);
             let s = &self.secs[self.sec[e] as usize];
-            let sp = SecConstPub {
-                s,
-                mat: &self.materials[s.mat],
-            };
+            let sp = SecConstPub { s, mat: &self.materials[s.mat] };
             let r = e * MAX_IP..(e + 1) * MAX_IP;
             let out = beam2d(
                 [self.x[a], self.x[b]],
@@ -654,11 +609,7 @@ impl Frame2d {
                 &mut self.ep[r.clone()],
                 &mut self.eps[r],
             )
-            .ok_or(FeError::ElementInverted {
-                element: e,
-                step: self.steps,
-                time: self.time,
-            })?;
+            .ok_or(FeError::ElementInverted { element: e, step: self.steps, time: self.time })?;
             self.f_int[a] += out.f[0];
             self.f_int[b] += out.f[1];
             self.m_int[a] += out.m[0];
@@ -769,10 +720,7 @@ impl Frame2d {
     pub(crate) fn beam_stiffness(&self, e: usize) -> [[f64; 6]; 6] {
         let [a, b] = self.beam_nodes(e);
         let s = &self.secs[self.sec[e] as usize];
-        let sp = SecConstPub {
-            s,
-            mat: &self.materials[s.mat],
-        };
+        let sp = SecConstPub { s, mat: &self.materials[s.mat] };
         let l0 = self.l0[e];
         let mut k = [[0.0; 6]; 6];
         for j in 0..6 {
@@ -792,13 +740,8 @@ impl Frame2d {
                 let mut sig = [[0.0; 2]; MAX_IP];
                 let mut ep = [0.0; MAX_IP];
                 let mut eps: Vec<f64> = self.eps[r].to_vec();
-                let out = beam2d(
-                    x, th, l0, &mut dir, &mut phi, &sp, &mut sig, &mut ep, &mut eps,
-                )
-                .expect("valid beam");
-                col[side] = [
-                    out.f[0].x, out.f[0].y, out.m[0], out.f[1].x, out.f[1].y, out.m[1],
-                ];
+                let out = beam2d(x, th, l0, &mut dir, &mut phi, &sp, &mut sig, &mut ep, &mut eps).expect("valid beam");
+                col[side] = [out.f[0].x, out.f[0].y, out.m[0], out.f[1].x, out.f[1].y, out.m[1]];
             }
             for i in 0..6 {
                 k[i][j] = (col[0][i] - col[1][i]) / (2.0 * h);
@@ -808,11 +751,7 @@ impl Frame2d {
     }
     /// Fixed and prescribed DOF masks (reference solves).
     pub(crate) fn constrained_masks(&self) -> Vec<u8> {
-        self.fixed
-            .iter()
-            .zip(&self.pres)
-            .map(|(a, b)| a | b)
-            .collect()
+        self.fixed.iter().zip(&self.pres).map(|(a, b)| a | b).collect()
     }
     /// External forces and moments.
     pub(crate) fn external_loads(&self) -> (&[DVec2], &[f64]) {

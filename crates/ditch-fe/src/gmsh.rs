@@ -54,12 +54,7 @@ impl<'a> Lines<'a> {
     }
     fn nums<T: std::str::FromStr>(&mut self) -> Result<Vec<T>, FeError> {
         let l = self.next()?;
-        l.split_whitespace()
-            .map(|w| {
-                w.parse::<T>()
-                    .map_err(|_| err(self.line, &format!("bad number `{w}`")))
-            })
-            .collect()
+        l.split_whitespace().map(|w| w.parse::<T>().map_err(|_| err(self.line, &format!("bad number `{w}`")))).collect()
     }
 }
 
@@ -67,10 +62,7 @@ impl GmshMesh {
     /// Parse the text of a version-4 ASCII `.msh` file.
     pub fn parse(text: &str) -> Result<Self, FeError> {
         let mut m = GmshMesh::default();
-        let mut l = Lines {
-            it: text.lines().enumerate(),
-            line: 0,
-        };
+        let mut l = Lines { it: text.lines().enumerate(), line: 0 };
         // entity (dim, tag) -> first physical tag
         let mut phys: HashMap<(i32, i32), i32> = HashMap::new();
         let mut tag_to_id: HashMap<usize, usize> = HashMap::new();
@@ -80,10 +72,8 @@ impl GmshMesh {
                 "$MeshFormat" => {
                     let f = l.next()?;
                     let mut w = f.split_whitespace();
-                    let ver: f64 = w
-                        .next()
-                        .and_then(|v| v.parse().ok())
-                        .ok_or_else(|| err(l.line, "bad $MeshFormat"))?;
+                    let ver: f64 =
+                        w.next().and_then(|v| v.parse().ok()).ok_or_else(|| err(l.line, "bad $MeshFormat"))?;
                     let ftype: i32 = w.next().and_then(|v| v.parse().ok()).unwrap_or(-1);
                     if !(4.0..5.0).contains(&ver) {
                         return Err(err(l.line, &format!("version {ver}: only MSH 4 is read")));
@@ -99,10 +89,8 @@ impl GmshMesh {
                     for _ in 0..n {
                         let s = l.next()?;
                         let mut w = s.splitn(3, char::is_whitespace);
-                        let d: i32 = w
-                            .next()
-                            .and_then(|v| v.parse().ok())
-                            .ok_or_else(|| err(l.line, "bad physical name"))?;
+                        let d: i32 =
+                            w.next().and_then(|v| v.parse().ok()).ok_or_else(|| err(l.line, "bad physical name"))?;
                         let t: i32 = w
                             .next()
                             .and_then(|v| v.trim().parse().ok())
@@ -178,10 +166,7 @@ impl GmshMesh {
                                     .iter()
                                     .map(|t| {
                                         tag_to_id.get(t).copied().ok_or_else(|| {
-                                            err(
-                                                line,
-                                                &format!("element {}: unknown node tag {t}", v[0]),
-                                            )
+                                            err(line, &format!("element {}: unknown node tag {t}", v[0]))
                                         })
                                     })
                                     .collect()
@@ -225,17 +210,13 @@ impl GmshMesh {
 
     /// Read a `.msh` file.
     pub fn read(path: &std::path::Path) -> Result<Self, FeError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| FeError::Mesh(format!("{}: {e}", path.display())))?;
+        let text = std::fs::read_to_string(path).map_err(|e| FeError::Mesh(format!("{}: {e}", path.display())))?;
         Self::parse(&text)
     }
 
     /// Tag of a physical group by name.
     pub fn physical(&self, name: &str) -> Option<i32> {
-        self.physical_names
-            .iter()
-            .find(|p| p.2 == name)
-            .map(|p| p.1)
+        self.physical_names.iter().find(|p| p.2 == name).map(|p| p.1)
     }
 
     /// Add nodes, quads (as shells) and hexes to a builder: `shell_section(part)` and
@@ -272,11 +253,7 @@ impl GmshMesh {
 
 fn expect(l: &mut Lines<'_>, end: &str) -> Result<(), FeError> {
     let s = l.next()?;
-    if s == end {
-        Ok(())
-    } else {
-        Err(err(l.line, &format!("expected {end}, found `{s}`")))
-    }
+    if s == end { Ok(()) } else { Err(err(l.line, &format!("expected {end}, found `{s}`"))) }
 }
 
 #[cfg(test)]
@@ -349,18 +326,8 @@ $EndElements
     #[test]
     fn rejects_old_format_and_bad_tags() {
         let old = SQUARE.replace("4.1 0 8", "2.2 0 8");
-        assert!(
-            GmshMesh::parse(&old)
-                .unwrap_err()
-                .to_string()
-                .contains("MSH 4")
-        );
+        assert!(GmshMesh::parse(&old).unwrap_err().to_string().contains("MSH 4"));
         let bad = SQUARE.replace("4 5 6 9 8", "4 5 6 99 8");
-        assert!(
-            GmshMesh::parse(&bad)
-                .unwrap_err()
-                .to_string()
-                .contains("unknown node tag 99")
-        );
+        assert!(GmshMesh::parse(&bad).unwrap_err().to_string().contains("unknown node tag 99"));
     }
 }

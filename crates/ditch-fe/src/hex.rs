@@ -38,14 +38,8 @@ const HG: [[f64; 8]; 4] = [
     [-1., 1., -1., 1., 1., -1., 1., -1.],
 ];
 /// Faces with outward normals (right-hand rule).
-pub(crate) const FACES: [[usize; 4]; 6] = [
-    [0, 3, 2, 1],
-    [4, 5, 6, 7],
-    [0, 1, 5, 4],
-    [1, 2, 6, 5],
-    [2, 3, 7, 6],
-    [3, 0, 4, 7],
-];
+pub(crate) const FACES: [[usize; 4]; 6] =
+    [[0, 3, 2, 1], [4, 5, 6, 7], [0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7]];
 
 /// Section constants of a hex.
 #[derive(Clone, Debug)]
@@ -63,10 +57,7 @@ pub(crate) struct HexConst {
 impl HexConst {
     pub fn new(m: &Material, hg: Hourglass) -> Self {
         match &m.model {
-            MaterialModel::ElasticFluid {
-                sound_speed,
-                viscosity,
-            } => Self {
+            MaterialModel::ElasticFluid { sound_speed, viscosity } => Self {
                 rho: m.density,
                 lambda: m.bulk_modulus(),
                 mu: 0.0,
@@ -130,16 +121,8 @@ fn geom(x: &[DVec3; 8]) -> Option<HexGeom> {
 pub(crate) fn check_initial(x: &[DVec3; 8]) -> Result<f64, &'static str> {
     let g = geom(x).ok_or("hex with non-positive Jacobian at the centre")?;
     // corner Jacobians: edges to the three neighbours
-    const NB: [[usize; 3]; 8] = [
-        [1, 3, 4],
-        [2, 0, 5],
-        [3, 1, 6],
-        [0, 2, 7],
-        [7, 5, 0],
-        [4, 6, 1],
-        [5, 7, 2],
-        [6, 4, 3],
-    ];
+    const NB: [[usize; 3]; 8] =
+        [[1, 3, 4], [2, 0, 5], [3, 1, 6], [0, 2, 7], [7, 5, 0], [4, 6, 1], [5, 7, 2], [6, 4, 3]];
     for i in 0..8 {
         let [a, b, c] = NB[i];
         let d = (x[a] - x[i]).cross(x[b] - x[i]).dot(x[c] - x[i]);
@@ -162,12 +145,7 @@ pub(crate) fn hex8(
     hq: &mut [f64; 12],
 ) -> Option<HexOut> {
     let gc = geom(x)?;
-    let mut out = HexOut {
-        f: [DVec3::ZERO; 8],
-        de_int: 0.0,
-        de_hg: 0.0,
-        dt: 0.0,
-    };
+    let mut out = HexOut { f: [DVec3::ZERO; 8], de_int: 0.0, de_hg: 0.0, dt: 0.0 };
     let bb: f64 = gc.b.iter().map(|b| b.length_squared()).sum();
     let gam = |g: &HexGeom| -> [[f64; 8]; 4] {
         let mut out = [[0.0; 8]; 4];
@@ -194,9 +172,7 @@ pub(crate) fn hex8(
         }
         let d = (l + l.transpose()) * 0.5;
         let wsp = (l - l.transpose()) * 0.5;
-        let s = DMat3::from_cols_array(&[
-            sig[0], sig[3], sig[5], sig[3], sig[1], sig[4], sig[5], sig[4], sig[2],
-        ]);
+        let s = DMat3::from_cols_array(&[sig[0], sig[3], sig[5], sig[3], sig[1], sig[4], sig[5], sig[4], sig[2]]);
         let trd = d.x_axis.x + d.y_axis.y + d.z_axis.z;
         let sn = if hc.fluid {
             // pressure rate K tr D; viscous deviatoric part recomputed each step
@@ -207,18 +183,9 @@ pub(crate) fn hex8(
             let rot = wsp * s - s * wsp;
             s + (rot + DMat3::IDENTITY * (hc.lambda * trd) + d * (2.0 * hc.mu)) * dt
         };
-        let dd = |m: &DMat3| -> f64 {
-            m.x_axis.dot(d.x_axis) + m.y_axis.dot(d.y_axis) + m.z_axis.dot(d.z_axis)
-        };
+        let dd = |m: &DMat3| -> f64 { m.x_axis.dot(d.x_axis) + m.y_axis.dot(d.y_axis) + m.z_axis.dot(d.z_axis) };
         out.de_int = 0.5 * (dd(&s) + dd(&sn)) * dt * gm.vol;
-        *sig = [
-            sn.x_axis.x,
-            sn.y_axis.y,
-            sn.z_axis.z,
-            sn.y_axis.x,
-            sn.z_axis.y,
-            sn.z_axis.x,
-        ];
+        *sig = [sn.x_axis.x, sn.y_axis.y, sn.z_axis.z, sn.y_axis.x, sn.z_axis.y, sn.z_axis.x];
         // hourglass
         let gamm = gam(&gm);
         let mut q = [0.0; 12];
@@ -248,9 +215,7 @@ pub(crate) fn hex8(
             }
         }
     }
-    let s = DMat3::from_cols_array(&[
-        sig[0], sig[3], sig[5], sig[3], sig[1], sig[4], sig[5], sig[4], sig[2],
-    ]);
+    let s = DMat3::from_cols_array(&[sig[0], sig[3], sig[5], sig[3], sig[1], sig[4], sig[5], sig[4], sig[2]]);
     for i in 0..8 {
         let mut f = s * gc.b[i] * gc.vol;
         for a in 0..4 {

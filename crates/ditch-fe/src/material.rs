@@ -55,14 +55,8 @@ impl Hardening {
     #[inline]
     pub fn eval(&self, ep: f64) -> (f64, f64) {
         match self {
-            Hardening::Linear {
-                yield_stress,
-                modulus,
-            } => (yield_stress + modulus * ep, *modulus),
-            Hardening::Piecewise {
-                plastic_strain: e,
-                stress: s,
-            } => {
+            Hardening::Linear { yield_stress, modulus } => (yield_stress + modulus * ep, *modulus),
+            Hardening::Piecewise { plastic_strain: e, stress: s } => {
                 let n = e.len();
                 if n == 1 {
                     return (s[0], 0.0);
@@ -85,37 +79,20 @@ impl Hardening {
 
     /// Power law with the offset chosen so that the initial yield stress is `sigma_y0`.
     pub fn power_from_yield(k: f64, n: f64, sigma_y0: f64) -> Self {
-        Hardening::Power {
-            k,
-            n,
-            eps0: (sigma_y0 / k).powf(1.0 / n),
-        }
+        Hardening::Power { k, n, eps0: (sigma_y0 / k).powf(1.0 / n) }
     }
 
     fn validate(&self, name: &str) -> Result<(), FeError> {
-        let bad = |why: &str| {
-            Err(FeError::BadMaterial {
-                name: name.into(),
-                why: why.into(),
-            })
-        };
+        let bad = |why: &str| Err(FeError::BadMaterial { name: name.into(), why: why.into() });
         match self {
-            Hardening::Linear {
-                yield_stress,
-                modulus,
-            } => {
+            Hardening::Linear { yield_stress, modulus } => {
                 if !(*yield_stress > 0.0) || !modulus.is_finite() {
                     return bad("linear hardening needs yield_stress > 0 and a finite modulus");
                 }
             }
-            Hardening::Piecewise {
-                plastic_strain,
-                stress,
-            } => {
+            Hardening::Piecewise { plastic_strain, stress } => {
                 if plastic_strain.is_empty() || plastic_strain.len() != stress.len() {
-                    return bad(
-                        "piecewise curve needs equal, non-empty plastic_strain and stress lists",
-                    );
+                    return bad("piecewise curve needs equal, non-empty plastic_strain and stress lists");
                 }
                 if plastic_strain[0] != 0.0 {
                     return bad("piecewise curve must start at plastic strain 0");
@@ -180,24 +157,12 @@ pub const PRESETS: &[&str] = &["al2024_t3", "al2024_t3_elastic", "steel", "water
 impl Material {
     /// Isotropic linear elastic material.
     pub fn elastic(name: &str, density: f64, young: f64, poisson: f64) -> Self {
-        Self {
-            name: name.into(),
-            density,
-            young,
-            poisson,
-            model: MaterialModel::Elastic,
-        }
+        Self { name: name.into(), density, young, poisson, model: MaterialModel::Elastic }
     }
 
     /// J2 elastic-plastic material.
     pub fn j2(name: &str, density: f64, young: f64, poisson: f64, hardening: Hardening) -> Self {
-        Self {
-            name: name.into(),
-            density,
-            young,
-            poisson,
-            model: MaterialModel::J2 { hardening },
-        }
+        Self { name: name.into(), density, young, poisson, model: MaterialModel::J2 { hardening } }
     }
 
     /// A named preset (see [`PRESETS`]); unknown names give [`FeError::UnknownMaterial`].
@@ -215,10 +180,7 @@ impl Material {
                 2780.0,
                 73.1e9,
                 0.33,
-                Hardening::Linear {
-                    yield_stress: 345e6,
-                    modulus: (483e6 - 345e6) / 0.18,
-                },
+                Hardening::Linear { yield_stress: 345e6, modulus: (483e6 - 345e6) / 0.18 },
             )),
             "al2024_t3_elastic" => Ok(Self::elastic(name, 2780.0, 73.1e9, 0.33)),
             "steel" => Ok(Self::elastic(name, 7850.0, 210e9, 0.3)),
@@ -227,34 +189,20 @@ impl Material {
                 density: 1000.0,
                 young: 0.0,
                 poisson: 0.0,
-                model: MaterialModel::ElasticFluid {
-                    sound_speed: 1480.0,
-                    viscosity: 0.0,
-                },
+                model: MaterialModel::ElasticFluid { sound_speed: 1480.0, viscosity: 0.0 },
             }),
-            _ => Err(FeError::UnknownMaterial {
-                name: name.into(),
-                known: PRESETS.join(", "),
-            }),
+            _ => Err(FeError::UnknownMaterial { name: name.into(), known: PRESETS.join(", ") }),
         }
     }
 
     /// Check the parameters; errors name the material.
     pub fn validate(&self) -> Result<(), FeError> {
-        let bad = |why: &str| {
-            Err(FeError::BadMaterial {
-                name: self.name.clone(),
-                why: why.into(),
-            })
-        };
+        let bad = |why: &str| Err(FeError::BadMaterial { name: self.name.clone(), why: why.into() });
         if !(self.density > 0.0 && self.density.is_finite()) {
             return bad("density must be > 0");
         }
         match &self.model {
-            MaterialModel::ElasticFluid {
-                sound_speed,
-                viscosity,
-            } => {
+            MaterialModel::ElasticFluid { sound_speed, viscosity } => {
                 if !(*sound_speed > 0.0 && *viscosity >= 0.0) {
                     return bad("elastic fluid needs sound_speed > 0 and viscosity >= 0");
                 }
@@ -283,9 +231,7 @@ impl Material {
     /// Bulk modulus: E / (3 (1 - 2 nu)), or rho c^2 for the elastic fluid.
     pub fn bulk_modulus(&self) -> f64 {
         match &self.model {
-            MaterialModel::ElasticFluid { sound_speed, .. } => {
-                self.density * sound_speed * sound_speed
-            }
+            MaterialModel::ElasticFluid { sound_speed, .. } => self.density * sound_speed * sound_speed,
             _ => self.young / (3.0 * (1.0 - 2.0 * self.poisson)),
         }
     }
@@ -327,29 +273,14 @@ impl Material {
         let e = self.young;
         let nu = self.poisson;
         let c11 = e / (1.0 - nu * nu);
-        ElasticConst {
-            c11,
-            c12: nu * c11,
-            g: 0.5 * e / (1.0 + nu),
-            ce: e / (3.0 * (1.0 - nu)),
-        }
+        ElasticConst { c11, c12: nu * c11, g: 0.5 * e / (1.0 + nu), ce: e / (3.0 * (1.0 - nu)) }
     }
 
     /// [`Material::plane_stress_update`] with precomputed constants.
     #[inline]
-    pub fn plane_stress_update_k(
-        &self,
-        k: &ElasticConst,
-        sig: &mut [f64; 3],
-        ep: &mut f64,
-        de: [f64; 3],
-    ) {
+    pub fn plane_stress_update_k(&self, k: &ElasticConst, sig: &mut [f64; 3], ep: &mut f64, de: [f64; 3]) {
         let (c11, c12, g, ce) = (k.c11, k.c12, k.g, k.ce);
-        let t = [
-            sig[0] + c11 * de[0] + c12 * de[1],
-            sig[1] + c12 * de[0] + c11 * de[1],
-            sig[2] + g * de[2],
-        ];
+        let t = [sig[0] + c11 * de[0] + c12 * de[1], sig[1] + c12 * de[0] + c11 * de[1], sig[2] + g * de[2]];
         let hard = match &self.model {
             MaterialModel::J2 { hardening } => hardening,
             _ => {
@@ -404,11 +335,7 @@ impl Material {
             }
             let mut next = if df < 0.0 { dg - f / df } else { f64::NAN };
             if !(next > lo && next < hi) {
-                next = if hi.is_finite() {
-                    0.5 * (lo + hi)
-                } else {
-                    2.0 * dg.max(1e-300)
-                };
+                next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * dg.max(1e-300) };
             }
             if f.abs() <= 1e-16 * sy {
                 break;
@@ -537,10 +464,7 @@ mod tests {
 
     #[test]
     fn piecewise_and_power_curves() {
-        let h = Hardening::Piecewise {
-            plastic_strain: vec![0.0, 0.1, 0.2],
-            stress: vec![100.0, 200.0, 250.0],
-        };
+        let h = Hardening::Piecewise { plastic_strain: vec![0.0, 0.1, 0.2], stress: vec![100.0, 200.0, 250.0] };
         assert_eq!(h.eval(0.05), (150.0, 1000.0));
         assert_eq!(h.eval(0.3), (300.0, 500.0));
         let p = Hardening::power_from_yield(500e6, 0.2, 300e6);

@@ -28,13 +28,7 @@ pub struct PlateMesh {
 
 impl Default for PlateMesh {
     fn default() -> Self {
-        Self {
-            nx: 8,
-            ny: 8,
-            lx: 1.0,
-            ly: 1.0,
-            origin: [0.0; 3],
-        }
+        Self { nx: 8, ny: 8, lx: 1.0, ly: 1.0, origin: [0.0; 3] }
     }
 }
 
@@ -46,11 +40,7 @@ impl PlateMesh {
     /// Position of node (i, j).
     pub fn position(&self, i: usize, j: usize) -> DVec3 {
         DVec3::from_array(self.origin)
-            + DVec3::new(
-                self.lx * i as f64 / self.nx as f64,
-                self.ly * j as f64 / self.ny as f64,
-                0.0,
-            )
+            + DVec3::new(self.lx * i as f64 / self.nx as f64, self.ly * j as f64 / self.ny as f64, 0.0)
     }
     /// Node count.
     pub fn n_nodes(&self) -> usize {
@@ -70,23 +60,16 @@ impl PlateMesh {
     }
     /// Nodes on the edges x = const (i = 0 or nx).
     pub fn x_edge_nodes(&self) -> Vec<usize> {
-        (0..=self.ny)
-            .flat_map(|j| [self.node(0, j), self.node(self.nx, j)])
-            .collect()
+        (0..=self.ny).flat_map(|j| [self.node(0, j), self.node(self.nx, j)]).collect()
     }
     /// Nodes on the edges y = const (j = 0 or ny).
     pub fn y_edge_nodes(&self) -> Vec<usize> {
-        (0..=self.nx)
-            .flat_map(|i| [self.node(i, 0), self.node(i, self.ny)])
-            .collect()
+        (0..=self.nx).flat_map(|i| [self.node(i, 0), self.node(i, self.ny)]).collect()
     }
     /// Add the nodes and shells to `b` with the given section; returns the first node id.
     pub fn add_to(&self, b: &mut ModelBuilder, section: usize) -> Result<usize, FeError> {
         if self.nx == 0 || self.ny == 0 || !(self.lx > 0.0 && self.ly > 0.0) {
-            return Err(FeError::Mesh(format!(
-                "plate mesh {}x{} of {} x {} m",
-                self.nx, self.ny, self.lx, self.ly
-            )));
+            return Err(FeError::Mesh(format!("plate mesh {}x{} of {} x {} m", self.nx, self.ny, self.lx, self.ly)));
         }
         let first = b.n_nodes();
         for j in 0..=self.ny {
@@ -97,21 +80,13 @@ impl PlateMesh {
         for j in 0..self.ny {
             for i in 0..self.nx {
                 let n = |i, j| first + self.node(i, j);
-                b.add_shell(
-                    [n(i, j), n(i + 1, j), n(i + 1, j + 1), n(i, j + 1)],
-                    section,
-                );
+                b.add_shell([n(i, j), n(i + 1, j), n(i + 1, j + 1), n(i, j + 1)], section);
             }
         }
         Ok(first)
     }
     /// A builder holding this plate with one section (default hourglass control).
-    pub fn builder(
-        &self,
-        thickness: f64,
-        integration_points: usize,
-        material: &str,
-    ) -> Result<ModelBuilder, FeError> {
+    pub fn builder(&self, thickness: f64, integration_points: usize, material: &str) -> Result<ModelBuilder, FeError> {
         self.builder_with(ShellSection {
             thickness,
             integration_points,
@@ -154,21 +129,14 @@ impl BoxMesh {
     /// Add nodes and hexes with the given solid section; returns the first node id.
     pub fn add_to(&self, b: &mut ModelBuilder, section: usize) -> Result<usize, FeError> {
         if self.nx == 0 || self.ny == 0 || self.nz == 0 || self.size.iter().any(|s| !(*s > 0.0)) {
-            return Err(FeError::Mesh(format!(
-                "box mesh {}x{}x{} of {:?} m",
-                self.nx, self.ny, self.nz, self.size
-            )));
+            return Err(FeError::Mesh(format!("box mesh {}x{}x{} of {:?} m", self.nx, self.ny, self.nz, self.size)));
         }
         let first = b.n_nodes();
         let o = DVec3::from_array(self.origin);
         for k in 0..=self.nz {
             for j in 0..=self.ny {
                 for i in 0..=self.nx {
-                    let f = DVec3::new(
-                        i as f64 / self.nx as f64,
-                        j as f64 / self.ny as f64,
-                        k as f64 / self.nz as f64,
-                    );
+                    let f = DVec3::new(i as f64 / self.nx as f64, j as f64 / self.ny as f64, k as f64 / self.nz as f64);
                     b.add_node(o + f * DVec3::from_array(self.size));
                 }
             }
@@ -203,11 +171,7 @@ mod tests {
 
     #[test]
     fn counts() {
-        let p = PlateMesh {
-            nx: 3,
-            ny: 2,
-            ..Default::default()
-        };
+        let p = PlateMesh { nx: 3, ny: 2, ..Default::default() };
         assert_eq!(p.n_nodes(), 12);
         assert_eq!(p.edge_nodes().len(), 10);
         let m = p.builder(0.01, 3, "steel").unwrap().build().unwrap();

@@ -67,9 +67,7 @@ pub struct Energies {
 impl Energies {
     /// `kinetic + internal + hourglass + damping - external_work - initial_kinetic`.
     pub fn balance(&self) -> f64 {
-        self.kinetic + self.internal + self.hourglass + self.damping
-            - self.external_work
-            - self.initial_kinetic
+        self.kinetic + self.internal + self.hourglass + self.damping - self.external_work - self.initial_kinetic
     }
 }
 
@@ -218,11 +216,7 @@ impl ModelBuilder {
         let mut sec_const = Vec::new();
         let mut sec_mat = Vec::new();
         for (si, s) in self.sections.iter().enumerate() {
-            let first = self
-                .shells
-                .iter()
-                .position(|e| e.1 == si)
-                .unwrap_or(usize::MAX);
+            let first = self.shells.iter().position(|e| e.1 == si).unwrap_or(usize::MAX);
             let m = self.material(&s.material)?;
             m.validate()?;
             if matches!(m.model, crate::material::MaterialModel::ElasticFluid { .. }) {
@@ -243,26 +237,16 @@ impl ModelBuilder {
                     why: format!("{} integration points (1..={MAX_IP})", s.integration_points),
                 });
             }
-            sec_const.push(ShellConst::new(
-                s.thickness,
-                s.integration_points,
-                &m,
-                s.hourglass,
-            ));
+            sec_const.push(ShellConst::new(s.thickness, s.integration_points, &m, s.hourglass));
             sec_mat.push(mat_index(m));
         }
         let mut hex_const = Vec::new();
         for (hi, (name, hg)) in self.solid_materials.iter().enumerate() {
-            let first = self
-                .hexes
-                .iter()
-                .position(|e| e.1 == hi)
-                .unwrap_or(usize::MAX);
+            let first = self.hexes.iter().position(|e| e.1 == hi).unwrap_or(usize::MAX);
             let m = self.material(name).map_err(|e| match e {
-                FeError::UnknownMaterial { name, known } => FeError::UnknownMaterial {
-                    name: format!("{name} (hex {first})"),
-                    known,
-                },
+                FeError::UnknownMaterial { name, known } => {
+                    FeError::UnknownMaterial { name: format!("{name} (hex {first})"), known }
+                }
                 e => e,
             })?;
             m.validate()?;
@@ -280,26 +264,14 @@ impl ModelBuilder {
         let mut shell_sec = Vec::with_capacity(ns);
         for (e, (nd, s)) in self.shells.iter().enumerate() {
             if *s >= sec_const.len() {
-                return Err(FeError::BadSection {
-                    element: e,
-                    why: format!("section {s} does not exist"),
-                });
+                return Err(FeError::BadSection { element: e, why: format!("section {s} does not exist") });
             }
             for &n in nd {
                 if n >= nn {
-                    return Err(FeError::NoSuchNode {
-                        element: e,
-                        node: n,
-                        n_nodes: nn,
-                    });
+                    return Err(FeError::NoSuchNode { element: e, node: n, n_nodes: nn });
                 }
             }
-            let x = [
-                self.nodes[nd[0]],
-                self.nodes[nd[1]],
-                self.nodes[nd[2]],
-                self.nodes[nd[3]],
-            ];
+            let x = [self.nodes[nd[0]], self.nodes[nd[1]], self.nodes[nd[2]], self.nodes[nd[3]]];
             let g = shell::quad_geom(&x).ok_or_else(|| FeError::BadElement {
                 element: e,
                 why: "shell with zero area, a repeated node, non-convex or bow-tie corners".into(),
@@ -315,9 +287,7 @@ impl ModelBuilder {
             let nodes_distinct: &[usize] = if tri { &nd[..3] } else { &nd[..] };
             let mut mn = sc.rho * sc.t * g.area / nodes_distinct.len() as f64;
             // mass scaling: raise the element's density so that its step reaches the target
-            let lmax = (0..4)
-                .map(|i| (x[(i + 1) % 4] - x[i]).length())
-                .fold(0.0, f64::max);
+            let lmax = (0..4).map(|i| (x[(i + 1) % 4] - x[i]).length()).fold(0.0, f64::max);
             let dte = if tri { 2.0 } else { 1.0 } * g.area / lmax / sc.c_wave;
             let mut scale = 1.0;
             if let Some(target) = self.mass_scaling {
@@ -344,25 +314,15 @@ impl ModelBuilder {
         for (e, (nd, s)) in self.hexes.iter().enumerate() {
             let id = ns + e;
             if *s >= hex_const.len() {
-                return Err(FeError::BadSection {
-                    element: id,
-                    why: format!("solid section {s} does not exist"),
-                });
+                return Err(FeError::BadSection { element: id, why: format!("solid section {s} does not exist") });
             }
             for &n in nd {
                 if n >= nn {
-                    return Err(FeError::NoSuchNode {
-                        element: id,
-                        node: n,
-                        n_nodes: nn,
-                    });
+                    return Err(FeError::NoSuchNode { element: id, node: n, n_nodes: nn });
                 }
             }
             let x: [DVec3; 8] = std::array::from_fn(|i| self.nodes[nd[i]]);
-            let vol = hex::check_initial(&x).map_err(|why| FeError::BadElement {
-                element: id,
-                why: why.into(),
-            })?;
+            let vol = hex::check_initial(&x).map_err(|why| FeError::BadElement { element: id, why: why.into() })?;
             let mut mn = hex_const[*s].rho * vol / 8.0;
             let mut amax: f64 = 0.0;
             for fc in hex::FACES {
@@ -387,16 +347,10 @@ impl ModelBuilder {
         }
         for &(n, m, j) in &self.point_masses {
             if n >= nn {
-                return Err(FeError::BadNode {
-                    node: n,
-                    why: "point mass on a node that does not exist".into(),
-                });
+                return Err(FeError::BadNode { node: n, why: "point mass on a node that does not exist".into() });
             }
             if !(m >= 0.0 && j >= 0.0) {
-                return Err(FeError::BadNode {
-                    node: n,
-                    why: "negative point mass or inertia".into(),
-                });
+                return Err(FeError::BadNode { node: n, why: "negative point mass or inertia".into() });
             }
             mass[n] += m;
             inertia[n] += j;
@@ -409,52 +363,30 @@ impl ModelBuilder {
         let mut rigid = Vec::new();
         for (bi, r) in self.rigids.iter().enumerate() {
             if r.nodes.is_empty() {
-                return Err(FeError::BadNode {
-                    node: usize::MAX,
-                    why: format!("rigid body {bi} has no nodes"),
-                });
+                return Err(FeError::BadNode { node: usize::MAX, why: format!("rigid body {bi} has no nodes") });
             }
             for &n in &r.nodes {
                 if n >= nn {
-                    return Err(FeError::BadNode {
-                        node: n,
-                        why: format!("rigid body {bi}: no such node"),
-                    });
+                    return Err(FeError::BadNode { node: n, why: format!("rigid body {bi}: no such node") });
                 }
                 if rigid_of[n] != NONE {
-                    return Err(FeError::BadNode {
-                        node: n,
-                        why: format!("in rigid bodies {} and {bi}", rigid_of[n]),
-                    });
+                    return Err(FeError::BadNode { node: n, why: format!("in rigid bodies {} and {bi}", rigid_of[n]) });
                 }
                 rigid_of[n] = bi as u32;
                 used[n] = true;
             }
-            let mtot: f64 = r
-                .mass
-                .unwrap_or_else(|| r.nodes.iter().map(|&n| mass[n]).sum());
+            let mtot: f64 = r.mass.unwrap_or_else(|| r.nodes.iter().map(|&n| mass[n]).sum());
             if !(mtot > 0.0) {
-                return Err(FeError::BadNode {
-                    node: r.nodes[0],
-                    why: format!("rigid body {bi} has no mass"),
-                });
+                return Err(FeError::BadNode { node: r.nodes[0], why: format!("rigid body {bi} has no mass") });
             }
             let centre = match r.centre {
                 Some(c) => DVec3::from_array(c),
                 None => {
                     let ms: f64 = r.nodes.iter().map(|&n| mass[n]).sum();
                     if ms > 0.0 {
-                        r.nodes
-                            .iter()
-                            .map(|&n| self.nodes[n] * mass[n])
-                            .fold(DVec3::ZERO, |a, b| a + b)
-                            / ms
+                        r.nodes.iter().map(|&n| self.nodes[n] * mass[n]).fold(DVec3::ZERO, |a, b| a + b) / ms
                     } else {
-                        r.nodes
-                            .iter()
-                            .map(|&n| self.nodes[n])
-                            .fold(DVec3::ZERO, |a, b| a + b)
-                            / r.nodes.len() as f64
+                        r.nodes.iter().map(|&n| self.nodes[n]).fold(DVec3::ZERO, |a, b| a + b) / r.nodes.len() as f64
                     }
                 }
             };
@@ -464,8 +396,7 @@ impl ModelBuilder {
                     let mut t = DMat3::ZERO;
                     for &n in &r.nodes {
                         let d = self.nodes[n] - centre;
-                        t += (DMat3::IDENTITY * d.length_squared()
-                            - DMat3::from_cols(d * d.x, d * d.y, d * d.z))
+                        t += (DMat3::IDENTITY * d.length_squared() - DMat3::from_cols(d * d.x, d * d.y, d * d.z))
                             * mass[n]
                             + DMat3::IDENTITY * inertia[n];
                     }
@@ -500,11 +431,7 @@ impl ModelBuilder {
         for (i, sp) in self.springs.iter().enumerate() {
             for &n in &sp.nodes {
                 if n >= nn {
-                    return Err(FeError::NoSuchNode {
-                        element: n_el0 + i,
-                        node: n,
-                        n_nodes: nn,
-                    });
+                    return Err(FeError::NoSuchNode { element: n_el0 + i, node: n, n_nodes: nn });
                 }
             }
             if !(sp.stiffness >= 0.0 && sp.damping >= 0.0) || sp.nodes[0] == sp.nodes[1] {
@@ -529,19 +456,10 @@ impl ModelBuilder {
             let id = n_el0 + self.springs.len() + i;
             for &n in &l.nodes {
                 if n >= nn {
-                    return Err(FeError::NoSuchNode {
-                        element: id,
-                        node: n,
-                        n_nodes: nn,
-                    });
+                    return Err(FeError::NoSuchNode { element: id, node: n, n_nodes: nn });
                 }
             }
-            let all = [
-                l.stiffness,
-                l.rotational_stiffness,
-                l.damping,
-                l.rotational_damping,
-            ];
+            let all = [l.stiffness, l.rotational_stiffness, l.damping, l.rotational_damping];
             if all.iter().flatten().any(|v| !(*v >= 0.0)) || l.nodes[0] == l.nodes[1] {
                 return Err(FeError::BadElement {
                     element: id,
@@ -574,10 +492,7 @@ impl ModelBuilder {
                     why: format!("3D beams are elastic; material `{}` is not", m.name),
                 });
             }
-            if [bs.area, bs.i2, bs.i3, bs.j, bs.shear_factor]
-                .iter()
-                .any(|v| !(*v > 0.0))
-            {
+            if [bs.area, bs.i2, bs.i3, bs.j, bs.shear_factor].iter().any(|v| !(*v > 0.0)) {
                 return Err(FeError::BadSection {
                     element: first,
                     why: "beam area, i2, i3, j and shear_factor must be > 0".into(),
@@ -601,34 +516,21 @@ impl ModelBuilder {
             let id = n_el0 + self.springs.len() + self.links.len() + i;
             for &n in nd {
                 if n >= nn {
-                    return Err(FeError::NoSuchNode {
-                        element: id,
-                        node: n,
-                        n_nodes: nn,
-                    });
+                    return Err(FeError::NoSuchNode { element: id, node: n, n_nodes: nn });
                 }
             }
             if *si >= beam_const.len() {
-                return Err(FeError::BadSection {
-                    element: id,
-                    why: format!("beam section {si} does not exist"),
-                });
+                return Err(FeError::BadSection { element: id, why: format!("beam section {si} does not exist") });
             }
             let d = self.nodes[nd[1]] - self.nodes[nd[0]];
             let l = d.length();
             if !(l > 0.0) {
-                return Err(FeError::BadElement {
-                    element: id,
-                    why: "beam of zero length".into(),
-                });
+                return Err(FeError::BadElement { element: id, why: "beam of zero length".into() });
             }
             let e1 = d / l;
             let p = *o - e1 * o.dot(e1);
             if !(p.length() > 1e-6 * o.length()) {
-                return Err(FeError::BadElement {
-                    element: id,
-                    why: "beam orientation vector along the beam".into(),
-                });
+                return Err(FeError::BadElement { element: id, why: "beam orientation vector along the beam".into() });
             }
             let bc = &beam_const[*si];
             for &n in nd {
@@ -908,10 +810,7 @@ impl Model {
     /// Prescribe the velocity of one DOF (0-2 translation x, y, z; 3-5 rotation).
     pub fn prescribe_velocity(&mut self, node: usize, d: usize, value: f64) -> Result<(), FeError> {
         if node >= self.x.len() || d > 5 {
-            return Err(FeError::BadNode {
-                node,
-                why: format!("cannot prescribe DOF {d}"),
-            });
+            return Err(FeError::BadNode { node, why: format!("cannot prescribe DOF {d}") });
         }
         self.pres[node] |= 1 << d;
         self.vpres[node][d] = value;
@@ -963,18 +862,12 @@ impl Model {
     fn kinetic_energy_now(&self) -> f64 {
         let nodes: f64 = (0..self.x.len())
             .filter(|&i| self.rigid_of[i] == NONE)
-            .map(|i| {
-                0.5 * (self.mass[i] * self.v[i].length_squared()
-                    + self.inertia[i] * self.w[i].length_squared())
-            })
+            .map(|i| 0.5 * (self.mass[i] * self.v[i].length_squared() + self.inertia[i] * self.w[i].length_squared()))
             .sum();
         let bodies: f64 = self
             .rigid
             .iter()
-            .map(|r| {
-                0.5 * (r.mass * r.v.length_squared()
-                    + r.w.dot(r.rot * r.inertia0 * r.rot.transpose() * r.w))
-            })
+            .map(|r| 0.5 * (r.mass * r.v.length_squared() + r.w.dot(r.rot * r.inertia0 * r.rot.transpose() * r.w)))
             .sum();
         nodes + bodies
     }
@@ -1155,10 +1048,8 @@ impl Model {
             let w = nd.map(|n| self.w[n as usize]);
             let sc = &self.sec_const[s];
             let mat = &self.materials[self.sec_mat[s]];
-            let (sig, ep) = (
-                &mut self.shell_sig[e * MAX_IP..(e + 1) * MAX_IP],
-                &mut self.shell_ep[e * MAX_IP..(e + 1) * MAX_IP],
-            );
+            let (sig, ep) =
+                (&mut self.shell_sig[e * MAX_IP..(e + 1) * MAX_IP], &mut self.shell_ep[e * MAX_IP..(e + 1) * MAX_IP]);
             let st = ShellStateMut {
                 sig,
                 ep,
@@ -1166,12 +1057,11 @@ impl Model {
                 hg: &mut self.shell_hg[e],
                 strain: &mut self.shell_strain[e],
             };
-            let out =
-                shell::bt_shell(&x, &v, &w, dt, sc, mat, st).ok_or(FeError::ElementInverted {
-                    element: e,
-                    step: self.steps,
-                    time: self.time,
-                })?;
+            let out = shell::bt_shell(&x, &v, &w, dt, sc, mat, st).ok_or(FeError::ElementInverted {
+                element: e,
+                step: self.steps,
+                time: self.time,
+            })?;
             for i in 0..4 {
                 let n = nd[i] as usize;
                 self.f_int[n] += out.f[i];
@@ -1199,13 +1089,8 @@ impl Model {
             let x = nd.map(|n| self.x[n as usize]);
             let v = nd.map(|n| self.v[n as usize]);
             let hc = &self.hex_const[s];
-            let out = hex::hex8(&x, &v, dt, hc, &mut self.hex_sig[h], &mut self.hex_hg[h]).ok_or(
-                FeError::ElementInverted {
-                    element: ns + h,
-                    step: self.steps,
-                    time: self.time,
-                },
-            )?;
+            let out = hex::hex8(&x, &v, dt, hc, &mut self.hex_sig[h], &mut self.hex_hg[h])
+                .ok_or(FeError::ElementInverted { element: ns + h, step: self.steps, time: self.time })?;
             for i in 0..8 {
                 self.f_int[nd[i] as usize] += out.f[i];
             }
@@ -1221,23 +1106,11 @@ impl Model {
         for e in 0..self.spring_nodes.len() {
             let [a, b] = self.spring_nodes[e].map(|n| n as usize);
             let [k, c] = self.spring_kc[e];
-            let (f, l) = discrete::spring_force(
-                self.x[a],
-                self.x[b],
-                self.v[a],
-                self.v[b],
-                self.spring_l0[e],
-                k,
-                c,
-            );
+            let (f, l) = discrete::spring_force(self.x[a], self.x[b], self.v[a], self.v[b], self.spring_l0[e], k, c);
             self.f_int[b] -= f;
             self.f_int[a] += f;
             let en = 0.5 * k * (l - self.spring_l0[e]).powi(2);
-            let vr = if l > 0.0 {
-                (self.v[b] - self.v[a]).dot(self.x[b] - self.x[a]) / l
-            } else {
-                0.0
-            };
+            let vr = if l > 0.0 { (self.v[b] - self.v[a]).dot(self.x[b] - self.x[a]) / l } else { 0.0 };
             de_int += en - self.spring_e[e] + c * vr * vr * dt;
             self.spring_e[e] = en;
             let d = discrete::discrete_dt(k, c, self.mass[a], self.mass[b]);
@@ -1260,20 +1133,14 @@ impl Model {
             self.f_int[a] -= ft;
             self.m_int[b] += mt;
             self.m_int[a] -= mt;
-            de_int += (0.5 * (fo + l.f) + l.c * dv).dot(dv * dt)
-                + (0.5 * (mo + l.m) + l.cr * dw).dot(dw * dt);
+            de_int += (0.5 * (fo + l.f) + l.c * dv).dot(dv * dt) + (0.5 * (mo + l.m) + l.cr * dw).dot(dw * dt);
             let kmax = l.k.max_element();
             let cmax = l.c.max_element();
             let mut d = discrete::discrete_dt(kmax, cmax, self.mass[a], self.mass[b]);
             let (ja, jb) = (self.inertia[a], self.inertia[b]);
             let rot_free = |n: usize| self.fixed[n] & dof::ROT != dof::ROT;
             if rot_free(a) || rot_free(b) {
-                d = d.min(discrete::discrete_dt(
-                    l.kr.max_element(),
-                    l.cr.max_element(),
-                    ja,
-                    jb,
-                ));
+                d = d.min(discrete::discrete_dt(l.kr.max_element(), l.cr.max_element(), ja, jb));
             }
             if d < dt_min {
                 dt_min = d;
@@ -1293,11 +1160,7 @@ impl Model {
                 bc,
                 &mut self.beam_res[b],
             )
-            .ok_or(FeError::ElementInverted {
-                element: id,
-                step: self.steps,
-                time: self.time,
-            })?;
+            .ok_or(FeError::ElementInverted { element: id, step: self.steps, time: self.time })?;
             self.f_int[a] += out.f[0];
             self.f_int[c] += out.f[1];
             self.m_int[a] += out.m[0];
@@ -1347,8 +1210,7 @@ impl Model {
         let dtp = self.dt_prev;
         let (mut ke, mut wext_old, mut wext_new, mut dmp) = (0.0, 0.0, 0.0, 0.0);
         for body in self.rigid.iter_mut() {
-            let (mut fe, mut fi, mut me, mut mi) =
-                (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+            let (mut fe, mut fi, mut me, mut mi) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
             for &n in &body.nodes {
                 let n = n as usize;
                 let r = self.x[n] - body.centre;
@@ -1508,13 +1370,7 @@ impl Model {
             let mut ep = [0.0; MAX_IP];
             let mut tau = [0.0; 2];
             let mut hg = [0.0; 5];
-            let st = ShellStateMut {
-                sig: &mut sig,
-                ep: &mut ep,
-                tau: &mut tau,
-                hg: &mut hg,
-                strain: &mut [0.0; 6],
-            };
+            let st = ShellStateMut { sig: &mut sig, ep: &mut ep, tau: &mut tau, hg: &mut hg, strain: &mut [0.0; 6] };
             let mut sc1 = sc.clone();
             if let Hourglass::Viscous(_) = sc1.hg {
                 sc1.hg = Hourglass::Stiffness(0.0);

@@ -85,25 +85,17 @@ pub fn stiffness_entries(m: &Model, map: &DofMap) -> BTreeMap<(usize, usize), f6
     for b in 0..m.n_beams() {
         let ke = m.beam_stiffness(b);
         let [na, nb] = m.beam_nodes_of(b);
-        let g: Vec<Option<usize>> = (0..12)
-            .map(|i| map.eq[6 * if i < 6 { na } else { nb } + i % 6])
-            .collect();
+        let g: Vec<Option<usize>> = (0..12).map(|i| map.eq[6 * if i < 6 { na } else { nb } + i % 6]).collect();
         add_block(&mut k, &g, |i, j| ke[i][j], 12);
     }
     for (a, b, kd) in m.discrete_stiffness() {
         // K acting on (u_b - u_a): [[K, -K], [-K, K]]
-        let g: Vec<Option<usize>> = (0..12)
-            .map(|i| map.eq[6 * if i < 6 { a } else { b } + i % 6])
-            .collect();
+        let g: Vec<Option<usize>> = (0..12).map(|i| map.eq[6 * if i < 6 { a } else { b } + i % 6]).collect();
         add_block(
             &mut k,
             &g,
             |i, j| {
-                if (i < 6) == (j < 6) {
-                    kd[i % 6][j % 6]
-                } else {
-                    -kd[i % 6][j % 6]
-                }
+                if (i < 6) == (j < 6) { kd[i % 6][j % 6] } else { -kd[i % 6][j % 6] }
             },
             12,
         );
@@ -111,12 +103,7 @@ pub fn stiffness_entries(m: &Model, map: &DofMap) -> BTreeMap<(usize, usize), f6
     k
 }
 
-fn add_block(
-    k: &mut BTreeMap<(usize, usize), f64>,
-    g: &[Option<usize>],
-    val: impl Fn(usize, usize) -> f64,
-    n: usize,
-) {
+fn add_block(k: &mut BTreeMap<(usize, usize), f64>, g: &[Option<usize>], val: impl Fn(usize, usize) -> f64, n: usize) {
     for i in 0..n {
         let Some(r) = g[i] else { continue };
         for j in 0..n {
@@ -170,14 +157,13 @@ pub fn static_solve(m: &Model) -> Result<Vec<(DVec3, DVec3)>, FeError> {
         return Err(FeError::Solve("no free DOFs".into()));
     }
     let entries = stiffness_entries(m, &map);
-    let trip: Vec<Triplet<usize, usize, f64>> = entries
-        .iter()
-        .map(|(&(r, c), &v)| Triplet::new(r, c, v))
-        .collect();
-    let k = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip)
-        .map_err(|e| FeError::Solve(format!("{e:?}")))?;
+    let trip: Vec<Triplet<usize, usize, f64>> = entries.iter().map(|(&(r, c), &v)| Triplet::new(r, c, v)).collect();
+    let k =
+        SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip).map_err(|e| FeError::Solve(format!("{e:?}")))?;
     let llt = k.sp_cholesky(Side::Lower).map_err(|e| {
-        FeError::Solve(format!("stiffness not positive definite ({e}): constrain rigid-body, drilling and zero-energy modes"))
+        FeError::Solve(format!(
+            "stiffness not positive definite ({e}): constrain rigid-body, drilling and zero-energy modes"
+        ))
     })?;
     let f = load_vector(m, &map);
     let rhs = Mat::<f64>::from_fn(n, 1, |i, _| f[i]);
@@ -206,11 +192,7 @@ pub fn natural_frequencies(m: &Model, count: usize) -> Result<Vec<f64>, FeError>
     for nd in 0..m.n_nodes() {
         for d in 0..6 {
             if let Some(r) = map.eq[6 * nd + d] {
-                mdiag[r] = if d < 3 {
-                    m.mass(nd)
-                } else {
-                    m.rotary_inertia(nd)
-                };
+                mdiag[r] = if d < 3 { m.mass(nd) } else { m.rotary_inertia(nd) };
             }
         }
     }
@@ -220,15 +202,9 @@ pub fn natural_frequencies(m: &Model, count: usize) -> Result<Vec<f64>, FeError>
         a[(r, c)] += 0.5 * v / (mdiag[r] * mdiag[c]).sqrt();
         a[(c, r)] += 0.5 * v / (mdiag[r] * mdiag[c]).sqrt();
     }
-    let mut ev = a
-        .self_adjoint_eigenvalues(Side::Lower)
-        .map_err(|e| FeError::Solve(format!("eigen: {e:?}")))?;
+    let mut ev = a.self_adjoint_eigenvalues(Side::Lower).map_err(|e| FeError::Solve(format!("eigen: {e:?}")))?;
     ev.sort_by(|x, y| x.total_cmp(y));
-    Ok(ev
-        .into_iter()
-        .take(count)
-        .map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
-        .collect())
+    Ok(ev.into_iter().take(count).map(|l| l.max(0.0).sqrt() / (2.0 * std::f64::consts::PI)).collect())
 }
 
 /// Linear static solution of a 2D frame for its current loads: per node
@@ -255,21 +231,14 @@ pub fn static_solve_2d(f: &Frame2d) -> Result<Vec<(ditch_math::DVec2, f64)>, FeE
     for e in 0..f.n_beams() {
         let ke = f.beam_stiffness(e);
         let [a, b] = f.beam_nodes(e);
-        let g: Vec<Option<usize>> = (0..6)
-            .map(|i| eq[3 * if i < 3 { a } else { b } + i % 3])
-            .collect();
+        let g: Vec<Option<usize>> = (0..6).map(|i| eq[3 * if i < 3 { a } else { b } + i % 3]).collect();
         add_block(&mut k, &g, |i, j| ke[i][j], 6);
     }
-    let trip: Vec<Triplet<usize, usize, f64>> = k
-        .iter()
-        .map(|(&(r, c), &v)| Triplet::new(r, c, v))
-        .collect();
-    let km = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip)
-        .map_err(|e| FeError::Solve(format!("{e:?}")))?;
+    let trip: Vec<Triplet<usize, usize, f64>> = k.iter().map(|(&(r, c), &v)| Triplet::new(r, c, v)).collect();
+    let km =
+        SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &trip).map_err(|e| FeError::Solve(format!("{e:?}")))?;
     let llt = km.sp_cholesky(Side::Lower).map_err(|e| {
-        FeError::Solve(format!(
-            "frame stiffness not positive definite ({e}): constrain the rigid-body modes"
-        ))
+        FeError::Solve(format!("frame stiffness not positive definite ({e}): constrain the rigid-body modes"))
     })?;
     let (fe, me) = f.external_loads();
     let rhs = Mat::<f64>::from_fn(n, 1, |_, _| 0.0);

@@ -54,36 +54,14 @@ impl Default for Hourglass {
 pub fn gauss(n: usize) -> (&'static [f64], &'static [f64]) {
     match n {
         1 => (&[0.0], &[2.0]),
-        2 => (
-            &[-0.577_350_269_189_625_8, 0.577_350_269_189_625_8],
-            &[1.0, 1.0],
-        ),
-        3 => (
-            &[-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_483_4],
-            &[5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0],
-        ),
+        2 => (&[-0.577_350_269_189_625_8, 0.577_350_269_189_625_8], &[1.0, 1.0]),
+        3 => (&[-0.774_596_669_241_483_4, 0.0, 0.774_596_669_241_483_4], &[5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0]),
         4 => (
-            &[
-                -0.861_136_311_594_052_6,
-                -0.339_981_043_584_856_3,
-                0.339_981_043_584_856_3,
-                0.861_136_311_594_052_6,
-            ],
-            &[
-                0.347_854_845_137_453_9,
-                0.652_145_154_862_546_1,
-                0.652_145_154_862_546_1,
-                0.347_854_845_137_453_9,
-            ],
+            &[-0.861_136_311_594_052_6, -0.339_981_043_584_856_3, 0.339_981_043_584_856_3, 0.861_136_311_594_052_6],
+            &[0.347_854_845_137_453_9, 0.652_145_154_862_546_1, 0.652_145_154_862_546_1, 0.347_854_845_137_453_9],
         ),
         _ => (
-            &[
-                -0.906_179_845_938_664,
-                -0.538_469_310_105_683_1,
-                0.0,
-                0.538_469_310_105_683_1,
-                0.906_179_845_938_664,
-            ],
+            &[-0.906_179_845_938_664, -0.538_469_310_105_683_1, 0.0, 0.538_469_310_105_683_1, 0.906_179_845_938_664],
             &[
                 0.236_926_885_056_189_1,
                 0.478_628_670_499_366_5,
@@ -188,27 +166,9 @@ pub(crate) fn quad_geom(x: &[DVec3; 4]) -> Option<QuadGeom> {
         }
     }
     let inv = 1.0 / (2.0 * area);
-    let b1 = [
-        (yl[1] - yl[3]) * inv,
-        (yl[2] - yl[0]) * inv,
-        (yl[3] - yl[1]) * inv,
-        (yl[0] - yl[2]) * inv,
-    ];
-    let b2 = [
-        (xl[3] - xl[1]) * inv,
-        (xl[0] - xl[2]) * inv,
-        (xl[1] - xl[3]) * inv,
-        (xl[2] - xl[0]) * inv,
-    ];
-    Some(QuadGeom {
-        e: [e1, e2, e3],
-        xl,
-        yl,
-        area,
-        b1,
-        b2,
-        tri,
-    })
+    let b1 = [(yl[1] - yl[3]) * inv, (yl[2] - yl[0]) * inv, (yl[3] - yl[1]) * inv, (yl[0] - yl[2]) * inv];
+    let b2 = [(xl[3] - xl[1]) * inv, (xl[0] - xl[2]) * inv, (xl[1] - xl[3]) * inv, (xl[2] - xl[0]) * inv];
+    Some(QuadGeom { e: [e1, e2, e3], xl, yl, area, b1, b2, tri })
 }
 
 /// Hourglass shape vector `gamma_I = h_I - (h . x) B1_I - (h . y) B2_I` (BL&T 1984,
@@ -275,12 +235,7 @@ pub(crate) fn bt_shell(
     if dt > 0.0 {
         // mid-step geometry for the rates
         let h = 0.5 * dt;
-        let xm = [
-            x[0] - v[0] * h,
-            x[1] - v[1] * h,
-            x[2] - v[2] * h,
-            x[3] - v[3] * h,
-        ];
+        let xm = [x[0] - v[0] * h, x[1] - v[1] * h, x[2] - v[2] * h, x[3] - v[3] * h];
         let gm = quad_geom(&xm)?;
         Some(bt_core(x, &gc, Some(&gm), v, w, dt, sc, mat, st))
     } else {
@@ -305,16 +260,8 @@ pub(crate) fn bt_core(
 ) -> ShellOut {
     let gc = *gc;
     // centre values of the shape functions: 1/4 each, or 1/3 for a triangle (node 3 twice)
-    let nw = if gc.tri {
-        [1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 1.0 / 6.0]
-    } else {
-        [0.25; 4]
-    };
-    let mut out = ShellOut {
-        area: gc.area,
-        normal: gc.e[2],
-        ..Default::default()
-    };
+    let nw = if gc.tri { [1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 1.0 / 6.0] } else { [0.25; 4] };
+    let mut out = ShellOut { area: gc.area, normal: gc.e[2], ..Default::default() };
     let (gam, bb) = hourglass_gamma(&gc);
     let t = sc.t;
     let a = gc.area;
@@ -327,11 +274,7 @@ pub(crate) fn bt_core(
     // reduced by t^2 / (t^2 + alpha h^2) (Lyly, Stenberg & Vihinen 1993, Comput. Mech.
     // 11, 423-437, stabilisation; alpha = 1, h the longest side): our choice, measured
     // +5 % on a 2 x 16 x 16 clamped plate; not a verified element for bending
-    let ks = if gc.tri {
-        sc.shear_factor * t * t / (t * t + 1.0 * lmax2)
-    } else {
-        sc.shear_factor
-    };
+    let ks = if gc.tri { sc.shear_factor * t * t / (t * t + 1.0 * lmax2) } else { sc.shear_factor };
     let c_m = sc.young * t * a * bb / 8.0;
     let c_w = ks * g * t * t * t * bb / 12.0;
     let c_t = sc.young * t * t * t * a * bb / 192.0;
@@ -375,17 +318,11 @@ pub(crate) fn bt_core(
         let mut de_int = 0.0;
         for k in 0..sc.nip {
             let z = sc.z[k];
-            let de = [
-                dt * (dxx + z * kxx),
-                dt * (dyy + z * kyy),
-                dt * (gxy + z * kxy),
-            ];
+            let de = [dt * (dxx + z * kxx), dt * (dyy + z * kyy), dt * (gxy + z * kxy)];
             let old = st.sig[k];
             mat.plane_stress_update_k(&sc.k, &mut st.sig[k], &mut st.ep[k], de);
             let s = st.sig[k];
-            de_int += sc.wz[k]
-                * 0.5
-                * ((old[0] + s[0]) * de[0] + (old[1] + s[1]) * de[1] + (old[2] + s[2]) * de[2]);
+            de_int += sc.wz[k] * 0.5 * ((old[0] + s[0]) * de[0] + (old[1] + s[1]) * de[1] + (old[2] + s[2]) * de[2]);
         }
         let told = *st.tau;
         st.tau[0] += ks * g * dt * gxz;
@@ -475,12 +412,7 @@ mod tests {
 
     #[test]
     fn geometry_of_unit_square() {
-        let x = [
-            DVec3::new(0., 0., 0.),
-            DVec3::new(1., 0., 0.),
-            DVec3::new(1., 1., 0.),
-            DVec3::new(0., 1., 0.),
-        ];
+        let x = [DVec3::new(0., 0., 0.), DVec3::new(1., 0., 0.), DVec3::new(1., 1., 0.), DVec3::new(0., 1., 0.)];
         let g = quad_geom(&x).unwrap();
         assert!((g.area - 1.0).abs() < 1e-15);
         assert!((g.e[2].z - 1.0).abs() < 1e-15);

@@ -135,15 +135,8 @@ mod tests {
 
     #[test]
     fn generic_driving_of_2d_and_3d() {
-        let mut m = PlateMesh {
-            nx: 2,
-            ny: 2,
-            ..Default::default()
-        }
-        .builder(0.01, 3, "steel")
-        .unwrap()
-        .build()
-        .unwrap();
+        let mut m =
+            PlateMesh { nx: 2, ny: 2, ..Default::default() }.builder(0.01, 3, "steel").unwrap().build().unwrap();
         assert!(drive(&mut m, 5, DVec3::new(0.0, 0.0, 1.0)) > 0.0);
         assert_eq!(m.surface().len(), 4);
         let mut b = crate::Frame2dBuilder::new();

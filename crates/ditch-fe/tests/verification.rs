@@ -4,8 +4,8 @@
 use ditch_fe::cases::{self, CantileverCase, PlateCase, PlateSupport, VibrationCase};
 use ditch_fe::mesh::{BoxMesh, PlateMesh};
 use ditch_fe::{
-    BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hardening, Hourglass, Material, Model,
-    ModelBuilder, ShellSection, dof, dof2, reference,
+    BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hardening, Hourglass, Material, Model, ModelBuilder,
+    ShellSection, dof, dof2, reference,
 };
 use ditch_math::{DMat3, DVec2, DVec3};
 
@@ -23,26 +23,12 @@ fn patch() -> (ModelBuilder, Vec<usize>) {
         material: "plate".into(),
         hourglass: Hourglass::Stiffness(0.05),
     });
-    let p = [
-        (0.0, 0.0),
-        (0.24, 0.0),
-        (0.24, 0.12),
-        (0.0, 0.12),
-        (0.04, 0.02),
-        (0.18, 0.03),
-        (0.16, 0.08),
-        (0.08, 0.08),
-    ];
+    let p =
+        [(0.0, 0.0), (0.24, 0.0), (0.24, 0.12), (0.0, 0.12), (0.04, 0.02), (0.18, 0.03), (0.16, 0.08), (0.08, 0.08)];
     for (x, y) in p {
         b.add_node(DVec3::new(x, y, 0.0));
     }
-    for q in [
-        [0, 1, 5, 4],
-        [1, 2, 6, 5],
-        [2, 3, 7, 6],
-        [3, 0, 4, 7],
-        [4, 5, 6, 7],
-    ] {
+    for q in [[0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7], [4, 5, 6, 7]] {
         b.add_shell(q, s);
     }
     (b, vec![4, 5, 6, 7])
@@ -52,11 +38,7 @@ fn global_stress(m: &Model, e: usize, k: usize) -> DMat3 {
     let [e1, e2, _] = m.shell_frame(e).unwrap();
     let s = m.shell_stress(e, k);
     let r = DMat3::from_cols(e1, e2, DVec3::Z);
-    let sl = DMat3::from_cols(
-        DVec3::new(s[0], s[2], 0.0),
-        DVec3::new(s[2], s[1], 0.0),
-        DVec3::ZERO,
-    );
+    let sl = DMat3::from_cols(DVec3::new(s[0], s[2], 0.0), DVec3::new(s[2], s[1], 0.0), DVec3::ZERO);
     r * sl * r.transpose()
 }
 
@@ -65,11 +47,7 @@ fn membrane_patch_test_explicit() {
     let (b, interior) = patch();
     let mut m = b.build().unwrap();
     // linear velocity field v = L x, L symmetric (pure strain rate)
-    let l = DMat3::from_cols(
-        DVec3::new(1.0, 0.5, 0.0),
-        DVec3::new(0.5, -0.3, 0.0),
-        DVec3::ZERO,
-    );
+    let l = DMat3::from_cols(DVec3::new(1.0, 0.5, 0.0), DVec3::new(0.5, -0.3, 0.0), DVec3::ZERO);
     let dt = 1e-11;
     for n in 0..m.n_nodes() {
         let v = l * m.position(n);
@@ -91,10 +69,7 @@ fn membrane_patch_test_explicit() {
     for e in 0..m.n_shells() {
         for k in 0..2 {
             let s = global_stress(&m, e, k);
-            err = err
-                .max((s.x_axis.x - sxx).abs())
-                .max((s.y_axis.y - syy).abs())
-                .max((s.y_axis.x - sxy).abs());
+            err = err.max((s.x_axis.x - sxx).abs()).max((s.y_axis.y - syy).abs()).max((s.y_axis.x - sxy).abs());
         }
     }
     let err = err / scale;
@@ -154,13 +129,7 @@ fn membrane_patch_test_static_reference() {
 #[test]
 fn rigid_rotation_90_degrees_gives_no_strain() {
     // a warped-free but irregular 3 x 2 shell mesh in a tilted plane
-    let mesh = PlateMesh {
-        nx: 3,
-        ny: 2,
-        lx: 0.3,
-        ly: 0.2,
-        ..Default::default()
-    };
+    let mesh = PlateMesh { nx: 3, ny: 2, lx: 0.3, ly: 0.2, ..Default::default() };
     let mut b = ModelBuilder::new();
     b.add_material(plate_material());
     let s = b.add_shell_section(ShellSection {
@@ -181,15 +150,7 @@ fn rigid_rotation_90_degrees_gives_no_strain() {
     }
     for j in 0..mesh.ny {
         for i in 0..mesh.nx {
-            b.add_shell(
-                [
-                    mesh.node(i, j),
-                    mesh.node(i + 1, j),
-                    mesh.node(i + 1, j + 1),
-                    mesh.node(i, j + 1),
-                ],
-                s,
-            );
+            b.add_shell([mesh.node(i, j), mesh.node(i + 1, j), mesh.node(i + 1, j + 1), mesh.node(i, j + 1)], s);
         }
     }
     let mut m = b.build().unwrap();
@@ -212,9 +173,7 @@ fn rigid_rotation_90_degrees_gives_no_strain() {
         m.step(dt).unwrap();
     }
     let rot = DMat3::from_axis_angle(axis, std::f64::consts::FRAC_PI_2);
-    let pos_err = (0..m.n_nodes())
-        .map(|n| (m.position(n) - (c + rot * (x0[n] - c))).length())
-        .fold(0.0, f64::max);
+    let pos_err = (0..m.n_nodes()).map(|n| (m.position(n) - (c + rot * (x0[n] - c))).length()).fold(0.0, f64::max);
     m.step(dt).unwrap(); // stress update of the last increment
     let mat = plate_material();
     let mut worst: f64 = 0.0;
@@ -235,12 +194,9 @@ fn rigid_rotation_90_degrees_gives_no_strain() {
 
 #[test]
 fn one_element_uniaxial_tension_follows_hardening_curve() {
-    let hard = Hardening::Piecewise {
-        plastic_strain: vec![0.0, 0.01, 0.05, 0.2],
-        stress: vec![300e6, 340e6, 400e6, 480e6],
-    };
-    let res =
-        cases::uniaxial_shell(Material::j2("al", 2780.0, 73.1e9, 0.33, hard.clone())).unwrap();
+    let hard =
+        Hardening::Piecewise { plastic_strain: vec![0.0, 0.01, 0.05, 0.2], stress: vec![300e6, 340e6, 400e6, 480e6] };
+    let res = cases::uniaxial_shell(Material::j2("al", 2780.0, 73.1e9, 0.33, hard.clone())).unwrap();
     println!(
         "uniaxial shell: max |s_xx - curve|/curve = {:e} (plastic), unloading slope error {:e}, reload yield error {:e}, max ep {}",
         res.curve_error, res.unload_error, res.reload_error, res.max_plastic_strain
@@ -250,26 +206,15 @@ fn one_element_uniaxial_tension_follows_hardening_curve() {
     assert!(res.unload_error < 1e-6);
     assert!(res.reload_error < 1e-6);
     // power law too
-    let res = cases::uniaxial_shell(Material::j2(
-        "p",
-        2780.0,
-        73.1e9,
-        0.33,
-        Hardening::power_from_yield(700e6, 0.15, 340e6),
-    ))
-    .unwrap();
-    assert!(
-        res.curve_error < 1e-6 && res.unload_error < 1e-6 && res.reload_error < 1e-6,
-        "{res:?}"
-    );
+    let res =
+        cases::uniaxial_shell(Material::j2("p", 2780.0, 73.1e9, 0.33, Hardening::power_from_yield(700e6, 0.15, 340e6)))
+            .unwrap();
+    assert!(res.curve_error < 1e-6 && res.unload_error < 1e-6 && res.reload_error < 1e-6, "{res:?}");
 }
 
 #[test]
 fn clamped_plate_16x16_dynamic_relaxation() {
-    let c = PlateCase {
-        support: PlateSupport::Clamped,
-        ..PlateCase::default()
-    };
+    let c = PlateCase { support: PlateSupport::Clamped, ..PlateCase::default() };
     let r = cases::plate_static(&c).unwrap();
     println!(
         "clamped 16x16: w/(q a^4/D) = {:.6} vs 0.001265319 ({:+.3} %), faer static {:.6}, {} steps",
@@ -279,18 +224,12 @@ fn clamped_plate_16x16_dynamic_relaxation() {
         r.steps
     );
     assert!(r.error.abs() < 0.02);
-    assert!(
-        (r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff,
-        "DR vs implicit on the same mesh"
-    );
+    assert!((r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff, "DR vs implicit on the same mesh");
 }
 
 #[test]
 fn simply_supported_plate_16x16_dynamic_relaxation() {
-    let c = PlateCase {
-        support: PlateSupport::Simple,
-        ..PlateCase::default()
-    };
+    let c = PlateCase { support: PlateSupport::Simple, ..PlateCase::default() };
     let r = cases::plate_static(&c).unwrap();
     println!(
         "simply supported 16x16: w/(q a^4/D) = {:.6} vs 0.0040624 ({:+.3} %), faer static {:.6}",
@@ -304,10 +243,7 @@ fn simply_supported_plate_16x16_dynamic_relaxation() {
 
 #[test]
 fn simply_supported_plate_first_frequency() {
-    let c = VibrationCase {
-        periods: 6.0,
-        ..VibrationCase::default()
-    };
+    let c = VibrationCase { periods: 6.0, ..VibrationCase::default() };
     let r = cases::plate_vibration(&c).unwrap();
     println!(
         "SS plate 16x16: f1 = {:.3} Hz vs 48.41 ({:+.3} %); energy drift {:.2e}, hourglass/internal {:.2e}",
@@ -322,33 +258,19 @@ fn simply_supported_plate_first_frequency() {
 #[test]
 fn plate_modal_reference_matches_explicit_frequency() {
     // 8 x 8: explicit free vibration and the faer eigen solve on the same mesh
-    let c = VibrationCase {
-        n: 8,
-        periods: 4.0,
-        ..VibrationCase::default()
-    };
+    let c = VibrationCase { n: 8, periods: 4.0, ..VibrationCase::default() };
     let r = cases::plate_vibration(&c).unwrap();
     let f = cases::plate_modal(&c).unwrap();
-    println!(
-        "SS plate 8x8: explicit f1 = {:.3} Hz, faer eigen f1 = {:.3} Hz",
-        r.frequency, f
-    );
+    println!("SS plate 8x8: explicit f1 = {:.3} Hz, faer eigen f1 = {:.3} Hz", r.frequency, f);
     assert!((r.frequency - f).abs() < 0.005 * f);
 }
 
 #[test]
 fn energy_conservation_100_periods() {
     // 8 x 8 mesh, 100 periods of the first mode (heavier 16 x 16 variant below)
-    let c = VibrationCase {
-        n: 8,
-        periods: 100.0,
-        ..VibrationCase::default()
-    };
+    let c = VibrationCase { n: 8, periods: 100.0, ..VibrationCase::default() };
     let r = cases::plate_vibration(&c).unwrap();
-    println!(
-        "100 periods 8x8: energy drift {:.3e}, hourglass/internal {:.3e}",
-        r.energy_drift, r.hourglass_ratio
-    );
+    println!("100 periods 8x8: energy drift {:.3e}, hourglass/internal {:.3e}", r.energy_drift, r.hourglass_ratio);
     assert!(r.energy_drift < 0.01);
     assert!(r.hourglass_ratio < 0.05);
 }
@@ -356,11 +278,7 @@ fn energy_conservation_100_periods() {
 #[test]
 #[ignore = "heavy: 16 x 16 plate for 100 periods (~200k steps)"]
 fn energy_conservation_100_periods_16x16() {
-    let c = VibrationCase {
-        n: 16,
-        periods: 100.0,
-        ..VibrationCase::default()
-    };
+    let c = VibrationCase { n: 16, periods: 100.0, ..VibrationCase::default() };
     let r = cases::plate_vibration(&c).unwrap();
     println!(
         "100 periods 16x16: drift {:.3e}, hourglass/internal {:.3e}, f1 {:.3}",
@@ -373,44 +291,24 @@ fn energy_conservation_100_periods_16x16() {
 fn cantilever_beam_2d() {
     let c = CantileverCase::default();
     let r = cases::cantilever_2d(&c).unwrap();
-    println!(
-        "2D cantilever: tip / (P L^3 / 3 E I) = {:.6} ({:+.4} %)",
-        r.ratio,
-        100.0 * (r.ratio - 1.0)
-    );
+    println!("2D cantilever: tip / (P L^3 / 3 E I) = {:.6} ({:+.4} %)", r.ratio, 100.0 * (r.ratio - 1.0));
     assert!((r.ratio - 1.0).abs() < 0.01);
-    println!(
-        "2D cantilever: outer-fibre gauge at the root / beam theory = {:.6}",
-        r.gauge_ratio
-    );
+    println!("2D cantilever: outer-fibre gauge at the root / beam theory = {:.6}", r.gauge_ratio);
     println!("  faer static / theory {:.6}", r.reference_ratio);
     assert!((r.ratio / r.reference_ratio - 1.0).abs() < 1e-3);
     assert!((r.gauge_ratio - 1.0).abs() < 0.01);
-    let strip = CantileverCase {
-        kind: BeamKind::PlateStrip,
-        ..CantileverCase::default()
-    };
+    let strip = CantileverCase { kind: BeamKind::PlateStrip, ..CantileverCase::default() };
     let r = cases::cantilever_2d(&strip).unwrap();
-    println!(
-        "2D plate strip: tip / (P L^3 (1-nu^2) / 3 E I) = {:.6}",
-        r.ratio
-    );
+    println!("2D plate strip: tip / (P L^3 (1-nu^2) / 3 E I) = {:.6}", r.ratio);
     assert!((r.ratio - 1.0).abs() < 0.01);
 }
 
 #[test]
 fn cantilever_shell_strip() {
     let r = cases::cantilever_shell(&CantileverCase::default()).unwrap();
-    println!(
-        "shell cantilever strip: tip / (P L^3 / 3 E I) = {:.6} ({:+.3} %)",
-        r.ratio,
-        100.0 * (r.ratio - 1.0)
-    );
+    println!("shell cantilever strip: tip / (P L^3 / 3 E I) = {:.6} ({:+.3} %)", r.ratio, 100.0 * (r.ratio - 1.0));
     assert!((r.ratio - 1.0).abs() < 0.02);
-    println!(
-        "shell strip: top-surface gauge at the root element / beam theory = {:.6}",
-        r.gauge_ratio
-    );
+    println!("shell strip: top-surface gauge at the root element / beam theory = {:.6}", r.gauge_ratio);
     println!("  faer static / theory {:.6}", r.reference_ratio);
     assert!((r.ratio / r.reference_ratio - 1.0).abs() < 1e-3);
     assert!((r.gauge_ratio - 1.0).abs() < 0.01);
@@ -420,16 +318,7 @@ fn cantilever_shell_strip() {
 fn beam_elastic_plastic_collapse_moment() {
     // a strip bent by end moments beyond yield approaches the plastic moment M_p = s_y b t^2 / 4
     let mut b = Frame2dBuilder::new();
-    b.add_material(Material::j2(
-        "pp",
-        7850.0,
-        210e9,
-        0.3,
-        Hardening::Linear {
-            yield_stress: 250e6,
-            modulus: 0.0,
-        },
-    ));
+    b.add_material(Material::j2("pp", 7850.0, 210e9, 0.3, Hardening::Linear { yield_stress: 250e6, modulus: 0.0 }));
     let s = b.add_section(BeamSection2d {
         thickness: 0.01,
         width: 0.01,
@@ -452,39 +341,17 @@ fn beam_elastic_plastic_collapse_moment() {
     }
     let my = 250e6 * 0.01 * 0.01f64.powi(2) / 6.0;
     let mp = 1.5 * my;
-    println!(
-        "elastic-plastic beam: max |M| = {:.3} N m, M_y = {my:.3}, M_p = {mp:.3} (5 Gauss fibres)",
-        mmax
-    );
+    println!("elastic-plastic beam: max |M| = {:.3} N m, M_y = {my:.3}, M_p = {mp:.3} (5 Gauss fibres)", mmax);
     assert!(mmax > 1.2 * my && mmax <= mp * 1.001);
 }
 
 #[test]
 fn bad_input_errors_name_the_culprit() {
     // unknown material
-    let e = PlateMesh {
-        nx: 2,
-        ny: 2,
-        ..Default::default()
-    }
-    .builder(0.01, 3, "cheese")
-    .unwrap()
-    .build()
-    .unwrap_err();
-    assert!(
-        matches!(e, FeError::UnknownMaterial { .. }) && e.to_string().contains("cheese"),
-        "{e}"
-    );
+    let e = PlateMesh { nx: 2, ny: 2, ..Default::default() }.builder(0.01, 3, "cheese").unwrap().build().unwrap_err();
+    assert!(matches!(e, FeError::UnknownMaterial { .. }) && e.to_string().contains("cheese"), "{e}");
     // thickness <= 0
-    let e = PlateMesh {
-        nx: 2,
-        ny: 2,
-        ..Default::default()
-    }
-    .builder(0.0, 3, "steel")
-    .unwrap()
-    .build()
-    .unwrap_err();
+    let e = PlateMesh { nx: 2, ny: 2, ..Default::default() }.builder(0.0, 3, "steel").unwrap().build().unwrap_err();
     assert!(matches!(e, FeError::BadSection { element: 0, .. }), "{e}");
     // inverted element (clockwise)
     let mut b = ModelBuilder::new();
@@ -516,15 +383,7 @@ fn bad_input_errors_name_the_culprit() {
     let e = b.build().unwrap_err();
     assert_eq!(e, FeError::UnusedNode { node: 4 });
     // stable dt below a floor
-    let mut m = PlateMesh {
-        nx: 2,
-        ny: 2,
-        ..Default::default()
-    }
-    .builder(0.01, 3, "steel")
-    .unwrap()
-    .build()
-    .unwrap();
+    let mut m = PlateMesh { nx: 2, ny: 2, ..Default::default() }.builder(0.01, 3, "steel").unwrap().build().unwrap();
     m.set_dt_floor(1.0);
     let e = m.step(1e-6).unwrap_err();
     assert!(matches!(e, FeError::TimeStepBelowFloor { .. }), "{e}");
@@ -533,25 +392,13 @@ fn bad_input_errors_name_the_culprit() {
 
 #[test]
 fn element_inverting_mid_run_reports_element_and_step() {
-    let mut m = PlateMesh {
-        nx: 2,
-        ny: 1,
-        lx: 2.0,
-        ly: 1.0,
-        ..Default::default()
-    }
-    .builder(0.01, 3, "steel")
-    .unwrap()
-    .build()
-    .unwrap();
+    let mut m = PlateMesh { nx: 2, ny: 1, lx: 2.0, ly: 1.0, ..Default::default() }
+        .builder(0.01, 3, "steel")
+        .unwrap()
+        .build()
+        .unwrap();
     // crush node 1 (bottom middle) through the element at high speed
-    let mesh = PlateMesh {
-        nx: 2,
-        ny: 1,
-        lx: 2.0,
-        ly: 1.0,
-        ..Default::default()
-    };
+    let mesh = PlateMesh { nx: 2, ny: 1, lx: 2.0, ly: 1.0, ..Default::default() };
     let n = mesh.node(1, 1);
     m.prescribe_velocity(n, 1, -2e4).unwrap();
     let dt = 0.5 * m.stable_dt();
@@ -574,16 +421,9 @@ fn case_files_parse() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     for name in cases::CASES {
         let path = root.join("cases").join(format!("{name}.ron"));
-        let text =
-            std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         cases::check_case(name, &text).unwrap();
-        assert!(
-            root.join("validation")
-                .join(name)
-                .join("README.md")
-                .is_file(),
-            "{name}: README"
-        );
+        assert!(root.join("validation").join(name).join("README.md").is_file(), "{name}: README");
     }
 }
 
@@ -591,26 +431,15 @@ fn case_files_parse() {
 fn uniaxial_case_file_runs() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let text = std::fs::read_to_string(root.join("cases/fe_uniaxial_hardening.ron")).unwrap();
-    let o = cases::run_case("fe_uniaxial_hardening", &text, true)
-        .unwrap()
-        .unwrap();
+    let o = cases::run_case("fe_uniaxial_hardening", &text, true).unwrap().unwrap();
     for m in &o.metrics {
-        println!(
-            "fe_uniaxial_hardening {} = {:e} (limit {:?})",
-            m.name, m.value, m.limit
-        );
+        println!("fe_uniaxial_hardening {} = {:e} (limit {:?})", m.name, m.value, m.limit);
         assert!(m.value <= m.limit.unwrap());
     }
 }
 
 fn box_model(material: Material, perturb: bool) -> (Model, BoxMesh) {
-    let bm = BoxMesh {
-        nx: 2,
-        ny: 2,
-        nz: 2,
-        size: [0.2, 0.3, 0.25],
-        origin: [0.0; 3],
-    };
+    let bm = BoxMesh { nx: 2, ny: 2, nz: 2, size: [0.2, 0.3, 0.25], origin: [0.0; 3] };
     let mut b = ModelBuilder::new();
     let name = material.name.clone();
     b.add_material(material);
@@ -621,12 +450,7 @@ fn box_model(material: Material, perturb: bool) -> (Model, BoxMesh) {
         let c = bm.node(1, 1, 1);
         let mut b2 = ModelBuilder::new();
         for n in 0..b.n_nodes() {
-            let p = b.node(n)
-                + if n == c {
-                    DVec3::new(0.013, -0.021, 0.017)
-                } else {
-                    DVec3::ZERO
-                };
+            let p = b.node(n) + if n == c { DVec3::new(0.013, -0.021, 0.017) } else { DVec3::ZERO };
             b2.add_node(p);
         }
         let mut m = b2;
@@ -660,11 +484,7 @@ fn box_model(material: Material, perturb: bool) -> (Model, BoxMesh) {
 #[test]
 fn hex_patch_test_explicit() {
     let (mut m, bm) = box_model(Material::elastic("solid", 7850.0, 210e9, 0.3), true);
-    let l = DMat3::from_cols(
-        DVec3::new(1.0, 0.2, -0.1),
-        DVec3::new(0.2, -0.5, 0.3),
-        DVec3::new(-0.1, 0.3, 0.7),
-    );
+    let l = DMat3::from_cols(DVec3::new(1.0, 0.2, -0.1), DVec3::new(0.2, -0.5, 0.3), DVec3::new(-0.1, 0.3, 0.7));
     let dt = 1e-11;
     for n in 0..m.n_nodes() {
         let v = l * m.position(n);
@@ -725,18 +545,13 @@ fn hex_static_reference_uniaxial() {
     let w = [0.25, 0.5, 0.25];
     for j in 0..=2 {
         for i in 0..=2 {
-            m.add_force(
-                bm.node(i, j, 2),
-                DVec3::new(0.0, 0.0, p * 0.2 * 0.3 * w[i] * w[j]),
-            );
+            m.add_force(bm.node(i, j, 2), DVec3::new(0.0, 0.0, p * 0.2 * 0.3 * w[i] * w[j]));
         }
     }
     let u = reference::static_solve(&m).unwrap();
     let top = u[bm.node(2, 2, 2)].0;
     let ez = p / mat.young;
-    let err = ((top.z - ez * 0.25) / (ez * 0.25))
-        .abs()
-        .max(((top.x + mat.poisson * ez * 0.2) / (ez * 0.2)).abs());
+    let err = ((top.z - ez * 0.25) / (ez * 0.25)).abs().max(((top.x + mat.poisson * ez * 0.2) / (ez * 0.2)).abs());
     println!("hex faer static uniaxial: relative error {err:e}");
     assert!(err < 1e-10);
 }
@@ -769,10 +584,7 @@ fn hex_elastic_fluid_compression_pressure() {
     let want = k * vol_ratio.ln();
     // stress update lags one step behind the positions: compare with the state one step back
     let lagged = k * (vol_ratio / (1.0 + rate * dt)).ln();
-    println!(
-        "elastic fluid: s_zz = {:e}, K ln(V/V0) = {want:e} (lagged {lagged:e}), shear {:e}",
-        s[2], s[3]
-    );
+    println!("elastic fluid: s_zz = {:e}, K ln(V/V0) = {want:e} (lagged {lagged:e}), shear {:e}", s[2], s[3]);
     assert!((s[2] - lagged).abs() < 1e-3 * lagged.abs());
     assert!((s[0] - s[2]).abs() < 1e-12 * k && s[3].abs() < 1e-12 * k);
 }
@@ -789,11 +601,7 @@ fn spring_and_link_oscillators() {
     for n in [a, n1, n2] {
         b.add_point_mass(n, 2.0, 0.1);
     }
-    b.add_spring(SpringSpec {
-        nodes: [a, n1],
-        stiffness: 800.0,
-        damping: 0.0,
-    });
+    b.add_spring(SpringSpec { nodes: [a, n1], stiffness: 800.0, damping: 0.0 });
     b.add_link(LinkSpec {
         nodes: [a, n2],
         stiffness: [0.0, 200.0, 0.0],
@@ -829,13 +637,9 @@ fn spring_and_link_oscillators() {
     }
     let period = |c: &Vec<f64>| 2.0 * (c[c.len() - 1] - c[0]) / (c.len() - 1) as f64;
     let (t1, t2) = (period(&c1), period(&c2));
-    let (e1, e2) = (
-        2.0 * std::f64::consts::PI * (2.0f64 / 800.0).sqrt(),
-        2.0 * std::f64::consts::PI * (2.0f64 / 200.0).sqrt(),
-    );
-    println!(
-        "spring period {t1:.6} vs {e1:.6}; link period {t2:.6} vs {e2:.6}; energy drift {drift:e}"
-    );
+    let (e1, e2) =
+        (2.0 * std::f64::consts::PI * (2.0f64 / 800.0).sqrt(), 2.0 * std::f64::consts::PI * (2.0f64 / 200.0).sqrt());
+    println!("spring period {t1:.6} vs {e1:.6}; link period {t2:.6} vs {e2:.6}; energy drift {drift:e}");
     assert!((t1 / e1 - 1.0).abs() < 2e-3 && (t2 / e2 - 1.0).abs() < 2e-3);
     assert!(drift < 1e-3);
 }
@@ -844,13 +648,7 @@ fn spring_and_link_oscillators() {
 fn rigid_body_free_fall_and_torque_free_spin() {
     use ditch_fe::RigidBodySpec;
     // a 3 x 2 steel plate made rigid, with an explicit asymmetric inertia tensor
-    let mesh = PlateMesh {
-        nx: 3,
-        ny: 2,
-        lx: 0.3,
-        ly: 0.2,
-        ..Default::default()
-    };
+    let mesh = PlateMesh { nx: 3, ny: 2, lx: 0.3, ly: 0.2, ..Default::default() };
     let b0 = mesh.builder(0.002, 3, "steel").unwrap();
     let mut b = b0.clone();
     b.add_rigid_body(RigidBodySpec {
@@ -866,11 +664,7 @@ fn rigid_body_free_fall_and_torque_free_spin() {
     m.set_rigid_velocity(0, DVec3::new(1.0, 0.0, 0.0), w0);
     let (c0, _, _, _) = m.rigid_body_state(0);
     let dt = 1e-4;
-    let i0 = DMat3::from_cols(
-        DVec3::new(0.5, 0.0, 0.0),
-        DVec3::new(0.0, 1.0, 0.0),
-        DVec3::new(0.0, 0.0, 1.4),
-    );
+    let i0 = DMat3::from_cols(DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.0, 1.0, 0.0), DVec3::new(0.0, 0.0, 1.4));
     let h0 = i0 * w0;
     let ke_rot0 = 0.5 * w0.dot(i0 * w0);
     let mut worst_shape: f64 = 0.0;
@@ -916,13 +710,7 @@ fn triangle_shell_membrane_patch_and_rotation() {
         material: "plate".into(),
         hourglass: Hourglass::Stiffness(0.05),
     });
-    let quads = [
-        [0, 1, 5, 4],
-        [1, 2, 6, 5],
-        [2, 3, 7, 6],
-        [3, 0, 4, 7],
-        [4, 5, 6, 7],
-    ];
+    let quads = [[0, 1, 5, 4], [1, 2, 6, 5], [2, 3, 7, 6], [3, 0, 4, 7], [4, 5, 6, 7]];
     for n in 0..b.n_nodes() {
         bt.add_node(b.node(n));
     }
@@ -932,11 +720,7 @@ fn triangle_shell_membrane_patch_and_rotation() {
     }
     let mut m = bt.build().unwrap();
     assert!((m.total_mass() - 2700.0 * 0.001 * 0.24 * 0.12).abs() < 1e-12);
-    let l = DMat3::from_cols(
-        DVec3::new(1.0, 0.5, 0.0),
-        DVec3::new(0.5, -0.3, 0.0),
-        DVec3::ZERO,
-    );
+    let l = DMat3::from_cols(DVec3::new(1.0, 0.5, 0.0), DVec3::new(0.5, -0.3, 0.0), DVec3::ZERO);
     let dt = 1e-11;
     for n in 0..m.n_nodes() {
         let v = l * m.position(n);
@@ -956,10 +740,7 @@ fn triangle_shell_membrane_patch_and_rotation() {
         err = err.max((s.x_axis.x - sxx).abs() / sxx.abs());
     }
     let fscale = sxx * 0.001 * 0.1;
-    let fmax = interior
-        .iter()
-        .map(|&n| m.internal_forces()[n].length() / fscale)
-        .fold(0.0, f64::max);
+    let fmax = interior.iter().map(|&n| m.internal_forces()[n].length() / fscale).fold(0.0, f64::max);
     println!("triangle patch: stress error {err:e}, interior force {fmax:e}");
     assert!(err < 1e-10 && fmax < 1e-10);
 }
@@ -978,13 +759,7 @@ fn clamped_plate_with_triangles_reported() {
 }
 
 fn tri_clamped(nel: usize) -> f64 {
-    let mesh = PlateMesh {
-        nx: nel,
-        ny: nel,
-        lx: 1.0,
-        ly: 1.0,
-        origin: [0.0; 3],
-    };
+    let mesh = PlateMesh { nx: nel, ny: nel, lx: 1.0, ly: 1.0, origin: [0.0; 3] };
     let mut b = ModelBuilder::new();
     b.add_material(plate_material());
     let s = b.add_shell_section(ShellSection {
@@ -1020,11 +795,7 @@ fn tri_clamped(nel: usize) -> f64 {
 
 #[test]
 fn mass_scaling_is_off_by_default_and_reported_when_on() {
-    let mesh = PlateMesh {
-        nx: 4,
-        ny: 4,
-        ..Default::default()
-    };
+    let mesh = PlateMesh { nx: 4, ny: 4, ..Default::default() };
     let m = mesh.builder(0.002, 3, "steel").unwrap().build().unwrap();
     assert_eq!(m.added_mass(), 0.0);
     assert_eq!(m.mass_scaling(), None);
@@ -1052,9 +823,7 @@ fn beam3d_cantilever_bending_torsion_and_rigid_rotation() {
     let build = || {
         let mut b = ModelBuilder::new();
         let s = b.add_beam_section(sec.clone());
-        let ids: Vec<usize> = (0..=n)
-            .map(|i| b.add_node(DVec3::new(l * i as f64 / n as f64, 0.0, 0.0)))
-            .collect();
+        let ids: Vec<usize> = (0..=n).map(|i| b.add_node(DVec3::new(l * i as f64 / n as f64, 0.0, 0.0))).collect();
         for i in 0..n {
             b.add_beam([ids[i], ids[i + 1]], s, DVec3::Y);
         }
@@ -1090,10 +859,8 @@ fn beam3d_cantilever_bending_torsion_and_rigid_rotation() {
         }
         results.push((m, tip));
     }
-    let wz =
-        results[0].0.displacement(results[0].1).z.abs() / (1.0 * l.powi(3) / (3.0 * e * sec.i2));
-    let wy =
-        results[1].0.displacement(results[1].1).y.abs() / (1.0 * l.powi(3) / (3.0 * e * sec.i3));
+    let wz = results[0].0.displacement(results[0].1).z.abs() / (1.0 * l.powi(3) / (3.0 * e * sec.i2));
+    let wy = results[1].0.displacement(results[1].1).y.abs() / (1.0 * l.powi(3) / (3.0 * e * sec.i3));
     // twist (nodal rotations are not stored): from the internal energy, E = T phi / 2
     let et = results[2].0.energies().internal;
     let phi = 2.0 * et / 0.5;
@@ -1120,9 +887,7 @@ fn beam3d_cantilever_bending_torsion_and_rigid_rotation() {
     let mut m2 = {
         let mut b = ModelBuilder::new();
         let s = b.add_beam_section(sec.clone());
-        let ids: Vec<usize> = (0..=4)
-            .map(|i| b.add_node(DVec3::new(0.1 * i as f64, 0.05, 0.0)))
-            .collect();
+        let ids: Vec<usize> = (0..=4).map(|i| b.add_node(DVec3::new(0.1 * i as f64, 0.05, 0.0))).collect();
         for i in 0..4 {
             b.add_beam([ids[i], ids[i + 1]], s, DVec3::new(0.0, 1.0, 1.0));
         }
@@ -1145,26 +910,14 @@ fn beam3d_cantilever_bending_torsion_and_rigid_rotation() {
         }
         m2.step(dt).unwrap();
     }
-    let worst = (0..m2.n_beams())
-        .flat_map(|b| m2.beam_forces(b))
-        .fold(0.0f64, |a, f| a.max(f.abs()));
-    println!(
-        "3D beam rigid rotation: max section force {worst:e} (E A = {:e})",
-        e * sec.area
-    );
+    let worst = (0..m2.n_beams()).flat_map(|b| m2.beam_forces(b)).fold(0.0f64, |a, f| a.max(f.abs()));
+    println!("3D beam rigid rotation: max section force {worst:e} (E A = {:e})", e * sec.area);
     assert!(worst < 1e-9 * e * sec.area);
 }
 
 #[test]
 fn clamped_plate_first_yield_load() {
-    let ratio = |n| {
-        cases::first_yield_ratio(&cases::FirstYieldCase {
-            n,
-            ..Default::default()
-        })
-        .unwrap()
-        .0
-    };
+    let ratio = |n| cases::first_yield_ratio(&cases::FirstYieldCase { n, ..Default::default() }).unwrap().0;
     let (r32, r64) = (ratio(32), ratio(64));
     println!(
         "clamped plate first yield load / plate theory: 32 x 32 {r32:.4}, 64 x 64 {r64:.4} (element centres, surface)"
@@ -1175,18 +928,8 @@ fn clamped_plate_first_yield_load() {
 #[test]
 fn quarter_plate_with_symmetry_planes_matches_full_plate() {
     // simply supported plate: quarter model (8 x 8 on 0.5 x 0.5) with symmetry planes
-    let full = cases::plate_static(&PlateCase {
-        support: PlateSupport::Simple,
-        ..PlateCase::default()
-    })
-    .unwrap();
-    let mesh = PlateMesh {
-        nx: 8,
-        ny: 8,
-        lx: 0.5,
-        ly: 0.5,
-        origin: [0.0; 3],
-    };
+    let full = cases::plate_static(&PlateCase { support: PlateSupport::Simple, ..PlateCase::default() }).unwrap();
+    let mesh = PlateMesh { nx: 8, ny: 8, lx: 0.5, ly: 0.5, origin: [0.0; 3] };
     let mut b = ModelBuilder::new();
     b.add_material(plate_material());
     let s = b.add_shell_section(ShellSection {
@@ -1212,9 +955,49 @@ fn quarter_plate_with_symmetry_planes_matches_full_plate() {
     let u = reference::static_solve(&m).unwrap();
     let d = 70e9 * 1e-6 / (12.0 * 0.91);
     let coeff = u[mesh.node(8, 8)].0.z.abs() * d / 50.0;
-    println!(
-        "quarter plate with symmetry planes: {coeff:.7}, full plate {:.7}",
-        full.reference_coeff
-    );
+    println!("quarter plate with symmetry planes: {coeff:.7}, full plate {:.7}", full.reference_coeff);
     assert!((coeff / full.reference_coeff - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn plastic_plate_under_pressure_pulse_keeps_energy_balance() {
+    // 1 mm Al 2024-T3 plate, 0.5 m, clamped, a 200 kPa pressure for 2 ms then released:
+    // large plastic deflection; the energy balance must hold (work of the follower
+    // pressure = kinetic + internal (elastic + plastic) + hourglass)
+    let mesh = PlateMesh { nx: 12, ny: 12, lx: 0.5, ly: 0.5, origin: [0.0; 3] };
+    let mut m = mesh.builder(0.001, 5, "al2024_t3").unwrap().build().unwrap();
+    for n in 0..m.n_nodes() {
+        m.fix(n, dof::RZ);
+    }
+    for n in mesh.edge_nodes() {
+        m.fix(n, dof::ALL);
+    }
+    let dt = 0.9 * m.stable_dt();
+    let mut emax: f64 = 0.0;
+    for k in 0..6000 {
+        m.set_pressure_all(if m.time() < 2e-3 { 2e5 } else { 0.0 });
+        m.step(dt).unwrap();
+        if k % 50 == 0 {
+            emax = emax.max(m.energies().external_work);
+        }
+    }
+    let e = m.energies();
+    let ep = (0..m.n_shells())
+        .flat_map(|el| (0..5).map(move |k| (el, k)))
+        .map(|(el, k)| m.shell_plastic_strain(el, k))
+        .fold(0.0, f64::max);
+    let w = m.displacement(mesh.node(6, 6)).z;
+    println!(
+        "plastic pulse: centre w {w:.4} m, max eps_p {ep:.4}, W_ext {:.2} J, KE {:.2}, IE {:.2}, HG {:.3}, balance {:.2e} J",
+        e.external_work,
+        e.kinetic,
+        e.internal,
+        e.hourglass,
+        e.balance()
+    );
+    assert!(ep > 0.01);
+    assert!(e.balance().abs() < 0.01 * emax);
+    // the elastic stiffness-type hourglass control stiffens relative to the yielded
+    // material: measured 6.2 % of the internal energy here (12 x 12, r = 0.05); bound 10 %
+    assert!(e.hourglass.abs() < 0.10 * e.internal);
 }
