@@ -276,6 +276,7 @@ impl Frame2dBuilder {
             forces: vec![[0.0; 3]; ne],
             shear_e: vec![0.0; ne],
             damping: 0.0,
+            gravity: DVec2::ZERO,
             time: 0.0,
             steps: 0,
             dt_stable: f64::INFINITY,
@@ -325,6 +326,7 @@ pub struct Frame2d {
     forces: Vec<[f64; 3]>,
     shear_e: Vec<f64>,
     damping: f64,
+    gravity: DVec2,
     time: f64,
     steps: u64,
     dt_stable: f64,
@@ -574,6 +576,11 @@ impl Frame2d {
                 .sum();
         }
     }
+    /// Gravity (m/s^2) in the x-z plane, e.g. (0, -9.81): a body force m g on every
+    /// node, counted in the external work.
+    pub fn set_gravity(&mut self, g: DVec2) {
+        self.gravity = g;
+    }
     /// Mass-proportional damping (1/s).
     pub fn set_damping(&mut self, alpha: f64) {
         self.damping = alpha;
@@ -658,7 +665,8 @@ impl Frame2d {
         for i in 0..self.x.len() {
             let m = self.mass[i];
             let j = self.inertia[i];
-            let ft = self.f_ext[i] - self.f_int[i];
+            let fg = self.gravity * m;
+            let ft = self.f_ext[i] + fg - self.f_int[i];
             let mt = self.m_ext[i] - self.m_int[i];
             let vo = self.v[i];
             let wo = self.w[i];
@@ -682,7 +690,7 @@ impl Frame2d {
             }
             let rf = (vn - vf) * (m / (dt * c2));
             let rm = (wn - wf) * (j / (dt * c2));
-            let ff = self.f_ext[i] + rf;
+            let ff = self.f_ext[i] + fg + rf;
             let mf = self.m_ext[i] + rm;
             wo_ += 0.5 * dtp * (ff.dot(vo) + mf * wo);
             wn_ += 0.5 * dt * (ff.dot(vn) + mf * wn);

@@ -21,7 +21,7 @@
 //! * [`Material`]: linear elastic, J2 plasticity with isotropic hardening
 //!   (linear, piecewise-linear, power law) and plane-stress / uniaxial return maps,
 //!   elastic fluid; presets `al2024_t3`, `al2024_t3_elastic`, `steel`, `water`.
-//! * [`reference`]: assembled linear stiffness with faer's sparse Cholesky (static
+//! * [`mod@reference`]: assembled linear stiffness with faer's sparse Cholesky (static
 //!   checks) and a dense generalised eigen solve (modal checks) on the same mesh.
 //! * [`mesh`]: structured plate and box generators; [`gmsh`]: Gmsh 4 ASCII import;
 //!   [`cases`]: the fe_ verification cases (RON parameters) used by `cargo xtask validate`.

@@ -168,7 +168,7 @@ impl Material {
     /// A named preset (see [`PRESETS`]); unknown names give [`FeError::UnknownMaterial`].
     ///
     /// * `al2024_t3`: E = 73.1 GPa, nu = 0.33, rho = 2780 kg/m^3, yield 345 MPa, linear
-    ///   hardening to the ultimate 483 MPa at 18 % plastic strain (values [R] from
+    ///   hardening to the ultimate 483 MPa at 18 % plastic strain (values marked \[R\] in
     ///   `shared/reference/README.md`; the straight line between yield and ultimate is a choice).
     /// * `al2024_t3_elastic`: the same, elastic.
     /// * `steel`: E = 210 GPa, nu = 0.3, rho = 7850 kg/m^3, elastic.

@@ -9,7 +9,7 @@ use crate::model::{Energies, Model};
 
 /// A structure on the explicit clock, generic over the dimension (`DVec2` (x, z) or `DVec3`).
 ///
-/// Per step: [`Structure::clear_forces`], [`Structure::add_force`] for the contact
+/// Per step: [`Structure::clear_forces`], [`Structure::add_node_force`] for the contact
 /// forces, then [`Structure::step`] with `dt <= safety * stable_dt()`.
 pub trait Structure {
     /// Vector type of the positions.
