@@ -23,8 +23,7 @@ pub const NAMES: &[&str] = &[
 
 /// Run case `name` and measure it.
 pub fn run(name: &str, mode: Mode, root: &Path) -> Result<CaseRow, String> {
-    let case =
-        Case::load(&root.join("cases").join(format!("{name}.ron"))).map_err(|e| e.to_string())?;
+    let case = Case::load(&root.join("cases").join(format!("{name}.ron"))).map_err(|e| e.to_string())?;
     match name {
         "hydrostatic_2d" | "hydrostatic_3d" => hydrostatic(name, case, mode),
         "dam_break_2d" => dam_break(name, case, mode, root),
@@ -36,14 +35,7 @@ pub fn run(name: &str, mode: Mode, root: &Path) -> Result<CaseRow, String> {
 }
 
 fn go(case: &Case, t_end: Option<f64>, snapshots: Vec<f64>) -> Result<RunOutcome, String> {
-    let o = run_case(
-        case,
-        RunOptions {
-            t_end,
-            snapshots,
-            ..Default::default()
-        },
-    )?;
+    let o = run_case(case, RunOptions { t_end, snapshots, ..Default::default() })?;
     match &o.error {
         Some(e) => Err(format!("run stopped: {e}")),
         None => Ok(o),
@@ -51,18 +43,12 @@ fn go(case: &Case, t_end: Option<f64>, snapshots: Vec<f64>) -> Result<RunOutcome
 }
 
 fn col(o: &RunOutcome, name: &str) -> Result<Vec<f64>, String> {
-    o.column(name)
-        .ok_or_else(|| format!("no history column {name}"))
+    o.column(name).ok_or_else(|| format!("no history column {name}"))
 }
 
 /// Mean of `y` over rows with t in [t0, t1].
 fn mean_over(t: &[f64], y: &[f64], t0: f64, t1: f64) -> f64 {
-    let v: Vec<f64> = t
-        .iter()
-        .zip(y)
-        .filter(|(t, _)| **t >= t0 && **t <= t1)
-        .map(|(_, y)| *y)
-        .collect();
+    let v: Vec<f64> = t.iter().zip(y).filter(|(t, _)| **t >= t0 && **t <= t1).map(|(_, y)| *y).collect();
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
 
@@ -107,22 +93,10 @@ fn hydrostatic(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
         o.steps as usize,
         o.wall_s,
         vec![
-            Metric::at_most(
-                "floor_pressure_error",
-                (floor / (rho0 * g * h) - 1.0).abs(),
-                0.02,
-                "-",
-                reference,
-            ),
+            Metric::at_most("floor_pressure_error", (floor / (rho0 * g * h) - 1.0).abs(), 0.02, "-", reference),
             Metric::at_most("profile_l2_error", (num / den).sqrt(), 0.03, "-", reference),
             Metric::at_most("mean_density_drift", drift, 0.005, "-", "mass conservation"),
-            Metric::at_most(
-                "free_surface_offset",
-                (zmax - h).abs() / case.dx,
-                0.5,
-                "dx",
-                "initial level H",
-            ),
+            Metric::at_most("free_surface_offset", (zmax - h).abs() / case.dx, 0.5, "dx", "initial level H"),
             Metric::report("simulated_time", t_end, "s", "run length"),
         ],
     ))
@@ -137,24 +111,12 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
     let scale = (2.0 * case.gravity / a).sqrt();
     let tt: Vec<f64> = col(&o, "t")?.iter().map(|t| t * scale).collect();
     // The front is the foremost particle centre plus half a spacing.
-    let z: Vec<f64> = col(&o, "x_max")?
-        .iter()
-        .map(|x| (x + 0.5 * case.dx) / a)
-        .collect();
-    let refs = ditch_io::history::read_csv(
-        &root.join("validation/dam_break_2d/martin_moyce_1952_n2_2.csv"),
-    )
-    .map_err(|e| e.to_string())?;
-    let (te, ze) = (
-        refs.require("T").map_err(|e| e.to_string())?,
-        refs.require("Z").map_err(|e| e.to_string())?,
-    );
+    let z: Vec<f64> = col(&o, "x_max")?.iter().map(|x| (x + 0.5 * case.dx) / a).collect();
+    let refs = ditch_io::history::read_csv(&root.join("validation/dam_break_2d/martin_moyce_1952_n2_2.csv"))
+        .map_err(|e| e.to_string())?;
+    let (te, ze) = (refs.require("T").map_err(|e| e.to_string())?, refs.require("Z").map_err(|e| e.to_string())?);
     let rms = |shift: f64| {
-        let s: f64 = te
-            .iter()
-            .zip(ze)
-            .map(|(&t, &ze)| (interp(&tt, &z, t - shift) - ze).powi(2))
-            .sum();
+        let s: f64 = te.iter().zip(ze).map(|(&t, &ze)| (interp(&tt, &z, t - shift) - ze).powi(2)).sum();
         (s / te.len() as f64).sqrt()
     };
     let raw = rms(0.0);
@@ -174,12 +136,8 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
         let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
         sxy / sxx
     };
-    let mid: Vec<(f64, f64)> = te
-        .iter()
-        .zip(ze)
-        .filter(|(t, _)| **t >= 1.4 && **t <= 2.9)
-        .map(|(t, z)| (*t, *z))
-        .collect();
+    let mid: Vec<(f64, f64)> =
+        te.iter().zip(ze).filter(|(t, _)| **t >= 1.4 && **t <= 2.9).map(|(t, z)| (*t, *z)).collect();
     let (mt, mz): (Vec<f64>, Vec<f64>) = mid.iter().copied().unzip();
     let exp_speed = slope(&mt, &mz);
     let sph_z: Vec<f64> = mt.iter().map(|&t| interp(&tt, &z, t - dt_best)).collect();
@@ -193,10 +151,7 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
         "Dam break n^2 = 2: surge front",
         "T = t (2g/a)^1/2 [-]",
         "Z = x/a [-]",
-        &[
-            Series::new("ditch", &tt, &z),
-            Series::new("ditch, shifted by dT", &shifted, &z),
-        ],
+        &[Series::new("ditch", &tt, &z), Series::new("ditch, shifted by dT", &shifted, &z)],
         Some(&Series::new("Martin & Moyce 1952", te, ze)),
     )
     .map_err(|e| e.to_string())?;
@@ -210,19 +165,8 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
         vec![
             Metric::at_most("front_rms_error_raw", raw, 0.30, "x/a", r),
             Metric::at_most("front_rms_error_shifted", best, shifted_limit, "x/a", r),
-            Metric::report(
-                "best_time_shift",
-                dt_best,
-                "T",
-                "gate-opening delay, searched in [0, 0.4]",
-            ),
-            Metric::at_most(
-                "front_speed_error",
-                (sph_speed / exp_speed - 1.0).abs(),
-                0.10,
-                "-",
-                r,
-            ),
+            Metric::report("best_time_shift", dt_best, "T", "gate-opening delay, searched in [0, 0.4]"),
+            Metric::at_most("front_speed_error", (sph_speed / exp_speed - 1.0).abs(), 0.10, "-", r),
             Metric::at_least("mipps", o.mipps(), 2.0, "MIPPS", "issue 2 floor, 2 threads"),
         ],
     ))
@@ -268,12 +212,7 @@ fn plate_slam(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String>
         let t_ac = 0.5 * width / c0;
         let window = 5.0 * case.dx / c0;
         let peak = windowed_peak(&t, &pc, window, t_ac);
-        let raw = pc
-            .iter()
-            .zip(&t)
-            .filter(|(_, t)| **t <= t_ac)
-            .map(|(p, _)| *p)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let raw = pc.iter().zip(&t).filter(|(_, t)| **t <= t_ac).map(|(p, _)| *p).fold(f64::NEG_INFINITY, f64::max);
         let s = &o.snapshots[0];
         let depth = plate_z - v * s.t;
         let (mut sum, mut n) = (0.0, 0);
@@ -288,13 +227,7 @@ fn plate_slam(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String>
         noise.push(rms);
         let reference = "acoustic limit rho c0 V";
         if label == "rusanov" {
-            metrics.push(Metric::at_most(
-                "first_peak_error_rusanov",
-                (peak / p_ac - 1.0).abs(),
-                0.15,
-                "-",
-                reference,
-            ));
+            metrics.push(Metric::at_most("first_peak_error_rusanov", (peak / p_ac - 1.0).abs(), 0.15, "-", reference));
         } else {
             metrics.push(Metric::report(
                 &format!("first_peak_error_{label}"),
@@ -303,12 +236,7 @@ fn plate_slam(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String>
                 reference,
             ));
         }
-        metrics.push(Metric::report(
-            &format!("raw_peak_over_rho_c0_V_{label}"),
-            raw / p_ac,
-            "-",
-            reference,
-        ));
+        metrics.push(Metric::report(&format!("raw_peak_over_rho_c0_V_{label}"), raw / p_ac, "-", reference));
         metrics.push(Metric::report(
             &format!("pressure_noise_{label}"),
             rms,
@@ -323,12 +251,7 @@ fn plate_slam(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String>
         "x",
         "issue 2: Rusanov cuts noise 3x",
     ));
-    metrics.push(Metric::report(
-        "noise_reduction_shepard",
-        noise[0] / noise[1],
-        "x",
-        "against no correction",
-    ));
+    metrics.push(Metric::report("noise_reduction_shepard", noise[0] / noise[1], "x", "against no correction"));
     Ok(CaseRow::new(name, 2, particles, steps, wall, metrics))
 }
 
@@ -350,12 +273,8 @@ fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
     let mut cf = Vec::new();
     let mut cp = Vec::new();
     let mut zr = Vec::new();
-    let gauges: Vec<String> = o
-        .columns
-        .iter()
-        .filter(|(n, _)| n.starts_with('s') && n.ends_with("_p"))
-        .map(|(n, _)| n.clone())
-        .collect();
+    let gauges: Vec<String> =
+        o.columns.iter().filter(|(n, _)| n.starts_with('s') && n.ends_with("_p")).map(|(n, _)| n.clone()).collect();
     let gp: Vec<Vec<f64>> = gauges.iter().map(|g| o.column(g).unwrap()).collect();
     let tb = beta.to_radians().tan();
     for k in 0..t.len() {
@@ -380,51 +299,21 @@ fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
     let zf = "Zhao & Faltinsen 1993";
     let metrics = if beta == 20.0 {
         vec![
-            Metric::at_most(
-                "force_coefficient_error",
-                (cf / 42.49 - 1.0).abs(),
-                0.10,
-                "-",
-                zf,
-            ),
+            Metric::at_most("force_coefficient_error", (cf / 42.49 - 1.0).abs(), 0.10, "-", zf),
             Metric::report("force_coefficient", cf, "-", "Zhao & Faltinsen 1993: 42.49"),
-            Metric::at_most(
-                "spray_root_height_error",
-                (zr / 0.5087 - 1.0).abs(),
-                0.10,
-                "-",
-                zf,
-            ),
+            Metric::at_most("spray_root_height_error", (zr / 0.5087 - 1.0).abs(), 0.10, "-", zf),
             Metric::at_most("cp_max_error", (cp / 17.77 - 1.0).abs(), 0.20, "-", zf),
             Metric::report("cp_max", cp, "-", "Zhao & Faltinsen 1993: 17.77"),
         ]
     } else {
         vec![
             Metric::report("force_coefficient", cf, "-", "no trusted value at 30 deg"),
-            Metric::at_most(
-                "force_over_wagner",
-                cf / wagner,
-                1.0,
-                "-",
-                "Wagner 1932 upper bound",
-            ),
-            Metric::report(
-                "spray_root_height",
-                zr,
-                "Vt",
-                "recalled: 0.4243 (not verified)",
-            ),
+            Metric::at_most("force_over_wagner", cf / wagner, 1.0, "-", "Wagner 1932 upper bound"),
+            Metric::report("spray_root_height", zr, "Vt", "recalled: 0.4243 (not verified)"),
             Metric::report("cp_max", cp, "-", "recalled: 6.927 (not verified)"),
         ]
     };
-    Ok(CaseRow::new(
-        name,
-        2,
-        o.particles,
-        o.steps as usize,
-        o.wall_s,
-        metrics,
-    ))
+    Ok(CaseRow::new(name, 2, o.particles, o.steps as usize, o.wall_s, metrics))
 }
 
 fn lobovsky(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
@@ -447,14 +336,8 @@ fn lobovsky(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
         let o = go(&case, None, vec![])?;
         (particles, steps, wall) = (o.particles, steps + o.steps as usize, wall + o.wall_s);
         let t = col(&o, "t")?;
-        let faces = [
-            col(&o, "s1_low_p")?,
-            col(&o, "s1_mid_p")?,
-            col(&o, "s1_high_p")?,
-        ];
-        let face: Vec<f64> = (0..t.len())
-            .map(|k| faces.iter().map(|f| f[k]).sum::<f64>() / 3.0)
-            .collect();
+        let faces = [col(&o, "s1_low_p")?, col(&o, "s1_mid_p")?, col(&o, "s1_high_p")?];
+        let face: Vec<f64> = (0..t.len()).map(|k| faces.iter().map(|f| f[k]).sum::<f64>() / 3.0).collect();
         let (mut peak, mut t_peak) = (f64::NEG_INFINITY, 0.0);
         for k in 0..t.len() {
             let m = mean_over(&t, &face, t[k] - 0.5e-3, t[k] + 0.5e-3);
@@ -463,26 +346,9 @@ fn lobovsky(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
             }
         }
         let (pn, tn) = (peak / (rho * g * h), t_peak * (g / h).sqrt());
-        metrics.push(Metric::at_most(
-            &format!("peak_error_{label}"),
-            (pn / p_ref - 1.0).abs(),
-            0.25,
-            "-",
-            src,
-        ));
-        metrics.push(Metric::report(
-            &format!("peak_over_rho_g_H_{label}"),
-            pn,
-            "-",
-            "experiment: 2.843",
-        ));
-        metrics.push(Metric::at_most(
-            &format!("peak_time_error_{label}"),
-            (tn / t_ref - 1.0).abs(),
-            0.15,
-            "-",
-            src,
-        ));
+        metrics.push(Metric::at_most(&format!("peak_error_{label}"), (pn / p_ref - 1.0).abs(), 0.25, "-", src));
+        metrics.push(Metric::report(&format!("peak_over_rho_g_H_{label}"), pn, "-", "experiment: 2.843"));
+        metrics.push(Metric::at_most(&format!("peak_time_error_{label}"), (tn / t_ref - 1.0).abs(), 0.15, "-", src));
     }
     Ok(CaseRow::new(name, 2, particles, steps, wall, metrics))
 }

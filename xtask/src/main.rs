@@ -28,16 +28,8 @@ fn main() -> ExitCode {
         eprintln!("usage: cargo xtask validate [--quick|--full] [--case NAME]");
         return ExitCode::FAILURE;
     }
-    let mode = if args.iter().any(|a| a == "--full") {
-        Mode::Full
-    } else {
-        Mode::Quick
-    };
-    let only = args
-        .iter()
-        .position(|a| a == "--case")
-        .and_then(|k| args.get(k + 1))
-        .cloned();
+    let mode = if args.iter().any(|a| a == "--full") { Mode::Full } else { Mode::Quick };
+    let only = args.iter().position(|a| a == "--case").and_then(|k| args.get(k + 1)).cloned();
     let root = workspace_root();
     let gaps = match gaps::load(&root.join("validation/known_gaps.ron")) {
         Ok(g) => g,
@@ -49,9 +41,7 @@ fn main() -> ExitCode {
     let mut rows: Vec<CaseRow> = Vec::new();
     let mut failed = false;
     for name in cases::NAMES {
-        if only.as_deref().is_some_and(|o| o != *name)
-            || !root.join("validation").join(name).is_dir()
-        {
+        if only.as_deref().is_some_and(|o| o != *name) || !root.join("validation").join(name).is_dir() {
             continue;
         }
         eprintln!("== {name} ({mode:?})");
@@ -103,28 +93,18 @@ fn main() -> ExitCode {
         "threads": std::thread::available_parallelism().map_or(1, |n| n.get()),
         "cases": rows,
     });
-    if let Err(e) = std::fs::create_dir_all(&out).and_then(|_| {
-        std::fs::write(
-            out.join("report.json"),
-            serde_json::to_string_pretty(&report).unwrap(),
-        )
-    }) {
+    if let Err(e) = std::fs::create_dir_all(&out)
+        .and_then(|_| std::fs::write(out.join("report.json"), serde_json::to_string_pretty(&report).unwrap()))
+    {
         eprintln!("error: writing the report: {e}");
         return ExitCode::FAILURE;
     }
     println!("\nreport: {}", out.join("report.json").display());
-    if failed {
-        ExitCode::FAILURE
-    } else {
-        ExitCode::SUCCESS
-    }
+    if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS }
 }
 
 fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
 }
 
 fn git_sha(root: &Path) -> String {

@@ -47,28 +47,13 @@ impl Metric {
     pub fn report(name: &str, value: f64, unit: &str, reference: &str) -> Self {
         Self::new(name, value, None, Cmp::Report, unit, reference)
     }
-    fn new(
-        name: &str,
-        value: f64,
-        limit: Option<f64>,
-        cmp: Cmp,
-        unit: &str,
-        reference: &str,
-    ) -> Self {
+    fn new(name: &str, value: f64, limit: Option<f64>, cmp: Cmp, unit: &str, reference: &str) -> Self {
         let pass = match (cmp, limit) {
             (Cmp::AtMost, Some(l)) => value.is_finite() && value <= l,
             (Cmp::AtLeast, Some(l)) => value.is_finite() && value >= l,
             _ => true,
         };
-        Self {
-            name: name.into(),
-            value,
-            limit,
-            cmp,
-            unit: unit.into(),
-            reference: reference.into(),
-            pass,
-        }
+        Self { name: name.into(), value, limit, cmp, unit: unit.into(), reference: reference.into(), pass }
     }
 }
 
@@ -95,29 +80,9 @@ pub struct CaseRow {
 
 impl CaseRow {
     /// A row from run totals and metrics; `pass` and `mipps` are derived.
-    pub fn new(
-        case: &str,
-        dim: usize,
-        particles: usize,
-        steps: usize,
-        wall_s: f64,
-        metrics: Vec<Metric>,
-    ) -> Self {
-        let mipps = if wall_s > 0.0 {
-            particles as f64 * steps as f64 / wall_s / 1e6
-        } else {
-            0.0
-        };
+    pub fn new(case: &str, dim: usize, particles: usize, steps: usize, wall_s: f64, metrics: Vec<Metric>) -> Self {
+        let mipps = if wall_s > 0.0 { particles as f64 * steps as f64 / wall_s / 1e6 } else { 0.0 };
         let pass = metrics.iter().all(|m| m.pass);
-        Self {
-            case: case.into(),
-            dim,
-            particles,
-            steps,
-            wall_s,
-            mipps,
-            pass,
-            metrics,
-        }
+        Self { case: case.into(), dim, particles, steps, wall_s, mipps, pass, metrics }
     }
 }

@@ -1,7 +1,7 @@
 //! Rigid surfaces: walls (at rest) and bodies with a prescribed velocity.
 
 use ditch_contact::MasterSurface;
-use ditch_math::{DVec2, DVec3, Vector};
+use ditch_math::{DVec2, DVec3, Face, Vector};
 
 /// A rigid surface moving with a prescribed constant velocity (zero for a wall).
 #[derive(Clone, Debug)]
@@ -16,6 +16,8 @@ pub struct RigidBody<V> {
     pub displacement: V,
     /// Contact force of the fluid on the body at the last step [N] (per unit width in 2D).
     pub force: V,
+    /// Tributary length (2D) or area (3D) of each node: its share of the adjacent faces.
+    pub tributary: Vec<f64>,
 }
 
 impl<V: Vector> RigidBody<V> {
@@ -23,13 +25,34 @@ impl<V: Vector> RigidBody<V> {
     pub fn new(name: &str, nodes: Vec<V>, faces: Vec<[u32; 3]>, velocity: V) -> Self {
         let mut surface = MasterSurface::new(nodes, faces, 0.0);
         surface.node_vel.iter_mut().for_each(|v| *v = velocity);
-        Self {
-            name: name.into(),
-            surface,
-            velocity,
-            displacement: V::ZERO,
-            force: V::ZERO,
+        let nv = <V::Face as Face<V>>::NV;
+        let mut tributary = vec![0.0; surface.nodes.len()];
+        for (k, f) in surface.faces.iter().enumerate() {
+            let share = surface.face(k).measure() / nv as f64;
+            f[..nv].iter().for_each(|&n| tributary[n as usize] += share);
         }
+        Self { name: name.into(), surface, velocity, displacement: V::ZERO, force: V::ZERO, tributary }
+    }
+
+    /// Pressure of the fluid on the body around `x`: the contact force on the nodes
+    /// within `window / 2` of `x`, along the normal of the nearest face, over their
+    /// tributary length (2D) or area (3D). What a flush pressure transducer of that
+    /// size reads; by construction consistent with the momentum the contact exchanges.
+    pub fn contact_pressure(&self, x: V, window: f64) -> f64 {
+        let s = &self.surface;
+        let n = (0..s.faces.len())
+            .map(|k| s.face(k))
+            .min_by(|a, b| (a.closest(x).0 - x).norm2().total_cmp(&(b.closest(x).0 - x).norm2()))
+            .map_or(V::ZERO, |f| f.normal());
+        let r2 = 0.25 * window * window;
+        let (mut f, mut area) = (V::ZERO, 0.0);
+        for (k, &xn) in s.nodes.iter().enumerate() {
+            if (xn - x).norm2() <= r2 {
+                f += s.node_force[k];
+                area += self.tributary[k];
+            }
+        }
+        if area > 0.0 { -f.dot(n) / area } else { 0.0 }
     }
 
     /// Move by `dt` at the prescribed velocity.
@@ -44,9 +67,7 @@ impl RigidBody<DVec2> {
     /// A 2D body from a polyline; segment normals follow [`ditch_math::Segment::normal`]
     /// (a polyline drawn clockwise around a solid has its normals pointing out).
     pub fn polyline(name: &str, pts: &[DVec2], velocity: DVec2) -> Self {
-        let faces = (0..pts.len().saturating_sub(1) as u32)
-            .map(|k| [k, k + 1, k])
-            .collect();
+        let faces = (0..pts.len().saturating_sub(1) as u32).map(|k| [k, k + 1, k]).collect();
         Self::new(name, pts.to_vec(), faces, velocity)
     }
 }

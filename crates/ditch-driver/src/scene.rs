@@ -14,9 +14,7 @@ pub enum SceneError {
     #[error(transparent)]
     Fluid(#[from] FluidError),
     /// The stable step fell below the floor.
-    #[error(
-        "time step {dt:.3e} s fell below the floor {floor:.3e} s at step {step}, t = {t:.6} s (limited by {by})"
-    )]
+    #[error("time step {dt:.3e} s fell below the floor {floor:.3e} s at step {step}, t = {t:.6} s (limited by {by})")]
     TimeStep {
         /// The step.
         dt: f64,
@@ -31,8 +29,9 @@ pub enum SceneError {
     },
 }
 
-/// A pressure gauge at a point, fixed or attached to a body (then `point` is
-/// relative to the body's initial placement and moves with it).
+/// A pressure gauge at a point. A fixed gauge interpolates the fluid (Shepard);
+/// a gauge on a body rides with it and reads the contact pressure on the body's
+/// surface over `window` (see [`RigidBody::contact_pressure`]).
 #[derive(Clone, Debug)]
 pub struct Gauge<V> {
     /// Name, used in history headers.
@@ -41,6 +40,8 @@ pub struct Gauge<V> {
     pub point: V,
     /// Body the gauge rides on.
     pub body: Option<usize>,
+    /// Size of a body gauge's face [m] (its diameter in 3D).
+    pub window: f64,
 }
 
 /// Sees the scene after every step (output, histories, validation probes).
@@ -73,12 +74,7 @@ pub struct Scene<V: Vector, K: Kernel> {
 
 impl<V: Vector, K: Kernel> Scene<V, K> {
     /// A scene; a contact thickness of 0 becomes half the particle spacing `dx`.
-    pub fn new(
-        fluid: Fluid<V, K, Tait>,
-        bodies: Vec<RigidBody<V>>,
-        mut contact: ContactParams,
-        dx: f64,
-    ) -> Self {
+    pub fn new(fluid: Fluid<V, K, Tait>, bodies: Vec<RigidBody<V>>, mut contact: ContactParams, dx: f64) -> Self {
         if contact.thickness <= 0.0 {
             contact.thickness = 0.5 * dx;
         }
@@ -116,14 +112,9 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             self.slave_force.clear();
             self.slave_force.resize(n, V::ZERO);
             let p = &f.parts;
-            let slaves = Slaves {
-                pos: &p.pos[..n],
-                vel: &p.vel_n[..n],
-                mass: &p.mass[..n],
-            };
+            let slaves = Slaves { pos: &p.pos[..n], vel: &p.vel_n[..n], mass: &p.mass[..n] };
             for b in &mut self.bodies {
-                self.contact
-                    .apply(slaves, &mut b.surface, &mut self.slave_force);
+                self.contact.apply(slaves, &mut b.surface, &mut self.slave_force);
                 b.force = b.surface.total_force();
             }
             let p = &mut f.parts;
@@ -139,13 +130,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             dt = self.dt_max;
         }
         if !(dt >= self.dt_floor) || dt <= 0.0 {
-            return Err(SceneError::TimeStep {
-                dt,
-                floor: self.dt_floor,
-                step: self.step,
-                t: self.t,
-                by,
-            });
+            return Err(SceneError::TimeStep { dt, floor: self.dt_floor, step: self.step, t: self.t, by });
         }
         f.advance(dt);
         for b in &mut self.bodies {
@@ -176,11 +161,14 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         }
     }
 
-    /// Pressure at gauge `k` (Shepard interpolation; 0 where dry).
+    /// Pressure at gauge `k`: contact pressure on its body, or the Shepard-interpolated
+    /// fluid pressure for a fixed gauge (0 where dry).
     pub fn gauge_pressure(&self, k: usize) -> f64 {
-        self.fluid
-            .sample(self.gauge_point(k), 0.1)
-            .map_or(0.0, |s| s.p)
+        let g = &self.gauges[k];
+        match g.body {
+            Some(b) => self.bodies[b].contact_pressure(self.gauge_point(k), g.window),
+            None => self.fluid.sample(g.point, 0.1).map_or(0.0, |s| s.p),
+        }
     }
 }
 

@@ -15,56 +15,28 @@ fn scene(v: f64, c0: f64) -> Scene<DVec2, Wendland> {
         let x = DVec2::new((k % 20) as f64 + 0.5, (k / 20) as f64 + 0.5) * dx;
         parts.push(x, DVec2::ZERO, 1000.0, 0.1, 1.3 * dx);
     }
-    let planes = vec![MirrorPlane {
-        axis: 1,
-        position: 0.0,
-        side: 1.0,
-    }];
-    let fluid = Fluid::new(
-        parts,
-        Tait::water(c0),
-        FluidParams::default(),
-        DVec2::new(0.0, -9.81),
-        planes,
-    );
+    let planes = vec![MirrorPlane { axis: 1, position: 0.0, side: 1.0 }];
+    let fluid = Fluid::new(parts, Tait::water(c0), FluidParams::default(), DVec2::new(0.0, -9.81), planes);
     let plate = [DVec2::new(0.15, 0.1), DVec2::new(0.05, 0.1)];
-    Scene::new(
-        fluid,
-        vec![RigidBody::polyline("plate", &plate, DVec2::new(0.0, -v))],
-        Default::default(),
-        dx,
-    )
+    Scene::new(fluid, vec![RigidBody::polyline("plate", &plate, DVec2::new(0.0, -v))], Default::default(), dx)
 }
 
 #[test]
 fn contact_scene_is_bit_identical_on_1_and_2_threads() {
     let run = |threads| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| {
-                let mut s = scene(2.0, 40.0);
-                let mut forces = Vec::new();
-                for _ in 0..300 {
-                    s.step().unwrap();
-                    forces.push(s.bodies[0].force.y.to_bits());
-                }
-                let bits: Vec<u64> = s
-                    .fluid
-                    .parts
-                    .pos
-                    .iter()
-                    .flat_map(|x| [x.x.to_bits(), x.y.to_bits()])
-                    .collect();
-                (bits, forces)
-            })
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+            let mut s = scene(2.0, 40.0);
+            let mut forces = Vec::new();
+            for _ in 0..300 {
+                s.step().unwrap();
+                forces.push(s.bodies[0].force.y.to_bits());
+            }
+            let bits: Vec<u64> = s.fluid.parts.pos.iter().flat_map(|x| [x.x.to_bits(), x.y.to_bits()]).collect();
+            (bits, forces)
+        })
     };
     let (a, b) = (run(1), run(2));
-    assert!(
-        a.1.iter().any(|&f| f != 0),
-        "the plate must touch the water"
-    );
+    assert!(a.1.iter().any(|&f| f != 0), "the plate must touch the water");
     assert_eq!(a, b);
 }
 
@@ -72,16 +44,11 @@ fn contact_scene_is_bit_identical_on_1_and_2_threads() {
 fn a_blow_up_names_the_particle_and_the_step() {
     // c0 = 1 m/s against a plate at 30 m/s: the surface particles are crushed past 2 rho0.
     let mut s = scene(30.0, 1.0);
-    let err = (0..5000)
-        .find_map(|_| s.step().err())
-        .expect("the run must stop");
+    let err = (0..5000).find_map(|_| s.step().err()).expect("the run must stop");
     match err {
         SceneError::Fluid(e) => {
             let msg = e.to_string();
-            assert!(
-                msg.starts_with("particle ") && msg.contains(" at step "),
-                "{msg}"
-            );
+            assert!(msg.starts_with("particle ") && msg.contains(" at step "), "{msg}");
         }
         SceneError::TimeStep { .. } => {}
     }

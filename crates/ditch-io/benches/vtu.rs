@@ -45,10 +45,7 @@ fn frame(c: &mut Criterion) {
         })
     });
     g.finish();
-    eprintln!(
-        "frame size: {:.1} MB",
-        std::fs::metadata(&path).unwrap().len() as f64 / 1e6
-    );
+    eprintln!("frame size: {:.1} MB", std::fs::metadata(&path).unwrap().len() as f64 / 1e6);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -10,10 +10,7 @@ use crate::error::{Error, Result, io};
 /// file system), name `.{file name}.tmp` (hidden, and not matched by ParaView's
 /// `*.vtu` patterns).
 pub(crate) fn temp_path(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     path.with_file_name(format!(".{name}.tmp"))
 }
 
@@ -23,10 +20,7 @@ pub(crate) fn temp_path(path: &Path) -> PathBuf {
 ///
 /// The data is not `fsync`ed: this guards against a crash of the program, not
 /// against a power cut.
-pub(crate) fn write_atomically(
-    path: &Path,
-    body: impl FnOnce(&mut BufWriter<File>) -> Result<()>,
-) -> Result<()> {
+pub(crate) fn write_atomically(path: &Path, body: impl FnOnce(&mut BufWriter<File>) -> Result<()>) -> Result<()> {
     let tmp = temp_path(path);
     let result = (|| {
         let file = File::create(&tmp).map_err(io(&tmp))?;
@@ -47,11 +41,6 @@ pub(crate) fn check_finite(path: &Path, array: &str, index: usize, value: f64) -
     if value.is_finite() {
         Ok(())
     } else {
-        Err(Error::NonFinite {
-            path: path.to_path_buf(),
-            array: array.to_string(),
-            index,
-            value,
-        })
+        Err(Error::NonFinite { path: path.to_path_buf(), array: array.to_string(), index, value })
     }
 }

@@ -13,12 +13,7 @@ pub trait Geometry: Vector {
     /// Tank walls as a contact body (the water inside).
     fn tank_body(min: Self, max: Self, face: f64) -> Result<RigidBody<Self>, String>;
     /// A body's faces.
-    fn body(
-        name: &str,
-        shape: &Shape,
-        velocity: Self,
-        face: f64,
-    ) -> Result<RigidBody<Self>, String>;
+    fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String>;
 }
 
 /// Points from `a` to `b` (inclusive) at most `face` apart.
@@ -47,46 +42,22 @@ impl Geometry for DVec2 {
         Ok(polyline("tank", &c, DVec2::ZERO, face))
     }
 
-    fn body(
-        name: &str,
-        shape: &Shape,
-        velocity: Self,
-        face: f64,
-    ) -> Result<RigidBody<Self>, String> {
+    fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String> {
         Ok(match shape {
-            Shape::Plate {
-                centre,
-                width,
-                thickness,
-                ..
-            } => {
+            Shape::Plate { centre, width, thickness, .. } => {
                 let c = DVec2::from_slice(centre);
                 let (l, r) = (c.x - 0.5 * width, c.x + 0.5 * width);
                 let (b, t) = (c.y, c.y + thickness);
-                let corners = [
-                    DVec2::new(l, t),
-                    DVec2::new(r, t),
-                    DVec2::new(r, b),
-                    DVec2::new(l, b),
-                    DVec2::new(l, t),
-                ];
+                let corners =
+                    [DVec2::new(l, t), DVec2::new(r, t), DVec2::new(r, b), DVec2::new(l, b), DVec2::new(l, t)];
                 polyline(name, &corners, velocity, face)
             }
-            Shape::Wedge {
-                apex,
-                deadrise_deg,
-                half_width,
-                half,
-            } => {
+            Shape::Wedge { apex, deadrise_deg, half_width, half } => {
                 let a = DVec2::from_slice(apex);
                 let rise = half_width * deadrise_deg.to_radians().tan();
                 let right = a + DVec2::new(*half_width, rise);
                 let left = a + DVec2::new(-half_width, rise);
-                let corners: Vec<DVec2> = if *half {
-                    vec![right, a]
-                } else {
-                    vec![right, a, left, right]
-                };
+                let corners: Vec<DVec2> = if *half { vec![right, a] } else { vec![right, a, left, right] };
                 polyline(name, &corners, velocity, face)
             }
             Shape::Polyline { points } => {
@@ -102,25 +73,12 @@ impl Geometry for DVec3 {
         Err("contact tank walls are 2D only for now: use `walls: Ghost` in 3D".into())
     }
 
-    fn body(
-        name: &str,
-        shape: &Shape,
-        velocity: Self,
-        face: f64,
-    ) -> Result<RigidBody<Self>, String> {
+    fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String> {
         match shape {
-            Shape::Plate {
-                centre,
-                width,
-                depth,
-                ..
-            } => {
+            Shape::Plate { centre, width, depth, .. } => {
                 // The wetted lower face, as a grid of triangle pairs with normals down (-z).
                 let c = DVec3::from_slice(centre);
-                let (nx, ny) = (
-                    (width / face).ceil() as usize,
-                    (depth / face).ceil() as usize,
-                );
+                let (nx, ny) = ((width / face).ceil() as usize, (depth / face).ceil() as usize);
                 let mut nodes = Vec::new();
                 for j in 0..=ny {
                     for i in 0..=nx {
@@ -154,9 +112,7 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
     for b in &case.blocks {
         let (lo, hi) = (V::from_slice(&b.min), V::from_slice(&b.max));
         let v0 = b.velocity.as_deref().map_or(V::ZERO, V::from_slice);
-        let n: Vec<usize> = (0..V::DIM)
-            .map(|a| ((hi[a] - lo[a]) / dx).round().max(1.0) as usize)
-            .collect();
+        let n: Vec<usize> = (0..V::DIM).map(|a| ((hi[a] - lo[a]) / dx).round().max(1.0) as usize).collect();
         let total: usize = n.iter().product();
         for k in 0..total {
             let (mut x, mut r) = (V::ZERO, k);
@@ -164,23 +120,12 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
                 x[a] = lo[a] + (r % n[a]) as f64 * dx + 0.5 * dx;
                 r /= n[a];
             }
-            let rho = if b.hydrostatic {
-                eos.density(eos.rho0 * g * (hi.vertical() - x.vertical()))
-            } else {
-                eos.rho0
-            };
+            let rho = if b.hydrostatic { eos.density(eos.rho0 * g * (hi.vertical() - x.vertical())) } else { eos.rho0 };
             parts.push(x, v0, rho, rho * dx.powi(V::DIM as i32), h);
         }
     }
-    let mut planes: Vec<MirrorPlane> = case
-        .symmetry
-        .iter()
-        .map(|s| MirrorPlane {
-            axis: s.axis,
-            position: s.position,
-            side: s.side,
-        })
-        .collect();
+    let mut planes: Vec<MirrorPlane> =
+        case.symmetry.iter().map(|s| MirrorPlane { axis: s.axis, position: s.position, side: s.side }).collect();
     let face = |f: f64| if f > 0.0 { f } else { 0.5 * dx };
     let mut bodies = Vec::new();
     if let Some(t) = &case.tank {
@@ -188,17 +133,9 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
         match t.walls {
             WallKind::Ghost => {
                 for a in 0..V::DIM {
-                    planes.push(MirrorPlane {
-                        axis: a,
-                        position: lo[a],
-                        side: 1.0,
-                    });
+                    planes.push(MirrorPlane { axis: a, position: lo[a], side: 1.0 });
                     if a + 1 < V::DIM {
-                        planes.push(MirrorPlane {
-                            axis: a,
-                            position: hi[a],
-                            side: -1.0,
-                        });
+                        planes.push(MirrorPlane { axis: a, position: hi[a], side: -1.0 });
                     }
                 }
             }
@@ -217,20 +154,15 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
     let mut scene = Scene::new(fluid, bodies, case.contact, dx);
     scene.dt_floor = case.dt_floor;
     for gs in &case.gauges {
-        let body = gs
-            .body
-            .as_ref()
-            .map(|n| case.bodies.iter().position(|b| &b.name == n).unwrap());
+        let body = gs.body.as_ref().map(|n| case.bodies.iter().position(|b| &b.name == n).unwrap());
         // Body indices shift by one when the tank is a contact body.
-        let shift = usize::from(
-            case.tank
-                .as_ref()
-                .is_some_and(|t| t.walls == WallKind::Contact),
-        );
+        let shift = usize::from(case.tank.as_ref().is_some_and(|t| t.walls == WallKind::Contact));
+        let window = if gs.window > 0.0 { gs.window } else { 2.0 * dx };
         scene.gauges.push(Gauge {
             name: gs.name.clone(),
             point: V::from_slice(&gs.point),
             body: body.map(|b| b + shift),
+            window,
         });
     }
     Ok(scene)

@@ -20,7 +20,8 @@ pub struct Case {
     pub kernel: KernelChoice,
     /// Particle spacing [m].
     pub dx: f64,
-    /// h / dx (default 1.3).
+    /// h / dx (default 1.5: on a lattice the Wendland gradient moment sum_j V_j r_ji (x) grad W
+    /// is 0.974 at 1.3 in 2D, which raises a steady pressure by 2.7 %, and 0.997 at 1.5).
     #[serde(default = "default_h_factor")]
     pub h_factor: f64,
     /// End time [s].
@@ -59,7 +60,7 @@ pub struct Case {
 }
 
 fn default_h_factor() -> f64 {
-    1.3
+    1.5
 }
 fn default_g() -> f64 {
     9.81
@@ -192,9 +193,12 @@ pub struct GaugeSpec {
     pub name: String,
     /// Point [m].
     pub point: Vec<f64>,
-    /// Name of the body it rides on.
+    /// Name of the body it rides on; such a gauge reads the contact pressure on the body.
     #[serde(default)]
     pub body: Option<String>,
+    /// Face size of a body gauge [m] (default 2 dx).
+    #[serde(default)]
+    pub window: f64,
 }
 
 /// Output intervals of simulated time.
@@ -209,10 +213,7 @@ pub struct Output {
 
 impl Default for Output {
     fn default() -> Self {
-        Self {
-            frame_interval: 0.01,
-            history_interval: 1e-4,
-        }
+        Self { frame_interval: 0.01, history_interval: 1e-4 }
     }
 }
 
@@ -258,10 +259,7 @@ pub enum CaseError {
 impl Case {
     /// Read, parse and check a case file.
     pub fn load(path: &Path) -> Result<Self, CaseError> {
-        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
-            path: path.into(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read { path: path.into(), source })?;
         Self::parse(path, &text)
     }
 
@@ -303,20 +301,11 @@ impl Case {
             }
         }
         if self.blocks.is_empty() {
-            return Err(err(
-                "blocks",
-                "[]".into(),
-                "a case needs at least one block of water",
-            ));
+            return Err(err("blocks", "[]".into(), "a case needs at least one block of water"));
         }
         let vec_in = |section: &str, f: &str, v: &[f64]| {
             if v.len() != self.dim || v.iter().any(|x| !x.is_finite()) {
-                Err(err_in(
-                    section,
-                    f,
-                    format!("{v:?}"),
-                    &format!("needs {} finite components", self.dim),
-                ))
+                Err(err_in(section, f, format!("{v:?}"), &format!("needs {} finite components", self.dim)))
             } else {
                 Ok(())
             }
@@ -329,19 +318,14 @@ impl Case {
                 vec_ok("velocity", v)?;
             }
             if (0..self.dim).any(|a| b.max[a] - b.min[a] < self.dx) {
-                return Err(err(
-                    "max",
-                    format!("{:?}", b.max),
-                    "a block must be at least dx wide on every axis",
-                ));
+                return Err(err("max", format!("{:?}", b.max), "a block must be at least dx wide on every axis"));
             }
         }
         if let Some(t) = &self.tank {
             vec_in("tank", "min", &t.min)?;
             vec_in("tank", "max", &t.max)?;
             for b in &self.blocks {
-                if (0..self.dim).any(|a| b.min[a] < t.min[a] - 1e-12 || b.max[a] > t.max[a] + 1e-12)
-                {
+                if (0..self.dim).any(|a| b.min[a] < t.min[a] - 1e-12 || b.max[a] > t.max[a] + 1e-12) {
                     return Err(err(
                         "blocks",
                         format!("{:?}..{:?}", b.min, b.max),
@@ -352,11 +336,7 @@ impl Case {
         }
         for s in &self.symmetry {
             if s.axis >= self.dim || s.side.abs() != 1.0 {
-                return Err(err(
-                    "symmetry",
-                    format!("axis {} side {}", s.axis, s.side),
-                    "axis < dim, side +1 or -1",
-                ));
+                return Err(err("symmetry", format!("axis {} side {}", s.axis, s.side), "axis < dim, side +1 or -1"));
             }
         }
         for b in &self.bodies {
@@ -364,12 +344,7 @@ impl Case {
                 vec_in("bodies", "velocity", v)?;
             }
             match &b.shape {
-                Shape::Plate {
-                    centre,
-                    width,
-                    thickness,
-                    depth,
-                } => {
+                Shape::Plate { centre, width, thickness, depth } => {
                     vec_ok("centre", centre)?;
                     if !(*width > 0.0 && *thickness > 0.0) || (self.dim == 3 && !(*depth > 0.0)) {
                         return Err(err(
@@ -379,16 +354,9 @@ impl Case {
                         ));
                     }
                 }
-                Shape::Wedge {
-                    apex,
-                    deadrise_deg,
-                    half_width,
-                    ..
-                } => {
+                Shape::Wedge { apex, deadrise_deg, half_width, .. } => {
                     vec_ok("apex", apex)?;
-                    if self.dim != 2
-                        || !(*deadrise_deg > 0.0 && *deadrise_deg < 90.0 && *half_width > 0.0)
-                    {
+                    if self.dim != 2 || !(*deadrise_deg > 0.0 && *deadrise_deg < 90.0 && *half_width > 0.0) {
                         return Err(err(
                             "deadrise_deg",
                             deadrise_deg.to_string(),
@@ -425,11 +393,7 @@ impl Case {
 /// 1-based line of the first `field:` at or after the line of `section:` (the
 /// whole text when `section` is empty), 0 when absent.
 fn line_of_in(text: &str, section: &str, field: &str) -> usize {
-    let from = if section.is_empty() {
-        0
-    } else {
-        line_of(text, section, 0).saturating_sub(1)
-    };
+    let from = if section.is_empty() { 0 } else { line_of(text, section, 0).saturating_sub(1) };
     line_of(text, field, from)
 }
 
@@ -466,44 +430,28 @@ mod tests {
     #[test]
     fn a_good_case_parses() {
         let c = parse(GOOD).unwrap();
-        assert_eq!((c.dim, c.h_factor, c.gravity), (2, 1.3, 9.81));
+        assert_eq!((c.dim, c.h_factor, c.gravity), (2, 1.5, 9.81));
     }
 
     #[test]
     fn syntax_errors_give_line_and_column() {
-        let e = parse(&GOOD.replace("t_end: 0.1,", "t_end: 0.1"))
-            .unwrap_err()
-            .to_string();
+        let e = parse(&GOOD.replace("t_end: 0.1,", "t_end: 0.1")).unwrap_err().to_string();
         assert!(e.starts_with("case.ron:5:"), "{e}");
     }
 
     #[test]
     fn unknown_and_missing_fields_are_named() {
-        let e = parse(&GOOD.replace("t_end", "t_stop"))
-            .unwrap_err()
-            .to_string();
+        let e = parse(&GOOD.replace("t_end", "t_stop")).unwrap_err().to_string();
         assert!(e.contains("t_stop"), "{e}");
-        let e = parse(&GOOD.replace("dx: 0.01,", ""))
-            .unwrap_err()
-            .to_string();
+        let e = parse(&GOOD.replace("dx: 0.01,", "")).unwrap_err().to_string();
         assert!(e.contains("dx"), "{e}");
     }
 
     #[test]
     fn unsound_values_name_field_value_and_line() {
-        let e = parse(&GOOD.replace("dx: 0.01", "dx: -0.01"))
-            .unwrap_err()
-            .to_string();
-        assert_eq!(
-            e,
-            "case.ron:3: field `dx` = -0.01: must be positive and finite"
-        );
-        let e = parse(&GOOD.replace("max: [0.2, 0.1]", "max: [0.7, 0.1]"))
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("outside the tank") && e.starts_with("case.ron:6:"),
-            "{e}"
-        );
+        let e = parse(&GOOD.replace("dx: 0.01", "dx: -0.01")).unwrap_err().to_string();
+        assert_eq!(e, "case.ron:3: field `dx` = -0.01: must be positive and finite");
+        let e = parse(&GOOD.replace("max: [0.2, 0.1]", "max: [0.7, 0.1]")).unwrap_err().to_string();
+        assert!(e.contains("outside the tank") && e.starts_with("case.ron:6:"), "{e}");
     }
 }

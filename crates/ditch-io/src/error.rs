@@ -18,9 +18,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// A value about to be written is NaN or infinite.
-    #[error(
-        "{path}: array `{array}` has a non-finite value {value} at index {index}; nothing was written"
-    )]
+    #[error("{path}: array `{array}` has a non-finite value {value} at index {index}; nothing was written")]
     NonFinite {
         /// The file that was about to be written.
         path: PathBuf,

@@ -55,11 +55,7 @@ impl HistoryWriter {
     /// assert_eq!(table.unit("t"), Some("s"));
     /// # std::fs::remove_file(&path).unwrap();
     /// ```
-    pub fn create(
-        path: impl Into<PathBuf>,
-        columns: &[(&str, &str)],
-        flush_every: usize,
-    ) -> Result<Self> {
+    pub fn create(path: impl Into<PathBuf>, columns: &[(&str, &str)], flush_every: usize) -> Result<Self> {
         let path = path.into();
         let mut header = String::from("t [s]");
         for (name, unit) in columns {
@@ -68,11 +64,7 @@ impl HistoryWriter {
                 check_column_name(&path, unit)?;
             }
             if *name == "t" {
-                return Err(Error::BadName {
-                    path,
-                    name: name.to_string(),
-                    reason: "`t` is the first column already",
-                });
+                return Err(Error::BadName { path, name: name.to_string(), reason: "`t` is the first column already" });
             }
             let unit = if unit.is_empty() { "-" } else { unit };
             header.push_str(&format!(",{name} [{unit}]"));
@@ -85,10 +77,7 @@ impl HistoryWriter {
         Ok(HistoryWriter {
             path,
             out,
-            names: std::iter::once("t")
-                .chain(columns.iter().map(|c| c.0))
-                .map(String::from)
-                .collect(),
+            names: std::iter::once("t").chain(columns.iter().map(|c| c.0)).map(String::from).collect(),
             flush_every: flush_every.max(1),
             pending: 0,
             rows: 0,
@@ -129,9 +118,7 @@ impl HistoryWriter {
             self.line.push_str(&format!("{v:?}"));
         }
         self.line.push('\n');
-        self.out
-            .write_all(self.line.as_bytes())
-            .map_err(io(&self.path))?;
+        self.out.write_all(self.line.as_bytes()).map_err(io(&self.path))?;
         self.rows += 1;
         self.pending += 1;
         if self.pending >= self.flush_every {
@@ -164,11 +151,7 @@ fn check_column_name(path: &Path, name: &str) -> Result<()> {
         None
     };
     match reason {
-        Some(reason) => Err(Error::BadName {
-            path: path.to_path_buf(),
-            name: name.to_string(),
-            reason,
-        }),
+        Some(reason) => Err(Error::BadName { path: path.to_path_buf(), name: name.to_string(), reason }),
         None => Ok(()),
     }
 }
@@ -227,12 +210,9 @@ impl Table {
 
     fn find(&self, name: &str) -> Option<&TableColumn> {
         let name = name.trim();
-        self.columns.iter().find(|c| {
-            c.name == name
-                || c.unit
-                    .as_ref()
-                    .is_some_and(|u| format!("{} [{}]", c.name, u) == name)
-        })
+        self.columns
+            .iter()
+            .find(|c| c.name == name || c.unit.as_ref().is_some_and(|u| format!("{} [{}]", c.name, u) == name))
     }
 }
 
@@ -259,11 +239,7 @@ pub fn read_csv(path: &Path) -> Result<Table> {
 
 /// [`read_csv`] on text already in memory; `path` is only used in messages.
 pub fn parse_csv(path: &Path, text: &str) -> Result<Table> {
-    let bad = |line: usize, message: String| Error::Parse {
-        path: path.to_path_buf(),
-        line,
-        message,
-    };
+    let bad = |line: usize, message: String| Error::Parse { path: path.to_path_buf(), line, message };
     let mut columns: Vec<TableColumn> = Vec::new();
     let mut have_header = false;
     for (n, raw) in text.lines().enumerate() {
@@ -281,38 +257,24 @@ pub fn parse_csv(path: &Path, text: &str) -> Result<Table> {
                 if columns.iter().any(|c| c.name == name) {
                     return Err(bad(n + 1, format!("column `{name}` appears twice")));
                 }
-                columns.push(TableColumn {
-                    name,
-                    unit,
-                    values: Vec::new(),
-                });
+                columns.push(TableColumn { name, unit, values: Vec::new() });
             }
             have_header = true;
             continue;
         }
         if fields.len() != columns.len() {
-            return Err(bad(
-                n + 1,
-                format!("{} fields, the header has {}", fields.len(), columns.len()),
-            ));
+            return Err(bad(n + 1, format!("{} fields, the header has {}", fields.len(), columns.len())));
         }
         for (c, f) in fields.iter().enumerate() {
-            let v: f64 = f.parse().map_err(|_| {
-                bad(
-                    n + 1,
-                    format!("`{f}` in column `{}` is not a number", columns[c].name),
-                )
-            })?;
+            let v: f64 =
+                f.parse().map_err(|_| bad(n + 1, format!("`{f}` in column `{}` is not a number", columns[c].name)))?;
             columns[c].values.push(v);
         }
     }
     if !have_header {
         return Err(bad(0, "no header line".into()));
     }
-    Ok(Table {
-        path: path.to_path_buf(),
-        columns,
-    })
+    Ok(Table { path: path.to_path_buf(), columns })
 }
 
 #[cfg(test)]
@@ -327,17 +289,8 @@ mod tests {
     #[test]
     fn history_round_trip_with_units() {
         let path = tmp_file("hist");
-        let mut h = HistoryWriter::create(
-            &path,
-            &[("force_z", "N"), ("energy", "J"), ("ratio", "")],
-            2,
-        )
-        .unwrap();
-        let rows = [
-            [0.0, 0.0, 1.0, 0.5],
-            [1e-5, -12.25, 1.0000000000000002, 1.0 / 3.0],
-            [2e-5, 6.02e23, 5e-324, 0.1],
-        ];
+        let mut h = HistoryWriter::create(&path, &[("force_z", "N"), ("energy", "J"), ("ratio", "")], 2).unwrap();
+        let rows = [[0.0, 0.0, 1.0, 0.5], [1e-5, -12.25, 1.0000000000000002, 1.0 / 3.0], [2e-5, 6.02e23, 5e-324, 0.1]];
         for r in &rows {
             h.push(r).unwrap();
         }
@@ -345,17 +298,11 @@ mod tests {
         // Two rows flushed, the third still buffered.
         let partial = std::fs::read_to_string(&path).unwrap();
         assert_eq!(partial.lines().count(), 3);
-        assert_eq!(
-            partial.lines().next().unwrap(),
-            "t [s],force_z [N],energy [J],ratio [-]"
-        );
+        assert_eq!(partial.lines().next().unwrap(), "t [s],force_z [N],energy [J],ratio [-]");
         drop(h);
         let t = read_csv(&path).unwrap();
         assert_eq!(t.rows(), 3);
-        assert_eq!(
-            t.names().collect::<Vec<_>>(),
-            ["t", "force_z", "energy", "ratio"]
-        );
+        assert_eq!(t.names().collect::<Vec<_>>(), ["t", "force_z", "energy", "ratio"]);
         assert_eq!(t.unit("force_z"), Some("N"));
         assert_eq!(t.unit("ratio"), Some("-"));
         for (c, name) in ["t", "force_z", "energy", "ratio"].iter().enumerate() {
@@ -373,21 +320,13 @@ mod tests {
         let path = tmp_file("hist-bad");
         let mut h = HistoryWriter::create(&path, &[("p", "Pa")], 1).unwrap();
         let e = h.push(&[0.0, f64::NAN]).unwrap_err();
-        assert!(
-            matches!(&e, Error::NonFinite { array, index: 0, .. } if array == "p"),
-            "{e}"
-        );
+        assert!(matches!(&e, Error::NonFinite { array, index: 0, .. } if array == "p"), "{e}");
         assert!(matches!(h.push(&[0.0]), Err(Error::Length { .. })));
         h.push(&[0.0, 1.0]).unwrap();
         assert_eq!(h.rows(), 1);
         drop(h);
         assert_eq!(read_csv(&path).unwrap().rows(), 1);
-        for cols in [
-            &[("a,b", "N")][..],
-            &[("", "N")],
-            &[("a", "N]")],
-            &[("t", "s")],
-        ] {
+        for cols in [&[("a,b", "N")][..], &[("", "N")], &[("a", "N]")], &[("t", "s")]] {
             assert!(HistoryWriter::create(&path, cols, 1).is_err(), "{cols:?}");
         }
         std::fs::remove_file(&path).unwrap();

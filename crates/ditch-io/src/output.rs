@@ -61,10 +61,7 @@ impl OutputDir {
             if !root.is_dir() {
                 return Err(Error::Io {
                     path: root,
-                    source: std::io::Error::new(
-                        std::io::ErrorKind::AlreadyExists,
-                        "exists and is not a folder",
-                    ),
+                    source: std::io::Error::new(std::io::ErrorKind::AlreadyExists, "exists and is not a folder"),
                 });
             }
             let entries: Vec<PathBuf> = fs::read_dir(&root)
@@ -73,10 +70,7 @@ impl OutputDir {
                 .collect::<Result<_>>()?;
             if !entries.is_empty() {
                 if !force {
-                    return Err(Error::NotEmpty {
-                        path: root,
-                        entries: entries.len(),
-                    });
+                    return Err(Error::NotEmpty { path: root, entries: entries.len() });
                 }
                 let mut entries = entries;
                 entries.sort();
@@ -144,10 +138,7 @@ impl OutputDir {
 /// Entries of a run folder that a run writes: the three sub-folders, `.pvd`
 /// files and this crate's hidden temporaries (`.<name>.tmp`, `.<name>.tmp.png`).
 fn is_ours(p: &Path) -> bool {
-    let name = p
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let name = p.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     [OutputDir::FRAMES, OutputDir::HISTORIES, OutputDir::PLOTS].contains(&name.as_str())
         || name.ends_with(".pvd")
         || (name.starts_with('.') && (name.ends_with(".tmp") || name.ends_with(".tmp.png")))
@@ -155,11 +146,7 @@ fn is_ours(p: &Path) -> bool {
 
 fn remove(p: &Path) -> Result<()> {
     let meta = fs::symlink_metadata(p).map_err(io(p))?;
-    if meta.is_dir() {
-        fs::remove_dir_all(p).map_err(io(p))
-    } else {
-        fs::remove_file(p).map_err(io(p))
-    }
+    if meta.is_dir() { fs::remove_dir_all(p).map_err(io(p)) } else { fs::remove_file(p).map_err(io(p)) }
 }
 
 #[cfg(test)]
@@ -180,14 +167,8 @@ mod tests {
         for d in [out.frames(), out.histories(), out.plots()] {
             assert!(d.is_dir(), "{}", d.display());
         }
-        assert_eq!(
-            out.frame_path("fluid", 42),
-            root.join("frames").join("fluid_000042.vtu")
-        );
-        assert_eq!(
-            out.history_path("forces"),
-            root.join("histories/forces.csv")
-        );
+        assert_eq!(out.frame_path("fluid", 42), root.join("frames").join("fluid_000042.vtu"));
+        assert_eq!(out.history_path("forces"), root.join("histories/forces.csv"));
         assert_eq!(out.plot_path("forces"), root.join("plots/forces.png"));
         assert_eq!(out.pvd_path("run"), root.join("run.pvd"));
         assert!(out.cleared().is_empty());
@@ -212,21 +193,12 @@ mod tests {
         let msg = e.to_string();
         assert!(matches!(e, Error::NotEmpty { entries: 6, .. }), "{msg}");
         assert!(msg.contains(&root.display().to_string()), "{msg}");
-        assert!(
-            out.frame_path("fluid", 0).exists(),
-            "nothing removed without force"
-        );
+        assert!(out.frame_path("fluid", 0).exists(), "nothing removed without force");
 
         let out = OutputDir::create(&root, true).unwrap();
-        let cleared: Vec<String> = out
-            .cleared()
-            .iter()
-            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(
-            cleared,
-            [".run.pvd.tmp", "frames", "histories", "plots", "run.pvd"]
-        );
+        let cleared: Vec<String> =
+            out.cleared().iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();
+        assert_eq!(cleared, [".run.pvd.tmp", "frames", "histories", "plots", "run.pvd"]);
         assert!(!out.frame_path("fluid", 0).exists());
         assert!(out.frames().is_dir());
         assert_eq!(fs::read(root.join("case.ron")).unwrap(), b"keep me");

@@ -72,16 +72,14 @@ pub fn font() -> Option<&'static Path> {
     static FONT: OnceLock<Option<PathBuf>> = OnceLock::new();
     FONT.get_or_init(|| {
         let env = std::env::var_os("DITCH_FONT").map(PathBuf::from);
-        env.into_iter()
-            .chain(FONT_CANDIDATES.iter().map(PathBuf::from))
-            .find(|p| {
-                let Ok(bytes) = std::fs::read(p) else {
-                    return false;
-                };
-                // plotters keeps fonts for the life of the process.
-                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                register_font(FAMILY, FontStyle::Normal, bytes).is_ok()
-            })
+        env.into_iter().chain(FONT_CANDIDATES.iter().map(PathBuf::from)).find(|p| {
+            let Ok(bytes) = std::fs::read(p) else {
+                return false;
+            };
+            // plotters keeps fonts for the life of the process.
+            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+            register_font(FAMILY, FontStyle::Normal, bytes).is_ok()
+        })
     })
     .as_deref()
 }
@@ -128,21 +126,13 @@ pub fn plot_series(
     series: &[Series],
     reference: Option<&Series>,
 ) -> Result<PlotText> {
-    let text = if font().is_some() {
-        PlotText::Drawn
-    } else {
-        PlotText::Omitted
-    };
+    let text = if font().is_some() { PlotText::Drawn } else { PlotText::Omitted };
     plot_with(path, title, x_label, y_label, series, reference, text)?;
     Ok(text)
 }
 
 fn check(path: &Path, s: &Series, what: &str) -> Result<()> {
-    let name = if s.label.is_empty() {
-        what.to_string()
-    } else {
-        s.label.to_string()
-    };
+    let name = if s.label.is_empty() { what.to_string() } else { s.label.to_string() };
     if s.x.len() != s.y.len() {
         return Err(Error::Length {
             path: path.to_path_buf(),
@@ -221,15 +211,9 @@ fn plot_with(
     let (y0, y1) = padded(y0, y1);
 
     // The backend picks the encoder from the extension: keep `.png` last.
-    let stem = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let stem = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let tmp = path.with_file_name(format!(".{stem}.tmp.png"));
-    let err = |e: &dyn std::fmt::Display| Error::Plot {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    };
+    let err = |e: &dyn std::fmt::Display| Error::Plot { path: path.to_path_buf(), message: e.to_string() };
     let draw = || -> Result<()> {
         let root = BitMapBackend::new(&tmp, SIZE).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(&e))?;
@@ -237,20 +221,14 @@ fn plot_with(
         let mut builder = ChartBuilder::on(&root);
         builder.margin(20);
         if with_text {
-            builder
-                .caption(title, (FAMILY, 26))
-                .x_label_area_size(55)
-                .y_label_area_size(95);
+            builder.caption(title, (FAMILY, 26)).x_label_area_size(55).y_label_area_size(95);
         }
-        let mut chart = builder
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| err(&e))?;
+        let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(|e| err(&e))?;
         {
             let xf = tick_format(x0, x1);
             let yf = tick_format(y0, y1);
             let mut mesh = chart.configure_mesh();
-            mesh.light_line_style(RGBColor(235, 235, 235))
-                .bold_line_style(RGBColor(200, 200, 200));
+            mesh.light_line_style(RGBColor(235, 235, 235)).bold_line_style(RGBColor(200, 200, 200));
             if with_text {
                 mesh.x_desc(x_label)
                     .y_desc(y_label)
@@ -276,39 +254,28 @@ fn plot_with(
                     ])
                     .map_err(|e| err(&e))?;
             }
-            chart
-                .draw_series([Rectangle::new([(x0, y0), (x1, y1)], BLACK)])
-                .map_err(|e| err(&e))?;
+            chart.draw_series([Rectangle::new([(x0, y0), (x1, y1)], BLACK)]).map_err(|e| err(&e))?;
         }
         let mut legend = false;
         for (k, s) in series.iter().enumerate() {
             let colour = COLOURS[k % COLOURS.len()];
             let drawn = chart
-                .draw_series(LineSeries::new(
-                    s.x.iter().copied().zip(s.y.iter().copied()),
-                    colour.stroke_width(2),
-                ))
+                .draw_series(LineSeries::new(s.x.iter().copied().zip(s.y.iter().copied()), colour.stroke_width(2)))
                 .map_err(|e| err(&e))?;
             if !s.label.is_empty() {
                 legend = true;
-                drawn.label(s.label).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2))
-                });
+                drawn
+                    .label(s.label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
             }
         }
         if let Some(r) = reference {
             let drawn = chart
-                .draw_series(
-                    r.x.iter()
-                        .zip(r.y)
-                        .map(|(&x, &y)| Circle::new((x, y), 4, BLACK.stroke_width(2))),
-                )
+                .draw_series(r.x.iter().zip(r.y).map(|(&x, &y)| Circle::new((x, y), 4, BLACK.stroke_width(2))))
                 .map_err(|e| err(&e))?;
             if !r.label.is_empty() {
                 legend = true;
-                drawn
-                    .label(r.label)
-                    .legend(|(x, y)| Circle::new((x + 12, y), 4, BLACK.stroke_width(2)));
+                drawn.label(r.label).legend(|(x, y)| Circle::new((x + 12, y), 4, BLACK.stroke_width(2)));
             }
         }
         if legend && with_text {
@@ -356,59 +323,27 @@ mod tests {
         let t: Vec<f64> = (0..200).map(|i| i as f64 * 1e-4).collect();
         let f: Vec<f64> = t.iter().map(|t| 3e4 * (t * 300.0).sin()).collect();
         let g: Vec<f64> = t.iter().map(|t| 2.5e4 * (t * 300.0).sin()).collect();
-        let (tr, fr): (Vec<f64>, Vec<f64>) = (0..10)
-            .map(|i| (i as f64 * 2e-3, 3e4 * (i as f64 * 0.6).sin()))
-            .unzip();
+        let (tr, fr): (Vec<f64>, Vec<f64>) = (0..10).map(|i| (i as f64 * 2e-3, 3e4 * (i as f64 * 0.6).sin())).unzip();
         let path = dir.join("force.png");
         let text = plot_series(
             &path,
             "Panel slamming: vertical force",
             "t [s]",
             "F_z [N]",
-            &[
-                Series::new("SPH-FE dx=2mm", &t, &f),
-                Series::new("SPH-FE dx=1mm", &t, &g),
-            ],
+            &[Series::new("SPH-FE dx=2mm", &t, &f), Series::new("SPH-FE dx=1mm", &t, &g)],
             Some(&Series::new("experiment", &tr, &fr)),
         )
         .unwrap();
         assert_eq!(png_size(&path), SIZE);
         assert_eq!(text == PlotText::Drawn, font().is_some());
         let plain = dir.join("plain.png");
-        plot_with(
-            &plain,
-            "x",
-            "x",
-            "y",
-            &[Series::new("a", &t, &f)],
-            None,
-            PlotText::Omitted,
-        )
-        .unwrap();
+        plot_with(&plain, "x", "x", "y", &[Series::new("a", &t, &f)], None, PlotText::Omitted).unwrap();
         assert_eq!(png_size(&plain), SIZE);
         // Degenerate and empty inputs still give a picture.
-        plot_series(
-            &dir.join("flat.png"),
-            "flat",
-            "t [s]",
-            "p [Pa]",
-            &[Series::new("", &[1.0], &[0.0])],
-            None,
-        )
-        .unwrap();
-        plot_series(
-            &dir.join("empty.png"),
-            "empty",
-            "t [s]",
-            "p [Pa]",
-            &[],
-            None,
-        )
-        .unwrap();
-        let names: Vec<_> = std::fs::read_dir(&dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name())
-            .collect();
+        plot_series(&dir.join("flat.png"), "flat", "t [s]", "p [Pa]", &[Series::new("", &[1.0], &[0.0])], None)
+            .unwrap();
+        plot_series(&dir.join("empty.png"), "empty", "t [s]", "p [Pa]", &[], None).unwrap();
+        let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert_eq!(names.len(), 4, "no temporary left: {names:?}");
         if std::env::var_os("DITCH_IO_KEEP_PLOT").is_none() {
             std::fs::remove_dir_all(&dir).unwrap();
@@ -419,28 +354,10 @@ mod tests {
     fn refuses_nan_and_length_mismatch() {
         let dir = tmp("plot-bad");
         let path = dir.join("bad.png");
-        let e = plot_series(
-            &path,
-            "t",
-            "x",
-            "y",
-            &[Series::new("sph", &[0.0, 1.0], &[0.0, f64::NAN])],
-            None,
-        )
-        .unwrap_err();
-        assert!(
-            e.to_string().contains("sph (y)") && e.to_string().contains("index 1"),
-            "{e}"
-        );
-        let e = plot_series(
-            &path,
-            "t",
-            "x",
-            "y",
-            &[],
-            Some(&Series::new("", &[0.0], &[])),
-        )
-        .unwrap_err();
+        let e =
+            plot_series(&path, "t", "x", "y", &[Series::new("sph", &[0.0, 1.0], &[0.0, f64::NAN])], None).unwrap_err();
+        assert!(e.to_string().contains("sph (y)") && e.to_string().contains("index 1"), "{e}");
+        let e = plot_series(&path, "t", "x", "y", &[], Some(&Series::new("", &[0.0], &[]))).unwrap_err();
         assert!(matches!(e, Error::Length { .. }), "{e}");
         assert!(!path.exists());
         std::fs::remove_dir_all(&dir).unwrap();

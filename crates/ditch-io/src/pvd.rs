@@ -47,10 +47,7 @@ impl PvdWriter {
     /// A writer for the collection at `path` (conventionally `<run>/<name>.pvd`).
     /// Nothing is written until the first [`add`](Self::add).
     pub fn new(path: impl Into<PathBuf>) -> Self {
-        PvdWriter {
-            path: path.into(),
-            entries: Vec::new(),
-        }
+        PvdWriter { path: path.into(), entries: Vec::new() }
     }
 
     /// The `.pvd` file.
@@ -83,9 +80,7 @@ impl PvdWriter {
     /// Rewrite the `.pvd` file from the current entries.
     pub fn write(&self) -> Result<()> {
         let text = self.to_xml();
-        write_atomically(&self.path, |w| {
-            w.write_all(text.as_bytes()).map_err(io(&self.path))
-        })
+        write_atomically(&self.path, |w| w.write_all(text.as_bytes()).map_err(io(&self.path)))
     }
 
     /// The XML text of the collection.
@@ -96,10 +91,7 @@ impl PvdWriter {
         );
         for e in &self.entries {
             // `{:?}` prints the shortest decimal that reads back to the same f64.
-            s.push_str(&format!(
-                "    <DataSet timestep=\"{:?}\" part=\"{}\" file=\"{}\"/>\n",
-                e.time, e.part, e.file
-            ));
+            s.push_str(&format!("    <DataSet timestep=\"{:?}\" part=\"{}\" file=\"{}\"/>\n", e.time, e.part, e.file));
         }
         s.push_str("  </Collection>\n</VTKFile>\n");
         s
@@ -107,15 +99,8 @@ impl PvdWriter {
 
     fn relative(&self, file: &Path) -> String {
         let base = self.path.parent().unwrap_or(Path::new(""));
-        let rel = if base.as_os_str().is_empty() {
-            file
-        } else {
-            file.strip_prefix(base).unwrap_or(file)
-        };
-        rel.components()
-            .map(|c| c.as_os_str().to_string_lossy())
-            .collect::<Vec<_>>()
-            .join("/")
+        let rel = if base.as_os_str().is_empty() { file } else { file.strip_prefix(base).unwrap_or(file) };
+        rel.components().map(|c| c.as_os_str().to_string_lossy()).collect::<Vec<_>>().join("/")
     }
 }
 
@@ -129,35 +114,18 @@ pub fn read_pvd(path: &Path) -> Result<Vec<PvdEntry>> {
             continue;
         };
         let tag = &line[start..];
-        let bad = |message: String| Error::Parse {
-            path: path.to_path_buf(),
-            line: n + 1,
-            message,
-        };
+        let bad = |message: String| Error::Parse { path: path.to_path_buf(), line: n + 1, message };
         let attr = |name: &str| -> Result<&str> {
             let key = format!(" {name}=\"");
-            let i = tag
-                .find(&key)
-                .ok_or_else(|| bad(format!("DataSet without `{name}`")))?
-                + key.len();
-            let j = tag[i..]
-                .find('"')
-                .ok_or_else(|| bad(format!("unterminated `{name}`")))?;
+            let i = tag.find(&key).ok_or_else(|| bad(format!("DataSet without `{name}`")))? + key.len();
+            let j = tag[i..].find('"').ok_or_else(|| bad(format!("unterminated `{name}`")))?;
             Ok(&tag[i..i + j])
         };
         let time = attr("timestep")?;
-        let time = time
-            .parse()
-            .map_err(|_| bad(format!("timestep `{time}` is not a number")))?;
+        let time = time.parse().map_err(|_| bad(format!("timestep `{time}` is not a number")))?;
         let part = attr("part").unwrap_or("0");
-        let part = part
-            .parse()
-            .map_err(|_| bad(format!("part `{part}` is not an integer")))?;
-        out.push(PvdEntry {
-            time,
-            part,
-            file: attr("file")?.to_string(),
-        });
+        let part = part.parse().map_err(|_| bad(format!("part `{part}` is not an integer")))?;
+        out.push(PvdEntry { time, part, file: attr("file")?.to_string() });
     }
     Ok(out)
 }
@@ -179,8 +147,7 @@ mod tests {
         let path = dir.join("run.pvd");
         let mut pvd = PvdWriter::new(&path);
         assert!(!path.exists());
-        pvd.add(0.0, 0, dir.join("frames").join("fluid_000000.vtu"))
-            .unwrap();
+        pvd.add(0.0, 0, dir.join("frames").join("fluid_000000.vtu")).unwrap();
         let one = std::fs::read_to_string(&path).unwrap();
         assert_eq!(one.matches("<DataSet").count(), 1);
         assert!(one.ends_with("</VTKFile>\n"));
@@ -188,11 +155,7 @@ mod tests {
         pvd.add(2.5e-7, 0, "frames/fluid_000001.vtu").unwrap();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(text.starts_with("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\""));
-        assert!(
-            text.contains(
-                "<DataSet timestep=\"0.0\" part=\"0\" file=\"frames/fluid_000000.vtu\"/>"
-            )
-        );
+        assert!(text.contains("<DataSet timestep=\"0.0\" part=\"0\" file=\"frames/fluid_000000.vtu\"/>"));
         assert!(text.contains("timestep=\"2.5e-7\" part=\"0\""));
         let back = read_pvd(&path).unwrap();
         assert_eq!(back, pvd.entries());

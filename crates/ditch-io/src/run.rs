@@ -104,16 +104,9 @@ struct Recorder {
 
 fn columns<V: Vector, K: Kernel>(scene: &Scene<V, K>) -> Vec<(String, String)> {
     let w = V::DIM == 2;
-    let (force, mass, energy) = if w {
-        ("N/m", "kg/m", "J/m")
-    } else {
-        ("N", "kg", "J")
-    };
+    let (force, mass, energy) = if w { ("N/m", "kg/m", "J/m") } else { ("N", "kg", "J") };
     let axes: &[&str] = if w { &["x", "z"] } else { &["x", "y", "z"] };
-    let mut c = vec![
-        ("t".to_string(), "s".to_string()),
-        ("dt".into(), "s".into()),
-    ];
+    let mut c = vec![("t".to_string(), "s".to_string()), ("dt".into(), "s".into())];
     for b in &scene.bodies {
         for a in axes {
             c.push((format!("{}_F{a}", b.name), force.into()));
@@ -151,18 +144,8 @@ impl Recorder {
         self.row.push(p.rho_n[..n].iter().sum::<f64>() / n as f64);
         self.row.push(p.kinetic_energy());
         self.row.push(p.potential_energy(g));
-        self.row.push(
-            p.pos[..n]
-                .iter()
-                .map(|x| x[0])
-                .fold(f64::NEG_INFINITY, f64::max),
-        );
-        self.row.push(
-            p.pos[..n]
-                .iter()
-                .map(|x| x.vertical())
-                .fold(f64::NEG_INFINITY, f64::max),
-        );
+        self.row.push(p.pos[..n].iter().map(|x| x[0]).fold(f64::NEG_INFINITY, f64::max));
+        self.row.push(p.pos[..n].iter().map(|x| x.vertical()).fold(f64::NEG_INFINITY, f64::max));
     }
 
     fn write_frame<V: Vector, K: Kernel>(&mut self, s: &Scene<V, K>) -> Result<(), Error> {
@@ -219,9 +202,7 @@ impl Recorder {
     fn snapshot<V: Vector, K: Kernel>(&mut self, s: &Scene<V, K>) {
         let p = &s.fluid.parts;
         let n = p.n_fluid;
-        let p_smooth = (0..n)
-            .map(|i| s.fluid.sample(p.pos[i], 0.0).map_or(p.p[i], |q| q.p))
-            .collect();
+        let p_smooth = (0..n).map(|i| s.fluid.sample(p.pos[i], 0.0).map_or(p.p[i], |q| q.p)).collect();
         self.snapshots.push(Snapshot {
             t: s.t,
             pos: vtu::xyz(&p.pos[..n]),
@@ -256,10 +237,7 @@ impl Recorder {
         {
             bar.set_position((s.t / t_end * 1000.0) as u64);
             let rate = s.step as f64 / start.elapsed().as_secs_f64().max(1e-9);
-            bar.set_message(format!(
-                "t = {:.4e} s  dt = {:.2e} s  {rate:.0} steps/s",
-                s.t, s.dt
-            ));
+            bar.set_message(format!("t = {:.4e} s  dt = {:.2e} s  {rate:.0} steps/s", s.t, s.dt));
         }
         Ok(())
     }
@@ -277,14 +255,8 @@ fn run<V: Geometry, K: Kernel>(case: &Case, opts: RunOptions) -> Result<RunOutco
     let cols = columns(&scene);
     let history = match &opts.out {
         Some(out) => {
-            let c: Vec<(&str, &str)> = cols[1..]
-                .iter()
-                .map(|(a, b)| (a.as_str(), b.as_str()))
-                .collect();
-            Some(
-                HistoryWriter::create(out.history_path("history"), &c, 200)
-                    .map_err(|e| e.to_string())?,
-            )
+            let c: Vec<(&str, &str)> = cols[1..].iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+            Some(HistoryWriter::create(out.history_path("history"), &c, 200).map_err(|e| e.to_string())?)
         }
         None => None,
     };
@@ -307,11 +279,9 @@ fn run<V: Geometry, K: Kernel>(case: &Case, opts: RunOptions) -> Result<RunOutco
         progress: opts.progress.then(|| {
             let bar = indicatif::ProgressBar::new(1000);
             bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "  [{bar:30}] {percent:>3}%  {msg}  ETA {eta}",
-                )
-                .expect("a valid template")
-                .progress_chars("=> "),
+                indicatif::ProgressStyle::with_template("  [{bar:30}] {percent:>3}%  {msg}  ETA {eta}")
+                    .expect("a valid template")
+                    .progress_chars("=> "),
             );
             (bar, Instant::now(), t_end)
         }),

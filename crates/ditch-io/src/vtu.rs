@@ -64,26 +64,17 @@ pub struct Field<'a> {
 impl<'a> Field<'a> {
     /// A scalar (f64) array.
     pub fn scalar(name: &'a str, values: &'a [f64]) -> Self {
-        Field {
-            name,
-            values: Values::Scalar(values),
-        }
+        Field { name, values: Values::Scalar(values) }
     }
 
     /// A 3-component vector array.
     pub fn vector(name: &'a str, values: &'a [[f64; 3]]) -> Self {
-        Field {
-            name,
-            values: Values::Vector(values),
-        }
+        Field { name, values: Values::Vector(values) }
     }
 
     /// An integer array.
     pub fn int(name: &'a str, values: &'a [i64]) -> Self {
-        Field {
-            name,
-            values: Values::Int(values),
-        }
+        Field { name, values: Values::Int(values) }
     }
 }
 
@@ -149,10 +140,7 @@ pub fn write_points(path: &Path, points: &[[f64; 3]], point_data: &[Field]) -> R
     check_fields(path, points.len(), point_data, "point")?;
     let n = points.len() as u64;
     let cells = Cells {
-        cell_verts: VertexNumbers::XML {
-            connectivity: (0..n).collect(),
-            offsets: (1..=n).collect(),
-        },
+        cell_verts: VertexNumbers::XML { connectivity: (0..n).collect(), offsets: (1..=n).collect() },
         types: vec![CellType::Vertex; points.len()],
     };
     write_piece(path, points, cells, point_data, &[])
@@ -186,22 +174,14 @@ pub fn write_mesh(
     for (c, cell) in cells.iter().enumerate() {
         for &p in cell.nodes() {
             if p >= points.len() {
-                return Err(Error::BadCell {
-                    path: path.to_path_buf(),
-                    cell: c,
-                    point: p,
-                    points: points.len(),
-                });
+                return Err(Error::BadCell { path: path.to_path_buf(), cell: c, point: p, points: points.len() });
             }
             connectivity.push(p as u64);
         }
         offsets.push(connectivity.len() as u64);
     }
     let cells = Cells {
-        cell_verts: VertexNumbers::XML {
-            connectivity,
-            offsets,
-        },
+        cell_verts: VertexNumbers::XML { connectivity, offsets },
         types: cells.iter().map(Cell::vtk_type).collect(),
     };
     write_piece(path, points, cells, point_data, cell_data)
@@ -270,41 +250,18 @@ pub(crate) fn check_name(path: &Path, name: &str) -> Result<()> {
         None
     };
     match reason {
-        Some(reason) => Err(Error::BadName {
-            path: path.to_path_buf(),
-            name: name.to_string(),
-            reason,
-        }),
+        Some(reason) => Err(Error::BadName { path: path.to_path_buf(), name: name.to_string(), reason }),
         None => Ok(()),
     }
 }
 
 fn attribute(f: &Field) -> Attribute {
     let (elem, data) = match f.values {
-        Values::Scalar(v) => (
-            ElementType::Scalars {
-                num_comp: 1,
-                lookup_table: None,
-            },
-            IOBuffer::F64(v.to_vec()),
-        ),
-        Values::Vector(v) => (
-            ElementType::Vectors,
-            IOBuffer::F64(v.iter().flatten().copied().collect()),
-        ),
-        Values::Int(v) => (
-            ElementType::Scalars {
-                num_comp: 1,
-                lookup_table: None,
-            },
-            IOBuffer::I64(v.to_vec()),
-        ),
+        Values::Scalar(v) => (ElementType::Scalars { num_comp: 1, lookup_table: None }, IOBuffer::F64(v.to_vec())),
+        Values::Vector(v) => (ElementType::Vectors, IOBuffer::F64(v.iter().flatten().copied().collect())),
+        Values::Int(v) => (ElementType::Scalars { num_comp: 1, lookup_table: None }, IOBuffer::I64(v.to_vec())),
     };
-    Attribute::DataArray(DataArray {
-        name: f.name.to_string(),
-        elem,
-        data,
-    })
+    Attribute::DataArray(DataArray { name: f.name.to_string(), elem, data })
 }
 
 fn write_piece(
@@ -329,10 +286,7 @@ fn write_piece(
         }),
     };
     write_atomically(path, |w| {
-        vtk.write_xml(&mut *w).map_err(|e| Error::Vtk {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        vtk.write_xml(&mut *w).map_err(|e| Error::Vtk { path: path.to_path_buf(), message: e.to_string() })?;
         w.write_all(b"\n").map_err(crate::error::io(path))
     })
 }
@@ -354,10 +308,7 @@ mod tests {
         match vtk.data {
             DataSet::UnstructuredGrid { mut pieces, .. } => {
                 assert_eq!(pieces.len(), 1);
-                pieces
-                    .remove(0)
-                    .into_loaded_piece_data(None)
-                    .expect("inline piece")
+                pieces.remove(0).into_loaded_piece_data(None).expect("inline piece")
             }
             other => panic!("not an unstructured grid: {other:?}"),
         }
@@ -378,20 +329,14 @@ mod tests {
         let dir = tmp_dir("vtu-points");
         let path = dir.join("fluid_000000.vtu");
         let n = 37;
-        let points: Vec<[f64; 3]> = (0..n)
-            .map(|i| [i as f64 * 0.1, 0.0, 1.0 / (i as f64 + 1.0)])
-            .collect();
+        let points: Vec<[f64; 3]> = (0..n).map(|i| [i as f64 * 0.1, 0.0, 1.0 / (i as f64 + 1.0)]).collect();
         let pressure: Vec<f64> = (0..n).map(|i| 1e5 + (i as f64).sin()).collect();
         let velocity: Vec<[f64; 3]> = (0..n).map(|i| [i as f64, -1e-300, 3e300]).collect();
         let id: Vec<i64> = (0..n as i64).map(|i| i * 1_000_000_007).collect();
         write_points(
             &path,
             &points,
-            &[
-                Field::scalar("pressure", &pressure),
-                Field::vector("velocity", &velocity),
-                Field::int("id", &id),
-            ],
+            &[Field::scalar("pressure", &pressure), Field::vector("velocity", &velocity), Field::int("id", &id)],
         )
         .unwrap();
         assert!(!crate::atomic::temp_path(&path).exists());
@@ -425,33 +370,14 @@ mod tests {
     fn mesh_round_trip_mixed_cells() {
         let dir = tmp_dir("vtu-mesh");
         let path = dir.join("shell.vtu");
-        let pts = [
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [0.0, 1.0, 0.0],
-            [2.0, 0.5, 0.0],
-        ];
-        let cells = [
-            Cell::Quad([0, 1, 2, 3]),
-            Cell::Triangle([1, 4, 2]),
-            Cell::Line([3, 0]),
-        ];
+        let pts = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0], [2.0, 0.5, 0.0]];
+        let cells = [Cell::Quad([0, 1, 2, 3]), Cell::Triangle([1, 4, 2]), Cell::Line([3, 0])];
         let disp: Vec<[f64; 3]> = pts.iter().map(|p| [0.0, 0.0, -p[0]]).collect();
         let stress = [1.0e6, 2.0e6, 0.0];
-        write_mesh(
-            &path,
-            &pts,
-            &cells,
-            &[Field::vector("displacement", &disp)],
-            &[Field::scalar("stress", &stress)],
-        )
-        .unwrap();
+        write_mesh(&path, &pts, &cells, &[Field::vector("displacement", &disp)], &[Field::scalar("stress", &stress)])
+            .unwrap();
         let p = piece(&path);
-        assert_eq!(
-            p.cells.types,
-            vec![CellType::Quad, CellType::Triangle, CellType::Line]
-        );
+        assert_eq!(p.cells.types, vec![CellType::Quad, CellType::Triangle, CellType::Line]);
         let (conn, offs) = p.cells.cell_verts.into_xml();
         assert_eq!(conn, vec![0, 1, 2, 3, 1, 4, 2, 3, 0]);
         assert_eq!(offs, vec![4, 7, 9]);
@@ -488,35 +414,10 @@ mod tests {
         assert!(e.to_string().contains("`points`"), "{e}");
         let short = [1.0];
         let e = write_points(&path, &pts, &[Field::scalar("mass", &short)]).unwrap_err();
-        assert!(
-            matches!(
-                e,
-                Error::Length {
-                    expected: 2,
-                    found: 1,
-                    ..
-                }
-            ),
-            "{e}"
-        );
+        assert!(matches!(e, Error::Length { expected: 2, found: 1, .. }), "{e}");
         let e = write_mesh(&path, &pts, &[Cell::Line([0, 2])], &[], &[]).unwrap_err();
-        assert!(
-            matches!(
-                e,
-                Error::BadCell {
-                    cell: 0,
-                    point: 2,
-                    ..
-                }
-            ),
-            "{e}"
-        );
-        let e = write_points(
-            &path,
-            &pts,
-            &[Field::scalar("h", &good), Field::scalar("h", &good)],
-        )
-        .unwrap_err();
+        assert!(matches!(e, Error::BadCell { cell: 0, point: 2, .. }), "{e}");
+        let e = write_points(&path, &pts, &[Field::scalar("h", &good), Field::scalar("h", &good)]).unwrap_err();
         assert!(matches!(e, Error::BadName { .. }), "{e}");
         let e = write_points(&path, &pts, &[Field::scalar("a<b", &good)]).unwrap_err();
         assert!(matches!(e, Error::BadName { .. }), "{e}");

@@ -22,12 +22,7 @@ fn point_arrays(path: &std::path::Path) -> (usize, Vec<(String, usize, Vec<f64>)
     let DataSet::UnstructuredGrid { pieces, .. } = vtk.data else {
         panic!("not a vtu");
     };
-    let piece = pieces
-        .into_iter()
-        .next()
-        .unwrap()
-        .into_loaded_piece_data(None)
-        .unwrap();
+    let piece = pieces.into_iter().next().unwrap().into_loaded_piece_data(None).unwrap();
     let n = piece.num_points();
     let arrays = piece
         .data
@@ -49,20 +44,13 @@ fn a_small_run_leaves_readable_files() {
     let root = root("run");
     let out = OutputDir::create(&root, false).unwrap();
     let mut pvd = PvdWriter::new(out.pvd_path("run"));
-    let mut hist = HistoryWriter::create(
-        out.history_path("probe"),
-        &[("z_front", "m"), ("p", "Pa")],
-        1,
-    )
-    .unwrap();
+    let mut hist = HistoryWriter::create(out.history_path("probe"), &[("z_front", "m"), ("p", "Pa")], 1).unwrap();
 
     let n = 50;
     let dt = 1e-3;
     for frame in 0..4 {
         let t = frame as f64 * dt;
-        let pos: Vec<DVec2> = (0..n)
-            .map(|i| DVec2::new(i as f64 * 0.01, 0.2 - 9.81 * t * t / 2.0))
-            .collect();
+        let pos: Vec<DVec2> = (0..n).map(|i| DVec2::new(i as f64 * 0.01, 0.2 - 9.81 * t * t / 2.0)).collect();
         let vel: Vec<DVec2> = (0..n).map(|_| DVec2::new(0.0, -9.81 * t)).collect();
         let rho: Vec<f64> = (0..n).map(|i| 1000.0 + i as f64 * 0.1).collect();
         let id: Vec<i64> = (0..n as i64).collect();
@@ -70,11 +58,7 @@ fn a_small_run_leaves_readable_files() {
         vtu::write_points(
             &file,
             &vtu::xyz(&pos),
-            &[
-                Field::vector("velocity", &vtu::xyz(&vel)),
-                Field::scalar("density", &rho),
-                Field::int("id", &id),
-            ],
+            &[Field::vector("velocity", &vtu::xyz(&vel)), Field::scalar("density", &rho), Field::int("id", &id)],
         )
         .unwrap();
         pvd.add(t, 0, &file).unwrap();
@@ -139,10 +123,7 @@ fn a_small_run_leaves_readable_files() {
     assert_eq!(text == PlotText::Drawn, font().is_some());
 
     // The folder is now refused, then cleared with force.
-    assert!(matches!(
-        OutputDir::create(&root, false),
-        Err(Error::NotEmpty { .. })
-    ));
+    assert!(matches!(OutputDir::create(&root, false), Err(Error::NotEmpty { .. })));
     let again = OutputDir::create(&root, true).unwrap();
     assert_eq!(again.cleared().len(), 4);
     assert!(!again.frame_path("fluid", 0).exists());
@@ -157,10 +138,7 @@ fn nan_in_a_frame_is_an_error_naming_the_array() {
     let p = [1.0, f64::NAN, 3.0];
     let e = vtu::write_points(&file, &[[0.0; 3]; 3], &[Field::scalar("pressure", &p)]).unwrap_err();
     let msg = e.to_string();
-    assert!(
-        msg.contains("`pressure`") && msg.contains("index 1") && msg.contains("fluid_000000.vtu"),
-        "{msg}"
-    );
+    assert!(msg.contains("`pressure`") && msg.contains("index 1") && msg.contains("fluid_000000.vtu"), "{msg}");
     assert_eq!(std::fs::read_dir(out.frames()).unwrap().count(), 0);
     std::fs::remove_dir_all(&root).unwrap();
 }

@@ -19,21 +19,9 @@ fn block<V: Vector>(n_side: usize, dx: f64) -> Fluid<V, Wendland, Tait> {
             x[a] = ((r % n_side) as f64 + 0.5) * dx;
             r /= n_side;
         }
-        parts.push(
-            x,
-            V::ZERO,
-            1000.0,
-            1000.0 * dx.powi(V::DIM as i32),
-            1.3 * dx,
-        );
+        parts.push(x, V::ZERO, 1000.0, 1000.0 * dx.powi(V::DIM as i32), 1.3 * dx);
     }
-    let planes = (0..V::DIM)
-        .map(|a| MirrorPlane {
-            axis: a,
-            position: 0.0,
-            side: 1.0,
-        })
-        .collect();
+    let planes = (0..V::DIM).map(|a| MirrorPlane { axis: a, position: 0.0, side: 1.0 }).collect();
     let g = V::unit(V::DIM - 1) * -9.81;
     Fluid::new(parts, eos, FluidParams::default(), g, planes)
 }

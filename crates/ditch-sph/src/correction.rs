@@ -29,8 +29,7 @@ pub struct MolteniColagrossi<'a> {
 impl<V: Vector> Diffusion<V> for MolteniColagrossi<'_> {
     #[inline]
     fn pair(&self, q: &Pair<V>) -> f64 {
-        self.coef * q.h * self.vol[q.j] * (self.rho[q.i] - self.rho[q.j]) * q.f
-            / (q.r2 + EPS * q.h * q.h)
+        self.coef * q.h * self.vol[q.j] * (self.rho[q.i] - self.rho[q.j]) * q.f / (q.r2 + EPS * q.h * q.h)
     }
 }
 
@@ -52,8 +51,7 @@ pub struct DeltaSph<'a, V> {
 impl<V: Vector> Diffusion<V> for DeltaSph<'_, V> {
     #[inline]
     fn pair(&self, q: &Pair<V>) -> f64 {
-        let psi =
-            (self.rho[q.i] - self.rho[q.j]) - 0.5 * (self.grad[q.i] + self.grad[q.j]).dot(q.rij);
+        let psi = (self.rho[q.i] - self.rho[q.j]) - 0.5 * (self.grad[q.i] + self.grad[q.j]).dot(q.rij);
         self.coef * q.h * self.vol[q.j] * psi * q.f / (q.r2 + EPS * q.h * q.h)
     }
 }
@@ -106,11 +104,7 @@ pub fn renormalised_gradient<V: Vector, K: Kernel>(
             m = m + V::Mat::outer(gw, -rij);
             s += gw * (rho[j] - rho[i]);
         }
-        *g = if m.det() > 0.25 {
-            m.inv().mul_vec(s)
-        } else {
-            V::ZERO
-        };
+        *g = if m.det() > 0.25 { m.inv().mul_vec(s) } else { V::ZERO };
     });
 }
 

@@ -6,9 +6,7 @@ use ditch_neighbours::{VerletSearch, cell_sort_permutation};
 use ditch_particles::Particles;
 use rayon::prelude::*;
 
-use crate::correction::{
-    DeltaSph, MolteniColagrossi, Rusanov, renormalised_gradient, shepard_density,
-};
+use crate::correction::{DeltaSph, MolteniColagrossi, Rusanov, renormalised_gradient, shepard_density};
 use crate::ghost::{Ghosts, MirrorPlane, mirror};
 use crate::params::{Correction, FluidParams, Shepard};
 use crate::rates::{Fields, NoDiffusion, Viscosity, fluid_rates};
@@ -17,9 +15,7 @@ use crate::rates::{Fields, NoDiffusion, Viscosity, fluid_rates};
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum FluidError {
     /// A particle's density left the allowed range or a field stopped being finite.
-    #[error(
-        "particle {id} at {pos:?} has density {rho:.6e} kg/m^3 (allowed {lo:.1}..{hi:.1}) at step {step}"
-    )]
+    #[error("particle {id} at {pos:?} has density {rho:.6e} kg/m^3 (allowed {lo:.1}..{hi:.1}) at step {step}")]
     Density {
         /// Stable particle id.
         id: u32,
@@ -61,6 +57,8 @@ pub struct Fluid<V: Vector, K: Kernel, E: EquationOfState> {
     /// Mirror planes (symmetry planes and ghost walls).
     pub planes: Vec<MirrorPlane>,
     ghosts: Ghosts,
+    /// Per-ghost (position, velocity, density, pressure, sound speed), reused.
+    ghost_state: Vec<(V, V, f64, f64, f64)>,
     search: VerletSearch<V>,
     radius: Vec<f64>,
     vol: Vec<f64>,
@@ -75,13 +73,7 @@ pub struct Fluid<V: Vector, K: Kernel, E: EquationOfState> {
 
 impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
     /// A fluid from particles at their initial state (velocity, density, mass, h).
-    pub fn new(
-        parts: Particles<V>,
-        eos: E,
-        params: FluidParams,
-        gravity: V,
-        planes: Vec<MirrorPlane>,
-    ) -> Self {
+    pub fn new(parts: Particles<V>, eos: E, params: FluidParams, gravity: V, planes: Vec<MirrorPlane>) -> Self {
         let hmax = parts.h.iter().cloned().fold(0.0, f64::max);
         let mut f = Self {
             search: VerletSearch::new(params.skin * hmax),
@@ -91,6 +83,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
             gravity,
             planes,
             ghosts: Ghosts::default(),
+            ghost_state: Vec::new(),
             radius: Vec::new(),
             vol: Vec::new(),
             grad: Vec::new(),
@@ -129,31 +122,20 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         let eos = &self.eos;
         let p = &mut self.parts;
         let (vel, acc, rho, drho) = (&p.vel[..n], &p.acc[..n], &p.rho[..n], &p.drho[..n]);
-        p.vel_n[..n]
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, v)| *v = vel[i] + acc[i] * half);
-        p.rho_n[..n]
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, r)| *r = rho[i] + drho[i] * half);
+        p.vel_n[..n].par_iter_mut().enumerate().for_each(|(i, v)| *v = vel[i] + acc[i] * half);
+        p.rho_n[..n].par_iter_mut().enumerate().for_each(|(i, r)| *r = rho[i] + drho[i] * half);
         let rho_n = &p.rho_n[..n];
-        p.p[..n]
-            .par_iter_mut()
-            .zip(p.c[..n].par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (pp, cc))| {
-                *pp = eos.pressure(rho_n[i]);
-                *cc = eos.sound_speed(rho_n[i]);
-            });
+        p.p[..n].par_iter_mut().zip(p.c[..n].par_iter_mut()).enumerate().for_each(|(i, (pp, cc))| {
+            *pp = eos.pressure(rho_n[i]);
+            *cc = eos.sound_speed(rho_n[i]);
+        });
     }
 
     /// Bring ghosts up to date and rebuild the neighbour list when any particle
     /// moved more than half the skin since the last build (or `force`).
     pub fn refresh_neighbours(&mut self, force: bool) {
         self.update_ghost_fields();
-        let stale = force
-            || self.search.staleness(&self.parts.pos, &self.radius) > 0.5 * self.search.skin();
+        let stale = force || self.search.staleness(&self.parts.pos, &self.radius) > 0.5 * self.search.skin();
         if !stale {
             return;
         }
@@ -165,18 +147,15 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         }
         let skin = self.search.skin();
         let h = &self.parts.h;
-        self.ghosts
-            .generate(&self.planes, &self.parts.pos, |i| K::SUPPORT * h[i] + skin);
+        self.ghosts.generate(&self.planes, &self.parts.pos, |i| K::SUPPORT * h[i] + skin);
         for k in 0..self.ghosts.len() {
             let s = self.ghosts.src[k] as usize;
-            self.parts
-                .push_ghost(s, self.parts.pos[s], self.parts.vel_n[s]);
+            self.parts.push_ghost(s, self.parts.pos[s], self.parts.vel_n[s]);
         }
         self.update_ghost_fields();
         let n = self.parts.len();
         self.radius.clear();
-        self.radius
-            .extend(self.parts.h.iter().map(|h| K::SUPPORT * h));
+        self.radius.extend(self.parts.h.iter().map(|h| K::SUPPORT * h));
         self.vol.resize(n, 0.0);
         self.grad.resize(n, V::ZERO);
         self.scratch.resize(n, 0.0);
@@ -184,30 +163,27 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         self.rebuilds += 1;
     }
 
-    /// Copy mirrored state from each ghost's source.
+    /// Copy mirrored state from each ghost's source: computed in parallel into a
+    /// reused buffer, then copied into the ghost slots.
     fn update_ghost_fields(&mut self) {
         let n = self.parts.n_fluid;
-        let p = &mut self.parts;
-        for k in 0..self.ghosts.len() {
-            let (s, m) = (self.ghosts.src[k] as usize, self.ghosts.mask[k]);
-            let g = n + k;
-            let (x, v) = mirror(&self.planes, m, p.pos[s], p.vel_n[s]);
-            p.pos[g] = x;
-            p.vel_n[g] = v;
-            p.vel[g] = v;
-            let dp = p.rho_n[s] * self.gravity.dot(x - p.pos[s]);
-            if dp == 0.0 {
-                p.rho_n[g] = p.rho_n[s];
-                p.p[g] = p.p[s];
-                p.c[g] = p.c[s];
+        let (planes, eos, gravity, ghosts, p) = (&self.planes, &self.eos, self.gravity, &self.ghosts, &self.parts);
+        self.ghost_state.resize(ghosts.len(), (V::ZERO, V::ZERO, 0.0, 0.0, 0.0));
+        self.ghost_state.par_iter_mut().enumerate().for_each(|(k, st)| {
+            let s = ghosts.src[k] as usize;
+            let (x, v) = mirror(planes, ghosts.mask[k], p.pos[s], p.vel_n[s]);
+            let dp = p.rho_n[s] * gravity.dot(x - p.pos[s]);
+            *st = if dp == 0.0 {
+                (x, v, p.rho_n[s], p.p[s], p.c[s])
             } else {
-                let pg = p.p[s] + dp;
-                let rg = self.eos.density(pg);
-                p.rho_n[g] = rg;
-                p.p[g] = self.eos.pressure(rg);
-                p.c[g] = self.eos.sound_speed(rg);
-            }
-            p.rho[g] = p.rho_n[g];
+                let rg = eos.density(p.p[s] + dp);
+                (x, v, rg, eos.pressure(rg), eos.sound_speed(rg))
+            };
+        });
+        let p = &mut self.parts;
+        for (k, &(x, v, rho, pr, c)) in self.ghost_state.iter().enumerate() {
+            let g = n + k;
+            (p.pos[g], p.vel_n[g], p.vel[g], p.rho_n[g], p.rho[g], p.p[g], p.c[g]) = (x, v, v, rho, rho, pr, c);
         }
     }
 
@@ -217,64 +193,28 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         let n = self.parts.n_fluid;
         let p = &mut self.parts;
         let nl = self.search.list();
-        let fields = Fields {
-            pos: &p.pos,
-            vel: &p.vel_n,
-            rho: &p.rho_n,
-            p: &p.p,
-            c: &p.c,
-            mass: &p.mass,
-            h: &p.h,
-        };
-        let visc = Viscosity {
-            alpha: self.params.alpha,
-            beta: self.params.beta,
-            eta2: self.params.eta2,
-        };
+        let fields = Fields { pos: &p.pos, vel: &p.vel_n, rho: &p.rho_n, p: &p.p, c: &p.c, mass: &p.mass, h: &p.h };
+        let visc = Viscosity { alpha: self.params.alpha, beta: self.params.beta, eta2: self.params.eta2 };
         let (acc, drho) = (&mut p.acc[..n], &mut p.drho[..n]);
         let c0 = self.eos.c0();
         let vol = &mut self.vol;
-        vol.par_iter_mut()
-            .enumerate()
-            .for_each(|(i, v)| *v = fields.mass[i] / fields.rho[i]);
+        vol.par_iter_mut().enumerate().for_each(|(i, v)| *v = fields.mass[i] / fields.rho[i]);
         let vol = &self.vol[..];
         match self.params.correction {
-            Correction::None => {
-                fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &NoDiffusion, acc, drho)
-            }
+            Correction::None => fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &NoDiffusion, acc, drho),
             Correction::MolteniColagrossi { delta } => {
-                let d = MolteniColagrossi {
-                    coef: 2.0 * delta * c0,
-                    rho: fields.rho,
-                    vol,
-                };
+                let d = MolteniColagrossi { coef: 2.0 * delta * c0, rho: fields.rho, vol };
                 fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
             }
             Correction::DeltaSph { delta } => {
-                renormalised_gradient::<V, K>(
-                    fields.pos,
-                    fields.rho,
-                    vol,
-                    fields.h,
-                    nl,
-                    &mut self.grad,
-                );
-                let d = DeltaSph {
-                    coef: 2.0 * delta * c0,
-                    rho: fields.rho,
-                    vol,
-                    grad: &self.grad,
-                };
+                renormalised_gradient::<V, K>(fields.pos, fields.rho, vol, fields.h, nl, &mut self.grad);
+                let d = DeltaSph { coef: 2.0 * delta * c0, rho: fields.rho, vol, grad: &self.grad };
                 fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
             }
             Correction::Rusanov { xi } => {
                 // eq. 7 uses the time step of the update the rate enters; the previous one
                 // stands in for it (zero on the first step, when nothing has moved yet).
-                let d = Rusanov {
-                    coef: 2.0 * xi * self.dt_prev,
-                    p: fields.p,
-                    vol,
-                };
+                let d = Rusanov { coef: 2.0 * xi * self.dt_prev, p: fields.p, vol };
                 fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
             }
         }
@@ -294,14 +234,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         self.last_shepard = t;
         let p = &mut self.parts;
         let n = p.n_fluid;
-        shepard_density::<V, K>(
-            &p.pos,
-            &p.rho_n,
-            &p.mass,
-            &p.h,
-            self.search.list(),
-            &mut self.scratch[..n],
-        );
+        shepard_density::<V, K>(&p.pos, &p.rho_n, &p.mass, &p.h, self.search.list(), &mut self.scratch[..n]);
         for i in 0..n {
             p.rho[i] += self.scratch[i] - p.rho_n[i];
             p.rho_n[i] = self.scratch[i];
@@ -323,11 +256,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
                 let h = p.h[i];
                 let a = p.acc[i].norm();
                 let dt_c = cfl * h / (p.c[i] + p.vel_n[i].norm());
-                if a > 0.0 {
-                    dt_c.min(cf * (h / a).sqrt())
-                } else {
-                    dt_c
-                }
+                if a > 0.0 { dt_c.min(cf * (h / a).sqrt()) } else { dt_c }
             })
             .reduce(|| f64::INFINITY, f64::min)
     }
@@ -339,58 +268,30 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         let n = self.parts.n_fluid;
         let p = &mut self.parts;
         let (acc, drho) = (&p.acc[..n], &p.drho[..n]);
-        p.vel[..n]
-            .par_iter_mut()
-            .zip(p.pos[..n].par_iter_mut())
-            .enumerate()
-            .for_each(|(i, (v, x))| {
-                *v += acc[i] * kick;
-                *x += *v * dt;
-            });
-        p.rho[..n]
-            .par_iter_mut()
-            .enumerate()
-            .for_each(|(i, r)| *r += drho[i] * kick);
+        p.vel[..n].par_iter_mut().zip(p.pos[..n].par_iter_mut()).enumerate().for_each(|(i, (v, x))| {
+            *v += acc[i] * kick;
+            *x += *v * dt;
+        });
+        p.rho[..n].par_iter_mut().enumerate().for_each(|(i, r)| *r += drho[i] * kick);
         self.dt_prev = dt;
     }
 
     /// Stop with a diagnosis when a density leaves its range or a field is not finite.
     pub fn check(&self, step: u64) -> Result<(), FluidError> {
         let p = &self.parts;
-        let (lo, hi) = (
-            self.params.rho_range.0 * self.eos.rho0(),
-            self.params.rho_range.1 * self.eos.rho0(),
-        );
+        let (lo, hi) = (self.params.rho_range.0 * self.eos.rho0(), self.params.rho_range.1 * self.eos.rho0());
         let bad = (0..p.n_fluid).into_par_iter().find_first(|&i| {
-            !(p.rho_n[i] >= lo && p.rho_n[i] <= hi)
-                || !p.pos[i].is_finite_v()
-                || !p.vel_n[i].is_finite_v()
+            !(p.rho_n[i] >= lo && p.rho_n[i] <= hi) || !p.pos[i].is_finite_v() || !p.vel_n[i].is_finite_v()
         });
         match bad {
             None => Ok(()),
             Some(i) => {
                 let (id, pos) = (p.id[i], p.pos[i].to_xyz());
                 if !p.pos[i].is_finite_v() || !p.vel_n[i].is_finite_v() {
-                    let what = if p.pos[i].is_finite_v() {
-                        "velocity"
-                    } else {
-                        "position"
-                    };
-                    Err(FluidError::NonFinite {
-                        id,
-                        what,
-                        pos,
-                        step,
-                    })
+                    let what = if p.pos[i].is_finite_v() { "velocity" } else { "position" };
+                    Err(FluidError::NonFinite { id, what, pos, step })
                 } else {
-                    Err(FluidError::Density {
-                        id,
-                        pos,
-                        rho: p.rho_n[i],
-                        lo,
-                        hi,
-                        step,
-                    })
+                    Err(FluidError::Density { id, pos, rho: p.rho_n[i], lo, hi, step })
                 }
             }
         }

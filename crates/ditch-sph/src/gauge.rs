@@ -34,10 +34,6 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
             p_sum += w * p.p[j];
             v_sum += p.vel_n[j] * w;
         });
-        (w_sum > 0.0 && w_sum >= min_colour).then(|| Sample {
-            p: p_sum / w_sum,
-            v: v_sum / w_sum,
-            colour: w_sum,
-        })
+        (w_sum > 0.0 && w_sum >= min_colour).then(|| Sample { p: p_sum / w_sum, v: v_sum / w_sum, colour: w_sum })
     }
 }

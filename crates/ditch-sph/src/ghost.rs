@@ -57,21 +57,13 @@ pub struct Ghosts {
 impl Ghosts {
     /// Find the images of every fluid particle within `reach(i)` of the planes.
     /// Images through planes sharing an axis are skipped.
-    pub fn generate<V: Vector>(
-        &mut self,
-        planes: &[MirrorPlane],
-        pos: &[V],
-        reach: impl Fn(usize) -> f64,
-    ) {
+    pub fn generate<V: Vector>(&mut self, planes: &[MirrorPlane], pos: &[V], reach: impl Fn(usize) -> f64) {
         self.src.clear();
         self.mask.clear();
         for (i, &x) in pos.iter().enumerate() {
             let r = reach(i);
-            let near: u8 = planes
-                .iter()
-                .enumerate()
-                .filter(|(_, pl)| pl.distance(x) < r)
-                .fold(0, |m, (k, _)| m | (1 << k));
+            let near: u8 =
+                planes.iter().enumerate().filter(|(_, pl)| pl.distance(x) < r).fold(0, |m, (k, _)| m | (1 << k));
             if near == 0 {
                 continue;
             }
@@ -125,27 +117,11 @@ mod tests {
     #[test]
     fn a_corner_particle_gets_three_images() {
         let planes = [
-            MirrorPlane {
-                axis: 0,
-                position: 0.0,
-                side: 1.0,
-            },
-            MirrorPlane {
-                axis: 1,
-                position: 0.0,
-                side: 1.0,
-            },
-            MirrorPlane {
-                axis: 0,
-                position: 1.0,
-                side: -1.0,
-            },
+            MirrorPlane { axis: 0, position: 0.0, side: 1.0 },
+            MirrorPlane { axis: 1, position: 0.0, side: 1.0 },
+            MirrorPlane { axis: 0, position: 1.0, side: -1.0 },
         ];
-        let pos = [
-            DVec2::new(0.05, 0.05),
-            DVec2::new(0.5, 0.5),
-            DVec2::new(0.5, 0.05),
-        ];
+        let pos = [DVec2::new(0.05, 0.05), DVec2::new(0.5, 0.5), DVec2::new(0.5, 0.05)];
         let mut g = Ghosts::default();
         g.generate(&planes, &pos, |_| 0.1);
         assert_eq!(g.src, vec![0, 0, 0, 2]);

@@ -87,48 +87,37 @@ pub fn fluid_rates<V: Vector, K: Kernel, D: Diffusion<V>>(
     acc: &mut [V],
     drho: &mut [f64],
 ) {
-    acc.par_iter_mut()
-        .zip(drho.par_iter_mut())
-        .enumerate()
-        .for_each(|(i, (a_i, d_i))| {
-            let (xi, vi, rhoi, pi, ci, hi) = (f.pos[i], f.vel[i], f.rho[i], f.p[i], f.c[i], f.h[i]);
-            let pri = pi / (rhoi * rhoi);
-            let mut a = V::ZERO;
-            let mut d = 0.0;
-            for &j in nl.neighbours(i) {
-                let j = j as usize;
-                let rij = xi - f.pos[j];
-                let r2 = rij.norm2();
-                let h = 0.5 * (hi + f.h[j]);
-                if r2 >= (K::SUPPORT * h) * (K::SUPPORT * h) || r2 == 0.0 {
-                    continue;
-                }
-                let r = r2.sqrt();
-                let dw = K::dw::<V>(r, h);
-                let grad = rij * (dw / r);
-                let vij = vi - f.vel[j];
-                let mj = f.mass[j];
-                d += mj * vij.dot(grad);
-                let vr = vij.dot(rij);
-                let pi_ij = if vr < 0.0 {
-                    let mu = h * vr / (r2 + visc.eta2 * h * h);
-                    2.0 / (rhoi + f.rho[j])
-                        * (-visc.alpha * 0.5 * (ci + f.c[j]) * mu + visc.beta * mu * mu)
-                } else {
-                    0.0
-                };
-                let rhoj = f.rho[j];
-                a -= grad * (mj * (pri + f.p[j] / (rhoj * rhoj) + pi_ij));
-                d += diff.pair(&Pair {
-                    i,
-                    j,
-                    rij,
-                    r2,
-                    h,
-                    f: r * dw,
-                });
+    acc.par_iter_mut().zip(drho.par_iter_mut()).enumerate().for_each(|(i, (a_i, d_i))| {
+        let (xi, vi, rhoi, pi, ci, hi) = (f.pos[i], f.vel[i], f.rho[i], f.p[i], f.c[i], f.h[i]);
+        let pri = pi / (rhoi * rhoi);
+        let mut a = V::ZERO;
+        let mut d = 0.0;
+        for &j in nl.neighbours(i) {
+            let j = j as usize;
+            let rij = xi - f.pos[j];
+            let r2 = rij.norm2();
+            let h = 0.5 * (hi + f.h[j]);
+            if r2 >= (K::SUPPORT * h) * (K::SUPPORT * h) || r2 == 0.0 {
+                continue;
             }
-            *a_i = a + gravity;
-            *d_i = d;
-        });
+            let r = r2.sqrt();
+            let dw = K::dw::<V>(r, h);
+            let grad = rij * (dw / r);
+            let vij = vi - f.vel[j];
+            let mj = f.mass[j];
+            d += mj * vij.dot(grad);
+            let vr = vij.dot(rij);
+            let pi_ij = if vr < 0.0 {
+                let mu = h * vr / (r2 + visc.eta2 * h * h);
+                2.0 / (rhoi + f.rho[j]) * (-visc.alpha * 0.5 * (ci + f.c[j]) * mu + visc.beta * mu * mu)
+            } else {
+                0.0
+            };
+            let rhoj = f.rho[j];
+            a -= grad * (mj * (pri + f.p[j] / (rhoj * rhoj) + pi_ij));
+            d += diff.pair(&Pair { i, j, rij, r2, h, f: r * dw });
+        }
+        *a_i = a + gravity;
+        *d_i = d;
+    });
 }

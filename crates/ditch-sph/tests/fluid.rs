@@ -28,16 +28,8 @@ fn block<V: Vector>(n: usize, dx: f64, jitter: &[f64], bump: f64) -> Particles<V
     parts
 }
 
-fn fluid<V: Vector>(
-    parts: Particles<V>,
-    correction: Correction,
-    planes: Vec<MirrorPlane>,
-) -> Fluid<V, Wendland, Tait> {
-    let params = FluidParams {
-        correction,
-        alpha: 0.1,
-        ..FluidParams::default()
-    };
+fn fluid<V: Vector>(parts: Particles<V>, correction: Correction, planes: Vec<MirrorPlane>) -> Fluid<V, Wendland, Tait> {
+    let params = FluidParams { correction, alpha: 0.1, ..FluidParams::default() };
     Fluid::new(parts, Tait::water(20.0), params, V::ZERO, planes)
 }
 
@@ -93,23 +85,13 @@ fn corrections_smooth_a_density_bump() {
         }
         let p = &f.parts;
         let mean = p.rho_n[..p.n_fluid].iter().sum::<f64>() / p.n_fluid as f64;
-        p.rho_n[..p.n_fluid]
-            .iter()
-            .map(|r| (r - mean).powi(2))
-            .sum::<f64>()
+        p.rho_n[..p.n_fluid].iter().map(|r| (r - mean).powi(2)).sum::<f64>()
     };
     let plain = spread(Correction::None);
     for c in CORRECTIONS {
         let s = spread(c);
-        let factor = if matches!(c, Correction::DeltaSph { .. }) {
-            1.0
-        } else {
-            0.9
-        };
-        assert!(
-            s < factor * plain,
-            "{c:?}: variance {s} not below plain {plain}"
-        );
+        let factor = if matches!(c, Correction::DeltaSph { .. }) { 1.0 } else { 0.9 };
+        assert!(s < factor * plain, "{c:?}: variance {s} not below plain {plain}");
     }
 }
 
@@ -127,14 +109,7 @@ fn renormalised_gradient_is_exact_for_a_linear_field() {
     let p = &f.parts;
     let vol: Vec<f64> = (0..n).map(|i| p.mass[i] / p.rho_n[i]).collect();
     let mut out = vec![DVec3::ZERO; n];
-    renormalised_gradient::<DVec3, Wendland>(
-        &p.pos,
-        &p.rho_n,
-        &vol,
-        &p.h,
-        f.neighbours(),
-        &mut out,
-    );
+    renormalised_gradient::<DVec3, Wendland>(&p.pos, &p.rho_n, &vol, &p.h, f.neighbours(), &mut out);
     let p = &f.parts;
     let mut checked = 0;
     for i in 0..p.n_fluid {
@@ -151,18 +126,11 @@ fn renormalised_gradient_is_exact_for_a_linear_field() {
 #[test]
 fn bit_identical_across_thread_counts() {
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
             let mut out = Vec::new();
             for c in CORRECTIONS {
-                let planes = vec![MirrorPlane {
-                    axis: 1,
-                    position: 0.0,
-                    side: 1.0,
-                }];
+                let planes = vec![MirrorPlane { axis: 1, position: 0.0, side: 1.0 }];
                 let mut f = fluid::<DVec2>(block(16, 0.01, &[0.1, -0.2, 0.05], 3.0), c, planes);
                 f.gravity = DVec2::new(0.0, -9.81);
                 for _ in 0..30 {
@@ -191,39 +159,18 @@ fn column_on_a_mirrored_floor_stays_at_rest() {
         parts.push(x, DVec2::ZERO, rho, rho * dx * dx, 1.3 * dx);
     }
     let planes = vec![
-        MirrorPlane {
-            axis: 1,
-            position: 0.0,
-            side: 1.0,
-        },
-        MirrorPlane {
-            axis: 0,
-            position: 0.0,
-            side: 1.0,
-        },
-        MirrorPlane {
-            axis: 0,
-            position: nx as f64 * dx,
-            side: -1.0,
-        },
+        MirrorPlane { axis: 1, position: 0.0, side: 1.0 },
+        MirrorPlane { axis: 0, position: 0.0, side: 1.0 },
+        MirrorPlane { axis: 0, position: nx as f64 * dx, side: -1.0 },
     ];
-    let params = FluidParams {
-        correction: Correction::DeltaSph { delta: 0.1 },
-        ..FluidParams::default()
-    };
+    let params = FluidParams { correction: Correction::DeltaSph { delta: 0.1 }, ..FluidParams::default() };
     let mut f = Fluid::<_, Wendland, _>::new(parts, eos, params, DVec2::new(0.0, -9.81), planes);
     for s in 0..2000 {
         step(&mut f);
         f.check(s).unwrap();
     }
-    let vmax = f.parts.vel_n[..f.n_fluid()]
-        .iter()
-        .map(|v| v.length())
-        .fold(0.0, f64::max);
+    let vmax = f.parts.vel_n[..f.n_fluid()].iter().map(|v| v.length()).fold(0.0, f64::max);
     assert!(vmax < 0.05 * (9.81 * depth).sqrt(), "max |v| = {vmax}");
     let floor = f.sample(DVec2::new(0.1, 0.0), 0.5).unwrap().p;
-    assert!(
-        (floor / (1000.0 * 9.81 * depth) - 1.0).abs() < 0.05,
-        "floor pressure {floor}"
-    );
+    assert!((floor / (1000.0 * 9.81 * depth) - 1.0).abs() < 0.05, "floor pressure {floor}");
 }

@@ -14,11 +14,7 @@ use ditch_io::plot::{Series, plot_series};
 use ditch_io::run::{RunOptions, run_case};
 
 #[derive(Parser)]
-#[command(
-    name = "ditch",
-    version,
-    about = "SPH-FE solver for violent water impact"
-)]
+#[command(name = "ditch", version, about = "SPH-FE solver for violent water impact")]
 struct Cli {
     #[command(subcommand)]
     cmd: Option<Cmd>,
@@ -55,12 +51,7 @@ fn main() -> ExitCode {
             let out = free_folder(&Path::new("out").join("plate_slam_2d"));
             run(case, &out, None, false)
         }
-        Some(Cmd::Run {
-            case,
-            out,
-            threads,
-            force,
-        }) => {
+        Some(Cmd::Run { case, out, threads, force }) => {
             let out = out.unwrap_or_else(|| Path::new("out").join(stem(&case)));
             run(&case, &out, threads, force)
         }
@@ -76,8 +67,7 @@ fn main() -> ExitCode {
 }
 
 fn stem(p: &Path) -> String {
-    p.file_stem()
-        .map_or("case".into(), |s| s.to_string_lossy().into_owned())
+    p.file_stem().map_or("case".into(), |s| s.to_string_lossy().into_owned())
 }
 
 /// `base`, or `base-2`, `base-3`, ... whichever does not exist yet.
@@ -96,11 +86,7 @@ fn estimate(case: &Case) -> (usize, f64, f64) {
     let n: usize = case
         .blocks
         .iter()
-        .map(|b| {
-            (0..case.dim)
-                .map(|a| ((b.max[a] - b.min[a]) / case.dx).round().max(1.0) as usize)
-                .product::<usize>()
-        })
+        .map(|b| (0..case.dim).map(|a| ((b.max[a] - b.min[a]) / case.dx).round().max(1.0) as usize).product::<usize>())
         .sum();
     let dt = case.fluid.cfl * case.h_factor * case.dx / (case.water.c0 * 1.05);
     (n, dt, case.t_end / dt)
@@ -114,70 +100,34 @@ fn check(path: &Path) -> Result<(), String> {
     let bytes = n as f64 * (if case.dim == 2 { 400.0 } else { 900.0 });
     println!("{}: valid {}D case", path.display(), case.dim);
     println!("  particles      {n}");
-    println!(
-        "  dt (estimate)  {dt:.3e} s (CFL {} at c0 = {} m/s)",
-        case.fluid.cfl, case.water.c0
-    );
+    println!("  dt (estimate)  {dt:.3e} s (CFL {} at c0 = {} m/s)", case.fluid.cfl, case.water.c0);
     println!("  steps          {steps:.0} to t_end = {} s", case.t_end);
     println!("  memory         {:.0} MB (estimate)", bytes / 1e6);
-    println!(
-        "  run time       {:.0} s (estimate at {mipps} MIPPS)",
-        n as f64 * steps / (mipps * 1e6)
-    );
+    println!("  run time       {:.0} s (estimate at {mipps} MIPPS)", n as f64 * steps / (mipps * 1e6));
     Ok(())
 }
 
 fn run(path: &Path, out: &Path, threads: Option<usize>, force: bool) -> Result<(), String> {
     let case = Case::load(path).map_err(|e| e.to_string())?;
     if let Some(t) = threads {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
-            .build_global()
-            .map_err(|e| e.to_string())?;
+        rayon::ThreadPoolBuilder::new().num_threads(t).build_global().map_err(|e| e.to_string())?;
     }
     let dir = OutputDir::create(out, force).map_err(|e| e.to_string())?;
     let (n, _, steps) = estimate(&case);
-    eprintln!(
-        "ditch: {} ({n} particles, about {steps:.0} steps) -> {}",
-        path.display(),
-        out.display()
-    );
-    let opts = RunOptions {
-        out: Some(dir.clone()),
-        progress: true,
-        ..Default::default()
-    };
+    eprintln!("ditch: {} ({n} particles, about {steps:.0} steps) -> {}", path.display(), out.display());
+    let opts = RunOptions { out: Some(dir.clone()), progress: true, ..Default::default() };
     let outcome = run_case(&case, opts)?;
     let t = outcome.column("t").unwrap_or_default();
     let mut plots = Vec::new();
-    for (name, unit) in outcome
-        .columns
-        .iter()
-        .filter(|(n, _)| n.ends_with("_Fz") || n.ends_with("_p"))
-    {
+    for (name, unit) in outcome.columns.iter().filter(|(n, _)| n.ends_with("_Fz") || n.ends_with("_p")) {
         let y = outcome.column(name).unwrap_or_default();
         let file = dir.plot_path(name);
-        plot_series(
-            &file,
-            name,
-            "t [s]",
-            &format!("{name} [{unit}]"),
-            &[Series::new("ditch", &t, &y)],
-            None,
-        )
-        .map_err(|e| e.to_string())?;
+        plot_series(&file, name, "t [s]", &format!("{name} [{unit}]"), &[Series::new("ditch", &t, &y)], None)
+            .map_err(|e| e.to_string())?;
         plots.push(file);
     }
-    eprintln!(
-        "ditch: {} steps in {:.1} s ({:.2} MIPPS)",
-        outcome.steps,
-        outcome.wall_s,
-        outcome.mipps()
-    );
-    eprintln!(
-        "  frames     {} (open in ParaView)",
-        dir.pvd_path("run").display()
-    );
+    eprintln!("ditch: {} steps in {:.1} s ({:.2} MIPPS)", outcome.steps, outcome.wall_s, outcome.mipps());
+    eprintln!("  frames     {} (open in ParaView)", dir.pvd_path("run").display());
     eprintln!("  histories  {}", dir.history_path("history").display());
     for p in &plots {
         eprintln!("  plot       {}", p.display());

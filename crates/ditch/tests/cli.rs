@@ -44,11 +44,7 @@ fn case_dir(text: &str) -> tempfile::TempDir {
 
 /// Run `ditch ARGS` in `dir`.
 fn ditch(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ditch"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the ditch binary starts")
+    Command::new(env!("CARGO_BIN_EXE_ditch")).args(args).current_dir(dir).output().expect("the ditch binary starts")
 }
 
 fn stderr(o: &Output) -> String {
@@ -62,11 +58,7 @@ fn stdout(o: &Output) -> String {
 /// Exit status non-zero and exactly one line on stderr, starting `error: `; that line.
 fn one_error_line(o: &Output) -> String {
     let err = stderr(o);
-    assert!(
-        !o.status.success(),
-        "expected failure, got {:?}; stderr:\n{err}",
-        o.status
-    );
+    assert!(!o.status.success(), "expected failure, got {:?}; stderr:\n{err}", o.status);
     let lines: Vec<&str> = err.lines().collect();
     assert_eq!(lines.len(), 1, "expected one line on stderr, got:\n{err}");
     assert!(lines[0].starts_with("error: "), "{err}");
@@ -78,34 +70,18 @@ fn one_error_line(o: &Output) -> String {
 fn both_refuse(text: &str) -> String {
     let dir = case_dir(text);
     let c = one_error_line(&ditch(dir.path(), &["check", "case.ron"]));
-    let r = one_error_line(&ditch(
-        dir.path(),
-        &["run", "case.ron", "--out", "out", "--threads", "1"],
-    ));
+    let r = one_error_line(&ditch(dir.path(), &["run", "case.ron", "--out", "out", "--threads", "1"]));
     assert_eq!(c, r, "check and run disagree");
-    assert!(
-        !dir.path().join("out").exists(),
-        "a refused case must not create its output folder"
-    );
+    assert!(!dir.path().join("out").exists(), "a refused case must not create its output folder");
     c
 }
 
 /// `error: case.ron:LINE:COL: ...` -> (LINE, COL, rest).
 fn line_col(msg: &str) -> (usize, usize, String) {
-    let rest = msg
-        .strip_prefix("error: case.ron:")
-        .unwrap_or_else(|| panic!("no `error: case.ron:` prefix: {msg}"));
+    let rest = msg.strip_prefix("error: case.ron:").unwrap_or_else(|| panic!("no `error: case.ron:` prefix: {msg}"));
     let mut it = rest.splitn(3, ':');
-    let line = it
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap_or_else(|_| panic!("{msg}"));
-    let col = it
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap_or_else(|_| panic!("{msg}"));
+    let line = it.next().unwrap().parse().unwrap_or_else(|_| panic!("{msg}"));
+    let col = it.next().unwrap().parse().unwrap_or_else(|_| panic!("{msg}"));
     let text = it.next().unwrap_or_else(|| panic!("{msg}"));
     assert!(text.starts_with(' ') && text.len() > 1, "{msg}");
     (line, col, text.trim().to_string())
@@ -140,10 +116,7 @@ fn names(d: &Path) -> Vec<String> {
 
 /// The `file="..."` entries of a PVD file.
 fn pvd_files(pvd: &str) -> Vec<String> {
-    pvd.split("file=\"")
-        .skip(1)
-        .map(|s| s[..s.find('"').unwrap()].to_string())
-        .collect()
+    pvd.split("file=\"").skip(1).map(|s| s[..s.find('"').unwrap()].to_string()).collect()
 }
 
 /// Standard base64 (with `=` padding, whitespace ignored).
@@ -185,15 +158,10 @@ fn vtu_floats(xml: &str) -> Vec<(String, Vec<f64>)> {
         if !tag.contains("type=\"Float64\"") {
             continue;
         }
-        let name = tag
-            .split("Name=\"")
-            .nth(1)
-            .map_or("?".into(), |s| s[..s.find('"').unwrap()].to_string());
+        let name = tag.split("Name=\"").nth(1).map_or("?".into(), |s| s[..s.find('"').unwrap()].to_string());
         let body = &body[..body.find("</DataArray>").unwrap()];
         let values = if tag.contains("format=\"ascii\"") {
-            body.split_whitespace()
-                .map(|t| t.parse::<f64>().unwrap_or(f64::NAN))
-                .collect()
+            body.split_whitespace().map(|t| t.parse::<f64>().unwrap_or(f64::NAN)).collect()
         } else {
             assert!(tag.contains("format=\"binary\""), "{tag}");
             assert!(!xml.contains("compressor="), "compressed VTU not expected");
@@ -202,10 +170,7 @@ fn vtu_floats(xml: &str) -> Vec<(String, Vec<f64>)> {
             let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
             assert_eq!(bytes.len() - 8, n, "{name}: header says {n} bytes");
             assert_eq!(n % 8, 0, "{name}: not whole f64s");
-            bytes[8..]
-                .chunks_exact(8)
-                .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
-                .collect()
+            bytes[8..].chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect()
         };
         arrays.push((name, values));
     }
@@ -215,24 +180,12 @@ fn vtu_floats(xml: &str) -> Vec<(String, Vec<f64>)> {
 /// A frame exists, is non-empty, has `points` points and only finite Float64 values.
 fn assert_clean_frame(path: &Path, points: Option<usize>) {
     let xml = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    assert!(
-        xml.contains("<VTKFile"),
-        "{}: not a VTK file",
-        path.display()
-    );
+    assert!(xml.contains("<VTKFile"), "{}: not a VTK file", path.display());
     if let Some(n) = points {
-        assert!(
-            xml.contains(&format!("NumberOfPoints=\"{n}\"")),
-            "{}: expected {n} points",
-            path.display()
-        );
+        assert!(xml.contains(&format!("NumberOfPoints=\"{n}\"")), "{}: expected {n} points", path.display());
     }
     let arrays = vtu_floats(&xml);
-    assert!(
-        arrays.iter().any(|(n, _)| n == "velocity"),
-        "{}: no velocity array",
-        path.display()
-    );
+    assert!(arrays.iter().any(|(n, _)| n == "velocity"), "{}: no velocity array", path.display());
     for (name, v) in &arrays {
         assert!(!v.is_empty(), "{}: `{name}` empty", path.display());
         if let Some(k) = v.iter().position(|x| !x.is_finite()) {
@@ -309,15 +262,9 @@ fn a_missing_field_is_named_with_a_line_and_column() {
 #[test]
 fn a_non_positive_dx_is_refused_with_field_value_and_line() {
     let msg = both_refuse(&edit("dx: 0.01", "dx: -0.01"));
-    assert_eq!(
-        msg,
-        "error: case.ron:3: field `dx` = -0.01: must be positive and finite"
-    );
+    assert_eq!(msg, "error: case.ron:3: field `dx` = -0.01: must be positive and finite");
     let msg = both_refuse(&edit("dx: 0.01", "dx: 0.0"));
-    assert_eq!(
-        msg,
-        "error: case.ron:3: field `dx` = 0: must be positive and finite"
-    );
+    assert_eq!(msg, "error: case.ron:3: field `dx` = 0: must be positive and finite");
 }
 
 // ------------------------------------------------------- 4. outside the tank
@@ -325,20 +272,14 @@ fn a_non_positive_dx_is_refused_with_field_value_and_line() {
 #[test]
 fn water_outside_the_tank_is_refused_naming_blocks() {
     let msg = both_refuse(&edit("max: [0.2, 0.1]", "max: [0.7, 0.1]"));
-    assert!(
-        msg.starts_with("error: case.ron:6: field `blocks`"),
-        "{msg}"
-    );
+    assert!(msg.starts_with("error: case.ron:6: field `blocks`"), "{msg}");
     assert!(msg.contains("outside the tank"), "{msg}");
     assert!(msg.contains("[0.7, 0.1]"), "{msg}");
 }
 
 #[test]
 fn a_bad_tank_corner_is_reported_on_the_tank_line() {
-    let msg = both_refuse(&edit(
-        "tank: Some((min: [0.0, 0.0]",
-        "tank: Some((min: [0.0]",
-    ));
+    let msg = both_refuse(&edit("tank: Some((min: [0.0, 0.0]", "tank: Some((min: [0.0]"));
     assert!(msg.contains("field `min` = [0.0]"), "{msg}");
     assert!(msg.starts_with("error: case.ron:7: "), "{msg}");
 }
@@ -351,20 +292,11 @@ fn a_blow_up_stops_with_a_diagnosis_and_keeps_the_frames_written() {
     // steps particles go through the ghost wall and a density leaves
     // [0.5, 2] rho0. A frame after every step (frame_interval < dt).
     let text = GOOD
-        .replace(
-            "max: [0.2, 0.1])]",
-            "max: [0.2, 0.1], velocity: Some([0.0, -50.0]))]",
-        )
+        .replace("max: [0.2, 0.1])]", "max: [0.2, 0.1], velocity: Some([0.0, -50.0]))]")
         .replace("t_end: 0.005", "t_end: 0.02")
-        .replace(
-            "frame_interval: 0.001, history_interval: 0.0005",
-            "frame_interval: 1e-6, history_interval: 0.0",
-        );
+        .replace("frame_interval: 0.001, history_interval: 0.0005", "frame_interval: 1e-6, history_interval: 0.0");
     let dir = case_dir(&text);
-    let o = ditch(
-        dir.path(),
-        &["run", "case.ron", "--out", "out", "--threads", "1"],
-    );
+    let o = ditch(dir.path(), &["run", "case.ron", "--out", "out", "--threads", "1"]);
     let err = stderr(&o);
     assert!(!o.status.success(), "the run should fail:\n{err}");
     let last = err.lines().last().unwrap();
@@ -377,10 +309,7 @@ fn a_blow_up_stops_with_a_diagnosis_and_keeps_the_frames_written() {
     let id: usize = id.parse().unwrap_or_else(|_| panic!("{last}"));
     assert!(id < 200, "{last}");
     let (pos, rest) = rest.split_once(']').unwrap();
-    let pos: Vec<f64> = pos
-        .split(',')
-        .map(|s| s.trim().parse().unwrap_or_else(|_| panic!("{last}")))
-        .collect();
+    let pos: Vec<f64> = pos.split(',').map(|s| s.trim().parse().unwrap_or_else(|_| panic!("{last}"))).collect();
     assert_eq!(pos.len(), 3, "{last}");
     assert!(pos.iter().all(|x| x.is_finite()), "{last}");
     assert!(rest.contains("density"), "{last}");
@@ -396,9 +325,8 @@ fn a_blow_up_stops_with_a_diagnosis_and_keeps_the_frames_written() {
     let out = dir.path().join("out");
     // (The plate gets a frame of its own each time.)
     let frames = names(&out.join("frames"));
-    let mut expected: Vec<String> = (0..step)
-        .flat_map(|k| [format!("fluid_{k:06}.vtu"), format!("plate_{k:06}.vtu")])
-        .collect();
+    let mut expected: Vec<String> =
+        (0..step).flat_map(|k| [format!("fluid_{k:06}.vtu"), format!("plate_{k:06}.vtu")]).collect();
     expected.sort();
     assert_eq!(frames, expected, "{err}");
     for k in 0..step {
@@ -443,16 +371,8 @@ fn a_second_run_needs_force_and_leaves_the_first_untouched() {
     let o = run(&["--force"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let after = snapshot(&res);
-    assert_eq!(
-        after.keys().collect::<Vec<_>>(),
-        before.keys().collect::<Vec<_>>(),
-        "the same files again"
-    );
-    assert_eq!(
-        after[Path::new("notes.txt")],
-        b"kept beside the output",
-        "--force removes only the run's own output"
-    );
+    assert_eq!(after.keys().collect::<Vec<_>>(), before.keys().collect::<Vec<_>>(), "the same files again");
+    assert_eq!(after[Path::new("notes.txt")], b"kept beside the output", "--force removes only the run's own output");
 }
 
 // ------------------------------------------------------------------ 7. check
@@ -475,13 +395,13 @@ fn check_prints_the_estimates_and_writes_nothing() {
     assert!(out.starts_with("case.ron: valid 2D case"), "{out}");
     // 20 x 10 particles.
     assert_eq!(field("particles"), "200", "{out}");
-    // dt = cfl h / (1.05 c0) = 0.25 * 0.013 / 21.
+    // dt = cfl h / (1.05 c0) = 0.25 * 0.015 / 21 (h = 1.5 dx by default).
     let dt = field("dt (estimate)");
     let dt_val: f64 = dt.split_whitespace().next().unwrap().parse().unwrap();
-    assert!((dt_val - 0.25 * 0.013 / 21.0).abs() < 1e-7, "{out}");
+    assert!((dt_val - 0.25 * 0.015 / 21.0).abs() < 1e-7, "{out}");
     assert!(dt.contains(" s "), "{out}");
-    // t_end / dt = 32.3.
-    assert!(field("steps").starts_with("32 "), "{out}");
+    // t_end / dt = 28.
+    assert!(field("steps").starts_with("28 "), "{out}");
     assert!(field("memory").contains("MB"), "{out}");
     let rt = field("run time");
     assert!(rt.contains(" s ") && rt.contains("estimate"), "{out}");
@@ -494,10 +414,7 @@ fn check_prints_the_estimates_and_writes_nothing() {
 #[test]
 fn a_tiny_run_writes_frames_histories_pvd_and_plots() {
     let dir = case_dir(GOOD);
-    let o = ditch(
-        dir.path(),
-        &["run", "case.ron", "--out", "res", "--threads", "1"],
-    );
+    let o = ditch(dir.path(), &["run", "case.ron", "--out", "res", "--threads", "1"]);
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
     assert!(err.contains("200 particles"), "{err}");
@@ -505,9 +422,8 @@ fn a_tiny_run_writes_frames_histories_pvd_and_plots() {
 
     // Frames at t = 0, 1, ..., 5 ms, of the fluid and of the plate.
     let frames = names(&res.join("frames"));
-    let mut want: Vec<String> = (0..6)
-        .flat_map(|k| [format!("fluid_{k:06}.vtu"), format!("plate_{k:06}.vtu")])
-        .collect();
+    let mut want: Vec<String> =
+        (0..6).flat_map(|k| [format!("fluid_{k:06}.vtu"), format!("plate_{k:06}.vtu")]).collect();
     want.sort();
     assert_eq!(frames, want);
     for k in 0..6 {
@@ -528,18 +444,14 @@ fn a_tiny_run_writes_frames_histories_pvd_and_plots() {
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header[0], "t [s]", "{csv}");
     for col in &header {
-        let (name, unit) = col
-            .split_once(" [")
-            .unwrap_or_else(|| panic!("column `{col}` is not `name [unit]`"));
+        let (name, unit) = col.split_once(" [").unwrap_or_else(|| panic!("column `{col}` is not `name [unit]`"));
         assert!(!name.is_empty() && !name.contains(' '), "{col}");
         assert!(unit.ends_with(']') && unit.len() > 1, "{col}");
     }
     for want in ["plate_Fz [N/m]", "centre_p [Pa]", "mass [kg/m]"] {
         assert!(header.contains(&want), "no `{want}` in {header:?}");
     }
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     assert!(rows.len() >= 5, "{csv}");
     for r in &rows {
         assert_eq!(r.len(), header.len(), "{csv}");
