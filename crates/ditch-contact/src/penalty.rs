@@ -19,11 +19,7 @@ pub struct ContactParams {
 
 impl Default for ContactParams {
     fn default() -> Self {
-        Self {
-            thickness: 0.0,
-            kappa: 1.0,
-            damping: 0.1,
-        }
+        Self { thickness: 0.0, kappa: 1.0, damping: 0.1 }
     }
 }
 
@@ -59,23 +55,13 @@ impl<V: Vector> MasterSurface<V> {
     /// A surface at rest from nodes and faces.
     pub fn new(nodes: Vec<V>, faces: Vec<[u32; 3]>, extra_thickness: f64) -> Self {
         let n = nodes.len();
-        Self {
-            nodes,
-            node_vel: vec![V::ZERO; n],
-            faces,
-            extra_thickness,
-            node_force: vec![V::ZERO; n],
-        }
+        Self { nodes, node_vel: vec![V::ZERO; n], faces, extra_thickness, node_force: vec![V::ZERO; n] }
     }
 
     /// Face `k` as geometry.
     pub fn face(&self, k: usize) -> V::Face {
         let f = self.faces[k];
-        V::Face::from_nodes([
-            self.nodes[f[0] as usize],
-            self.nodes[f[1] as usize],
-            self.nodes[f[2] as usize],
-        ])
+        V::Face::from_nodes([self.nodes[f[0] as usize], self.nodes[f[1] as usize], self.nodes[f[2] as usize]])
     }
 
     /// Sum of the contact forces on the nodes (the force on the body).
@@ -173,9 +159,7 @@ impl<V: Vector> Contact<V> {
         let mut cell = (2.0 * reach).max(1e-12);
         let ext = hi - lo;
         loop {
-            let n: f64 = (0..V::DIM)
-                .map(|a| (ext[a] / cell).ceil().max(1.0))
-                .product();
+            let n: f64 = (0..V::DIM).map(|a| (ext[a] / cell).ceil().max(1.0)).product();
             if n <= 1e6 {
                 break;
             }
@@ -233,12 +217,7 @@ impl<V: Vector> Contact<V> {
     /// Each slave meets at most one face, its nearest (so a particle over the joint of
     /// two faces of a flat wall is not pushed twice); nodal reactions are gathered in
     /// slave order, so the result does not depend on the thread count.
-    pub fn apply(
-        &mut self,
-        slaves: Slaves<'_, V>,
-        surface: &mut MasterSurface<V>,
-        slave_force: &mut [V],
-    ) {
+    pub fn apply(&mut self, slaves: Slaves<'_, V>, surface: &mut MasterSurface<V>, slave_force: &mut [V]) {
         let t = self.params.thickness + surface.extra_thickness;
         for f in surface.node_force.iter_mut() {
             *f = V::ZERO;
@@ -284,11 +263,7 @@ impl<V: Vector> Contact<V> {
             let k_pen = kappa * m * w_c * w_c;
             let vn = (slaves.vel[i] - vf).dot(n);
             let fn_ = (k_pen * (t - s) - 2.0 * zeta * (k_pen * m).sqrt() * vn).max(0.0);
-            *hit = Some(Hit {
-                face: k,
-                w,
-                force: n * fn_,
-            });
+            *hit = Some(Hit { face: k, w, force: n * fn_ });
         });
         for (i, h) in hits.iter().enumerate() {
             if let Some(h) = h {

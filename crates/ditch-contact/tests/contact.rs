@@ -6,11 +6,7 @@ use ditch_math::{DVec2, DVec3};
 use proptest::prelude::*;
 
 fn params() -> ContactParams {
-    ContactParams {
-        thickness: 0.01,
-        kappa: 1.0,
-        damping: 0.1,
-    }
+    ContactParams { thickness: 0.01, kappa: 1.0, damping: 0.1 }
 }
 
 proptest! {
@@ -42,17 +38,9 @@ proptest! {
 /// A particle over the joint of two collinear floor segments is pushed once, as over one.
 #[test]
 fn the_nearest_face_only() {
-    let one = MasterSurface::new(
-        vec![DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0)],
-        vec![[0, 1, 0]],
-        0.0,
-    );
+    let one = MasterSurface::new(vec![DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0)], vec![[0, 1, 0]], 0.0);
     let two = MasterSurface::new(
-        vec![
-            DVec2::new(-1.0, 0.0),
-            DVec2::new(0.0, 0.0),
-            DVec2::new(1.0, 0.0),
-        ],
+        vec![DVec2::new(-1.0, 0.0), DVec2::new(0.0, 0.0), DVec2::new(1.0, 0.0)],
         vec![[0, 1, 0], [1, 2, 0]],
         0.0,
     );
@@ -61,15 +49,7 @@ fn the_nearest_face_only() {
     let mut out = Vec::new();
     for mut s in [one, two] {
         let mut f = [DVec2::ZERO];
-        Contact::new(params(), 50.0).apply(
-            Slaves {
-                pos: &pos,
-                vel: &vel,
-                mass: &mass,
-            },
-            &mut s,
-            &mut f,
-        );
+        Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut s, &mut f);
         out.push(f[0]);
     }
     assert_eq!(out[0], out[1]);
@@ -85,15 +65,7 @@ fn triangle_reaction_goes_to_its_nodes() {
     let pos = [DVec3::new(0.25, 0.25, 0.01)];
     let (vel, mass) = ([DVec3::ZERO], [0.1]);
     let mut f = [DVec3::ZERO];
-    Contact::new(params(), 50.0).apply(
-        Slaves {
-            pos: &pos,
-            vel: &vel,
-            mass: &mass,
-        },
-        &mut s,
-        &mut f,
-    );
+    Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut s, &mut f);
     assert!(f[0].z > 0.0, "extra (shell) thickness extends the reach");
     assert!((s.node_force[0].z / s.node_force[1].z - 2.0).abs() < 1e-12);
 }

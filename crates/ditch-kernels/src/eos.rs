@@ -37,13 +37,7 @@ pub struct Tait {
 impl Tait {
     /// Water: rho0 = 1000, gamma = 7, p0 = 0, no cut-off, with the given c0.
     pub fn water(c0: f64) -> Self {
-        Self {
-            rho0: 1000.0,
-            c0,
-            gamma: 7.0,
-            p0: 0.0,
-            p_min: f64::NEG_INFINITY,
-        }
+        Self { rho0: 1000.0, c0, gamma: 7.0, p0: 0.0, p_min: f64::NEG_INFINITY }
     }
 }
 
@@ -120,18 +114,10 @@ mod tests {
 
     #[test]
     fn cut_off_floors_the_pressure() {
-        let eos = Tait {
-            p_min: -1e3,
-            ..Tait::water(40.0)
-        };
+        let eos = Tait { p_min: -1e3, ..Tait::water(40.0) };
         assert_eq!(eos.pressure(900.0), -1e3);
         assert!(eos.pressure(999.99) > -1e3);
-        let lin = Linear {
-            rho0: 1000.0,
-            c0: 10.0,
-            p0: 0.0,
-            p_min: 0.0,
-        };
+        let lin = Linear { rho0: 1000.0, c0: 10.0, p0: 0.0, p_min: 0.0 };
         assert_eq!(lin.pressure(990.0), 0.0);
         assert_eq!(lin.pressure(1001.0), 100.0);
     }

@@ -31,11 +31,7 @@ pub trait Kernel: Copy + Default + Send + Sync + 'static {
     /// (zero at r = 0, where every kernel here has a zero slope).
     #[inline]
     fn grad<V: Vector>(rij: V, r: f64, h: f64) -> V {
-        if r > 0.0 {
-            rij * (Self::dw::<V>(r, h) / r)
-        } else {
-            V::ZERO
-        }
+        if r > 0.0 { rij * (Self::dw::<V>(r, h) / r) } else { V::ZERO }
     }
 }
 
@@ -124,11 +120,7 @@ mod tests {
             let q = i as f64 * 0.01;
             let e = 1e-6;
             let fd = (K::f(q + e) - K::f(q - e)) / (2.0 * e);
-            assert!(
-                (fd - K::df(q)).abs() < 1e-6,
-                "q = {q}: {fd} vs {}",
-                K::df(q)
-            );
+            assert!((fd - K::df(q)).abs() < 1e-6, "q = {q}: {fd} vs {}", K::df(q));
         }
         assert_eq!(K::f(K::SUPPORT), 0.0);
         assert_eq!(K::df(0.0), 0.0);

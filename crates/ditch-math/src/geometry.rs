@@ -100,11 +100,7 @@ impl Segment {
     pub fn signed_distance(&self, p: DVec2) -> (f64, DVec2, f64) {
         let e = self.b - self.a;
         let l2 = e.length_squared();
-        let t = if l2 > 0.0 {
-            ((p - self.a).dot(e) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
+        let t = if l2 > 0.0 { ((p - self.a).dot(e) / l2).clamp(0.0, 1.0) } else { 0.0 };
         let n = self.normal();
         ((p - self.a).dot(n), n, t)
     }
@@ -131,16 +127,12 @@ impl Triangle {
 
     /// Unit normal (b - a) x (c - a), normalised.
     pub fn normal(&self) -> DVec3 {
-        (self.v[1] - self.v[0])
-            .cross(self.v[2] - self.v[0])
-            .normalize_or_zero()
+        (self.v[1] - self.v[0]).cross(self.v[2] - self.v[0]).normalize_or_zero()
     }
 
     /// Area.
     pub fn area(&self) -> f64 {
-        0.5 * (self.v[1] - self.v[0])
-            .cross(self.v[2] - self.v[0])
-            .length()
+        0.5 * (self.v[1] - self.v[0]).cross(self.v[2] - self.v[0]).length()
     }
 
     /// Closest point on the triangle to `p` and its barycentric weights
@@ -202,9 +194,7 @@ impl<V: Vector> Aabb<V> {
     pub fn from_points(pts: impl IntoIterator<Item = V>) -> Option<Self> {
         let mut it = pts.into_iter();
         let first = it.next()?;
-        Some(it.fold(Self::new(first, first), |b, p| {
-            Self::new(b.min.min_c(p), b.max.max_c(p))
-        }))
+        Some(it.fold(Self::new(first, first), |b, p| Self::new(b.min.min_c(p), b.max.max_c(p))))
     }
 
     /// True when `p` lies inside or on the box.

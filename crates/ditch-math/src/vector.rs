@@ -8,9 +8,7 @@ use glam::{DMat2, DMat3, DVec2, DVec3};
 use crate::Face;
 
 /// A small square matrix matching a [`Vector`] (for renormalised gradients).
-pub trait Matrix<V>:
-    Copy + Send + Sync + Debug + Add<Output = Self> + Mul<f64, Output = Self>
-{
+pub trait Matrix<V>: Copy + Send + Sync + Debug + Add<Output = Self> + Mul<f64, Output = Self> {
     /// All zeros.
     const ZERO: Self;
     /// The identity.

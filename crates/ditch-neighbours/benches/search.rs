@@ -42,16 +42,11 @@ fn bench_dim<V: Vector>(c: &mut Criterion, name: &str, n_side: usize) {
     let radius = vec![R; n];
     let mut s = VerletSearch::new(SKIN);
     s.rebuild(&pos, &radius);
-    eprintln!(
-        "{name}: {n} particles, {:.1} neighbours per particle",
-        s.list().n_pairs() as f64 / n as f64
-    );
+    eprintln!("{name}: {n} particles, {:.1} neighbours per particle", s.list().n_pairs() as f64 / n as f64);
 
     let mut g = c.benchmark_group(format!("neighbours_{name}"));
     g.sample_size(10);
-    g.bench_function(BenchmarkId::new("verlet_rebuild", n), |b| {
-        b.iter(|| s.rebuild(black_box(&pos), &radius))
-    });
+    g.bench_function(BenchmarkId::new("verlet_rebuild", n), |b| b.iter(|| s.rebuild(black_box(&pos), &radius)));
     g.bench_function(BenchmarkId::new("verlet_update_noop", n), |b| {
         b.iter(|| assert!(!s.update(black_box(&pos), &radius)))
     });
@@ -66,9 +61,7 @@ fn bench_dim<V: Vector>(c: &mut Criterion, name: &str, n_side: usize) {
     });
 
     let mut grid = CellGrid::from_points(&pos, R);
-    g.bench_function(BenchmarkId::new("grid_build", n), |b| {
-        b.iter(|| grid.build(black_box(&pos), R))
-    });
+    g.bench_function(BenchmarkId::new("grid_build", n), |b| b.iter(|| grid.build(black_box(&pos), R)));
 
     // 10k gauge-like queries at random points inside the block.
     let mut u = rng(42);

@@ -50,10 +50,7 @@ impl<V: Vector> Default for CellGrid<V> {
 impl<V: Vector> CellGrid<V> {
     /// An empty grid; [`CellGrid::build`] fills it.
     pub fn new() -> Self {
-        assert!(
-            V::DIM >= 1 && V::DIM <= 3,
-            "CellGrid supports 1 to 3 dimensions"
-        );
+        assert!(V::DIM >= 1 && V::DIM <= 3, "CellGrid supports 1 to 3 dimensions");
         Self {
             origin: V::ZERO,
             cell: 1.0,
@@ -82,15 +79,9 @@ impl<V: Vector> CellGrid<V> {
     /// # Panics
     /// If `cell` is not positive and finite, or there are `u32::MAX` points or more.
     pub fn build(&mut self, pos: &[V], cell: f64) {
-        assert!(
-            cell > 0.0 && cell.is_finite(),
-            "cell size must be positive and finite, got {cell}"
-        );
+        assert!(cell > 0.0 && cell.is_finite(), "cell size must be positive and finite, got {cell}");
         let n = pos.len();
-        assert!(
-            n < u32::MAX as usize,
-            "too many points for u32 indices: {n}"
-        );
+        assert!(n < u32::MAX as usize, "too many points for u32 indices: {n}");
         let (lo, hi) = bounds(pos);
         self.origin = lo;
         // Enlarge the cell until the grid is not absurdly sparse.
@@ -103,9 +94,7 @@ impl<V: Vector> CellGrid<V> {
             if total <= max_cells(n) {
                 break;
             }
-            cell *= (total / max_cells(n))
-                .powf(1.0 / V::DIM as f64)
-                .max(1.0 + 1e-3);
+            cell *= (total / max_cells(n)).powf(1.0 / V::DIM as f64).max(1.0 + 1e-3);
         }
         self.cell = cell;
         self.inv = 1.0 / cell;
@@ -182,11 +171,7 @@ impl<V: Vector> CellGrid<V> {
     /// `|pos[j] - x| < r - d` is visited (so query with `r` = the wanted
     /// radius + `d` and filter).
     pub fn for_each_within(&self, pos: &[V], x: V, r: f64, mut f: impl FnMut(usize)) {
-        debug_assert_eq!(
-            pos.len(),
-            self.order.len(),
-            "pos is not the slice the grid was built from"
-        );
+        debug_assert_eq!(pos.len(), self.order.len(), "pos is not the slice the grid was built from");
         let r2 = r * r;
         self.for_each_run(x, r, |run| {
             for &j in &self.order[run] {
@@ -247,10 +232,7 @@ fn bounds<V: Vector>(pos: &[V]) -> (V, V) {
         .copied()
         .filter(finite)
         .fold(|| (first, first), |(l, h), x| (l.min_c(x), h.max_c(x)))
-        .reduce(
-            || (first, first),
-            |(l1, h1), (l2, h2)| (l1.min_c(l2), h1.max_c(h2)),
-        )
+        .reduce(|| (first, first), |(l1, h1), (l2, h2)| (l1.min_c(l2), h1.max_c(h2)))
 }
 
 /// Linear cell index of `x` (clamped into the grid; NaN goes to cell 0 of its axis).
@@ -286,11 +268,7 @@ pub fn cell_sort_permutation<V: Vector>(pos: &[V], cell: f64, perm: &mut Vec<u32
 /// # Panics
 /// If `perm.len() != data.len()` or an entry is out of range.
 pub fn apply_permutation<T: Copy>(perm: &[u32], data: &mut Vec<T>, scratch: &mut Vec<T>) {
-    assert_eq!(
-        perm.len(),
-        data.len(),
-        "permutation and data lengths differ"
-    );
+    assert_eq!(perm.len(), data.len(), "permutation and data lengths differ");
     scratch.clear();
     scratch.extend(perm.iter().map(|&p| data[p as usize]));
     std::mem::swap(data, scratch);
@@ -304,14 +282,10 @@ mod tests {
     fn cloud3(n: usize, seed: u64) -> Vec<DVec3> {
         let mut s = seed;
         let mut u = move || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
-        (0..n)
-            .map(|_| DVec3::new(u(), 2.0 * u(), 0.5 * u()))
-            .collect()
+        (0..n).map(|_| DVec3::new(u(), 2.0 * u(), 0.5 * u())).collect()
     }
 
     #[test]
@@ -332,24 +306,14 @@ mod tests {
 
     #[test]
     fn within_matches_brute_force_2d_including_outside_queries() {
-        let p: Vec<DVec2> = cloud3(500, 7)
-            .iter()
-            .map(|v| DVec2::new(v.x, v.y))
-            .collect();
+        let p: Vec<DVec2> = cloud3(500, 7).iter().map(|v| DVec2::new(v.x, v.y)).collect();
         let g = CellGrid::from_points(&p, 0.07);
-        for q in [
-            DVec2::new(0.5, 1.0),
-            DVec2::new(-0.05, 0.3),
-            DVec2::new(1.2, 2.1),
-            DVec2::new(9.0, 9.0),
-        ] {
+        for q in [DVec2::new(0.5, 1.0), DVec2::new(-0.05, 0.3), DVec2::new(1.2, 2.1), DVec2::new(9.0, 9.0)] {
             for r in [0.01, 0.1, 0.3, 5.0] {
                 let mut got = Vec::new();
                 g.for_each_within(&p, q, r, |j| got.push(j));
                 got.sort_unstable();
-                let want: Vec<usize> = (0..p.len())
-                    .filter(|&j| (p[j] - q).norm2() < r * r)
-                    .collect();
+                let want: Vec<usize> = (0..p.len()).filter(|&j| (p[j] - q).norm2() < r * r).collect();
                 assert_eq!(got, want, "q {q:?} r {r}");
             }
         }
@@ -360,12 +324,7 @@ mod tests {
         let g = CellGrid::<DVec3>::from_points(&[], 1.0);
         g.for_each_within(&[], DVec3::ZERO, 1.0, |_| panic!("no points"));
         // Two points 1e9 cells apart: the cell is enlarged, the grid stays small.
-        let p = vec![
-            DVec2::ZERO,
-            DVec2::new(1e9, 1e9),
-            DVec2::new(f64::NAN, 0.0),
-            DVec2::new(0.5, 0.0),
-        ];
+        let p = vec![DVec2::ZERO, DVec2::new(1e9, 1e9), DVec2::new(f64::NAN, 0.0), DVec2::new(0.5, 0.0)];
         let g = CellGrid::from_points(&p, 1.0);
         assert!(g.n_cells() <= 4096 && g.cell_size() > 1.0);
         let mut got = Vec::new();

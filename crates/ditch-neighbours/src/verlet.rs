@@ -35,10 +35,7 @@ impl Default for NeighbourList {
 impl NeighbourList {
     /// An empty list (no particles).
     pub fn new() -> Self {
-        Self {
-            offsets: vec![0],
-            indices: Vec::new(),
-        }
+        Self { offsets: vec![0], indices: Vec::new() }
     }
 
     /// Number of particles.
@@ -116,10 +113,7 @@ impl<V: Vector> VerletSearch<V> {
     /// # Panics
     /// If `skin` is negative or not finite.
     pub fn new(skin: f64) -> Self {
-        assert!(
-            skin >= 0.0 && skin.is_finite(),
-            "skin must be >= 0 and finite, got {skin}"
-        );
+        assert!(skin >= 0.0 && skin.is_finite(), "skin must be >= 0 and finite, got {skin}");
         Self {
             skin,
             grid: CellGrid::new(),
@@ -204,24 +198,14 @@ impl<V: Vector> VerletSearch<V> {
         let (r_min, r_max) = radius
             .par_iter()
             .with_min_len(MIN_LEN)
-            .fold(
-                || (f64::INFINITY, 0.0f64),
-                |(a, b), &r| (a.min(r), b.max(r)),
-            )
-            .reduce(
-                || (f64::INFINITY, 0.0),
-                |(a, b), (c, d)| (a.min(c), b.max(d)),
-            );
+            .fold(|| (f64::INFINITY, 0.0f64), |(a, b), &r| (a.min(r), b.max(r)))
+            .reduce(|| (f64::INFINITY, 0.0), |(a, b), (c, d)| (a.min(c), b.max(d)));
         assert!(
             n == 0 || (r_min >= 0.0 && r_max.is_finite() && !radius.iter().any(|r| r.is_nan())),
             "radii must be >= 0 and finite (min {r_min}, max {r_max})"
         );
         let cut_max = r_max + self.skin;
-        let cell = if cut_max > 0.0 {
-            CELL_FRACTION * cut_max
-        } else {
-            1.0
-        };
+        let cell = if cut_max > 0.0 { CELL_FRACTION * cut_max } else { 1.0 };
         self.grid.build(pos, cell);
 
         // Coordinates (one column per axis) and radii in cell order: the inner
@@ -257,19 +241,12 @@ impl<V: Vector> VerletSearch<V> {
         let offsets = &mut self.list.offsets;
         offsets.resize(n + 1, 0);
         offsets[0] = 0;
-        offsets[1..]
-            .par_iter_mut()
-            .enumerate()
-            .with_min_len(BLOCK)
-            .for_each(|(i, c)| *c = ctx.count(i));
+        offsets[1..].par_iter_mut().enumerate().with_min_len(BLOCK).for_each(|(i, c)| *c = ctx.count(i));
         // Prefix sum.
         let mut total = 0u64;
         for c in offsets[1..].iter_mut() {
             total += u64::from(*c);
-            assert!(
-                total < u64::from(u32::MAX),
-                "neighbour list too long for u32 offsets"
-            );
+            assert!(total < u64::from(u32::MAX), "neighbour list too long for u32 offsets");
             *c = total as u32;
         }
         // Fill pass into disjoint slices, each sorted.
@@ -304,11 +281,7 @@ impl<V: Vector> Ctx<'_, V> {
     /// (`i`'s own slot included); `view.pass(k)` tells whether slot `k` is a
     /// neighbour. The values `f` returns are summed.
     #[inline]
-    fn scan<const D: usize>(
-        &self,
-        i: usize,
-        mut f: impl FnMut(Range<usize>, &Run<'_, D>) -> u32,
-    ) -> u32 {
+    fn scan<const D: usize>(&self, i: usize, mut f: impl FnMut(Range<usize>, &Run<'_, D>) -> u32) -> u32 {
         let n = self.order.len();
         let (x, ri) = (self.pos[i], self.radius[i]);
         let search = 0.5 * (ri + self.r_max) + self.skin;
@@ -374,11 +347,7 @@ impl<V: Vector> Ctx<'_, V> {
             let order = &self.order[run.clone()];
             for (k, &j) in run.zip(order) {
                 let keep = v.pass(k) & (j != me);
-                let dst = if c < out.len() {
-                    &mut out[c]
-                } else {
-                    &mut spill
-                };
+                let dst = if c < out.len() { &mut out[c] } else { &mut spill };
                 *dst = j;
                 c += usize::from(keep);
             }
@@ -422,19 +391,13 @@ fn fill<V: Vector>(ctx: &Ctx<'_, V>, range: Range<usize>, out: &mut [u32], offse
     if range.len() <= BLOCK {
         let base = offsets[range.start] as usize;
         for i in range {
-            ctx.fill_one(
-                i,
-                &mut out[offsets[i] as usize - base..offsets[i + 1] as usize - base],
-            );
+            ctx.fill_one(i, &mut out[offsets[i] as usize - base..offsets[i + 1] as usize - base]);
         }
         return;
     }
     let mid = range.start + range.len() / 2;
     let (left, right) = out.split_at_mut((offsets[mid] - offsets[range.start]) as usize);
-    rayon::join(
-        || fill(ctx, range.start..mid, left, offsets),
-        || fill(ctx, mid..range.end, right, offsets),
-    );
+    rayon::join(|| fill(ctx, range.start..mid, left, offsets), || fill(ctx, mid..range.end, right, offsets));
 }
 
 #[cfg(test)]
@@ -463,9 +426,7 @@ mod tests {
     #[test]
     fn lattice_2d_counts() {
         // 10 x 10 lattice, dx = 1, R = 1.5: 4 edge + 4 diagonal neighbours inside.
-        let pos: Vec<DVec2> = (0..100)
-            .map(|k| DVec2::new((k % 10) as f64, (k / 10) as f64))
-            .collect();
+        let pos: Vec<DVec2> = (0..100).map(|k| DVec2::new((k % 10) as f64, (k / 10) as f64)).collect();
         let r = vec![1.5; 100];
         let mut s = VerletSearch::new(0.0);
         assert!(s.update(&pos, &r));
@@ -478,9 +439,8 @@ mod tests {
 
     #[test]
     fn update_triggers_on_displacement_count_and_radius_growth() {
-        let pos: Vec<DVec3> = (0..64)
-            .map(|k| DVec3::new((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64))
-            .collect();
+        let pos: Vec<DVec3> =
+            (0..64).map(|k| DVec3::new((k % 4) as f64, ((k / 4) % 4) as f64, (k / 16) as f64)).collect();
         let mut r = vec![1.2; 64];
         let mut s = VerletSearch::new(0.2);
         assert!(s.update(&pos, &r));
@@ -508,9 +468,8 @@ mod tests {
 
     #[test]
     fn non_finite_positions_have_no_neighbours() {
-        let mut pos: Vec<DVec3> = (0..27)
-            .map(|k| DVec3::new((k % 3) as f64, ((k / 3) % 3) as f64, (k / 9) as f64))
-            .collect();
+        let mut pos: Vec<DVec3> =
+            (0..27).map(|k| DVec3::new((k % 3) as f64, ((k / 3) % 3) as f64, (k / 9) as f64)).collect();
         pos[4].y = f64::NAN;
         pos[7].x = f64::INFINITY;
         let r = vec![1.5; 27];
@@ -523,28 +482,13 @@ mod tests {
 
     #[test]
     fn rebuild_reuses_buffers() {
-        let pos: Vec<DVec2> = (0..400)
-            .map(|k| DVec2::new((k % 20) as f64, (k / 20) as f64))
-            .collect();
+        let pos: Vec<DVec2> = (0..400).map(|k| DVec2::new((k % 20) as f64, (k / 20) as f64)).collect();
         let r = vec![2.6; 400];
         let mut s = VerletSearch::new(0.3);
         s.rebuild(&pos, &r);
-        let p0 = (
-            s.list.indices.as_ptr(),
-            s.list.offsets.as_ptr(),
-            s.scoord.as_ptr(),
-            s.x_ref.as_ptr(),
-        );
+        let p0 = (s.list.indices.as_ptr(), s.list.offsets.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr());
         let shifted: Vec<DVec2> = pos.iter().map(|&x| x + DVec2::new(0.5, 0.0)).collect();
         assert!(s.update(&shifted, &r));
-        assert_eq!(
-            p0,
-            (
-                s.list.indices.as_ptr(),
-                s.list.offsets.as_ptr(),
-                s.scoord.as_ptr(),
-                s.x_ref.as_ptr()
-            )
-        );
+        assert_eq!(p0, (s.list.indices.as_ptr(), s.list.offsets.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr()));
     }
 }

@@ -2,9 +2,7 @@
 //! against brute force in 2D and 3D, and thread-count independence.
 
 use ditch_math::{DVec2, DVec3, Vector};
-use ditch_neighbours::{
-    CellGrid, NeighbourList, VerletSearch, apply_permutation, cell_sort_permutation,
-};
+use ditch_neighbours::{CellGrid, NeighbourList, VerletSearch, apply_permutation, cell_sort_permutation};
 use proptest::prelude::*;
 
 /// All (i, j), j != i, with |x_i - x_j| < 0.5 (R_i + R_j) + extra, per i ascending.
@@ -27,9 +25,7 @@ fn as_vecs(l: &NeighbourList) -> Vec<Vec<u32>> {
 }
 
 fn is_subset(a: &[Vec<u32>], b: &[Vec<u32>]) -> bool {
-    a.iter()
-        .zip(b)
-        .all(|(a, b)| a.iter().all(|j| b.binary_search(j).is_ok()))
+    a.iter().zip(b).all(|(a, b)| a.iter().all(|j| b.binary_search(j).is_ok()))
 }
 
 /// Points from flat coordinates, radii `r0 * factor` (factor in [1, 4]).
@@ -47,11 +43,7 @@ fn moved<V: Vector>(pos: &[V], dirs: &[f64], limit: f64) -> Vec<V> {
         .map(|(&x, d)| {
             let v = V::from_slice(d);
             let n = v.norm();
-            if n > 0.0 {
-                x + v * (0.999 * limit * d[V::DIM] / n)
-            } else {
-                x
-            }
+            if n > 0.0 { x + v * (0.999 * limit * d[V::DIM] / n) } else { x }
         })
         .collect()
 }
@@ -86,32 +78,19 @@ fn check_verlet<V: Vector>(
     Ok(())
 }
 
-fn check_within<V: Vector>(
-    coords: &[f64],
-    q: &[f64],
-    r: f64,
-    cell: f64,
-) -> Result<(), TestCaseError> {
+fn check_within<V: Vector>(coords: &[f64], q: &[f64], r: f64, cell: f64) -> Result<(), TestCaseError> {
     let pos: Vec<V> = coords.chunks_exact(V::DIM).map(V::from_slice).collect();
     let x = V::from_slice(q);
     let g = CellGrid::from_points(&pos, cell);
     let mut got = Vec::new();
     g.for_each_within(&pos, x, r, |j| got.push(j));
     got.sort_unstable();
-    let want: Vec<usize> = (0..pos.len())
-        .filter(|&j| (pos[j] - x).norm2() < r * r)
-        .collect();
+    let want: Vec<usize> = (0..pos.len()).filter(|&j| (pos[j] - x).norm2() < r * r).collect();
     prop_assert_eq!(got, want);
     // Points moved by less than d = r / 4 since the build: every point now
     // within r - d is visited, and only points now within r.
     let d = 0.25 * r;
-    let dirs: Vec<f64> = coords
-        .iter()
-        .cycle()
-        .skip(1)
-        .take(pos.len() * (V::DIM + 1))
-        .map(|c| c.abs())
-        .collect();
+    let dirs: Vec<f64> = coords.iter().cycle().skip(1).take(pos.len() * (V::DIM + 1)).map(|c| c.abs()).collect();
     let x1 = moved(&pos, &dirs, d);
     let mut got = Vec::new();
     g.for_each_within(&x1, x, r, |j| got.push(j));
@@ -194,10 +173,7 @@ fn jittered<V: Vector>(n_side: usize, jitter: f64) -> Vec<V> {
 }
 
 fn build_in_pool<V: Vector>(threads: usize, pos: &[V], radius: &[f64], skin: f64) -> NeighbourList {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .unwrap();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
     pool.install(|| {
         let mut s = VerletSearch::new(skin);
         s.rebuild(pos, radius);
@@ -208,19 +184,14 @@ fn build_in_pool<V: Vector>(threads: usize, pos: &[V], radius: &[f64], skin: f64
 #[test]
 fn list_is_identical_with_one_and_two_threads() {
     let pos = jittered::<DVec3>(28, 0.4);
-    let radius: Vec<f64> = (0..pos.len())
-        .map(|i| 2.6 * (1.0 + (i % 7) as f64 / 6.0))
-        .collect();
+    let radius: Vec<f64> = (0..pos.len()).map(|i| 2.6 * (1.0 + (i % 7) as f64 / 6.0)).collect();
     let a = build_in_pool(1, &pos, &radius, 0.3);
     let b = build_in_pool(2, &pos, &radius, 0.3);
     assert!(a.n_pairs() > 0);
     assert_eq!(a, b);
     let pos = jittered::<DVec2>(150, 0.4);
     let radius = vec![2.6; pos.len()];
-    assert_eq!(
-        build_in_pool(1, &pos, &radius, 0.2),
-        build_in_pool(2, &pos, &radius, 0.2)
-    );
+    assert_eq!(build_in_pool(1, &pos, &radius, 0.2), build_in_pool(2, &pos, &radius, 0.2));
 }
 
 #[test]
@@ -248,12 +219,7 @@ fn cell_sorted_particles_give_the_same_pairs() {
     b.rebuild(&p2, &r2);
     // Pair (i, j) in the sorted numbering is (perm[i], perm[j]) in the original one.
     for (i_new, &i_old) in perm.iter().enumerate() {
-        let mut mapped: Vec<u32> = b
-            .list()
-            .neighbours(i_new)
-            .iter()
-            .map(|&j| perm[j as usize])
-            .collect();
+        let mut mapped: Vec<u32> = b.list().neighbours(i_new).iter().map(|&j| perm[j as usize]).collect();
         mapped.sort_unstable();
         assert_eq!(mapped, a.list().neighbours(i_old as usize));
     }

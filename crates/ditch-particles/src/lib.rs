@@ -57,11 +57,7 @@ impl<V: Vector> Particles<V> {
     /// Add a fluid particle at rest in state (`rho`, `mass`, `h`); returns its index.
     /// Call before any ghosts exist.
     pub fn push(&mut self, x: V, v: V, rho: f64, mass: f64, h: f64) -> usize {
-        assert_eq!(
-            self.n_fluid,
-            self.pos.len(),
-            "push fluid particles before ghosts"
-        );
+        assert_eq!(self.n_fluid, self.pos.len(), "push fluid particles before ghosts");
         let i = self.pos.len();
         self.pos.push(x);
         self.vel.push(v);
@@ -153,16 +149,12 @@ impl<V: Vector> Particles<V> {
 
     /// Kinetic energy of the fluid at the full step [J].
     pub fn kinetic_energy(&self) -> f64 {
-        (0..self.n_fluid)
-            .map(|i| 0.5 * self.mass[i] * self.vel_n[i].norm2())
-            .sum()
+        (0..self.n_fluid).map(|i| 0.5 * self.mass[i] * self.vel_n[i].norm2()).sum()
     }
 
     /// Potential energy m g z of the fluid for gravity `g` along -vertical [J].
     pub fn potential_energy(&self, g: f64) -> f64 {
-        (0..self.n_fluid)
-            .map(|i| self.mass[i] * g * self.pos[i].vertical())
-            .sum()
+        (0..self.n_fluid).map(|i| self.mass[i] * g * self.pos[i].vertical()).sum()
     }
 
     /// Linear momentum of the fluid at the full step.
