@@ -340,9 +340,9 @@ impl Material {
             if f.abs() <= 1e-16 * sy {
                 break;
             }
-            if (next - dg).abs() <= 1e-8 * dg && next > lo && next < hi {
-                // quadratic convergence: the error of `next` is below 1e-15 relative;
-                // accept it and update the plastic strain without another residual
+            if (next - dg).abs() <= 1e-6 * dg && next > lo && next < hi {
+                // quadratic convergence: the error of `next` is about the square of this
+                // correction (below 1e-12 relative); accept it without another residual
                 dg = next;
                 let r1 = 1.0 / (1.0 + ce * dg);
                 let r2 = 1.0 / (1.0 + 2.0 * g * dg);
