@@ -279,6 +279,22 @@ impl Material {
     /// [`Material::plane_stress_update`] with precomputed constants.
     #[inline]
     pub fn plane_stress_update_k(&self, k: &ElasticConst, sig: &mut [f64; 3], ep: &mut f64, de: [f64; 3]) {
+        let mut guess = 0.0;
+        self.plane_stress_update_g(k, sig, ep, de, &mut guess)
+    }
+
+    /// [`Material::plane_stress_update_k`] with a stored plastic multiplier: `guess`
+    /// (the previous `dgamma` of this point, 0 if none) starts the Newton iteration and
+    /// receives the new value.
+    #[inline]
+    pub fn plane_stress_update_g(
+        &self,
+        k: &ElasticConst,
+        sig: &mut [f64; 3],
+        ep: &mut f64,
+        de: [f64; 3],
+        guess: &mut f64,
+    ) {
         let (c11, c12, g, ce) = (k.c11, k.c12, k.g, k.ce);
         let t = [sig[0] + c11 * de[0] + c12 * de[1], sig[1] + c12 * de[0] + c11 * de[1], sig[2] + g * de[2]];
         let hard = match &self.model {
@@ -320,7 +336,7 @@ impl Material {
         // d eps_p ~ (q_tr - sigma_y) / (3 G + H), dg = 1.5 d eps_p / sigma_y
         let (_, h0) = hard.eval(ep0);
         let dep0 = (seq2.sqrt() - sy) / (3.0 * g + h0.max(0.0));
-        let mut dg = 1.5 * dep0 / hard.eval(ep0 + dep0).0;
+        let mut dg = if *guess > 0.0 { *guess } else { 1.5 * dep0 / hard.eval(ep0 + dep0).0 };
         // safeguarded Newton on [lo, hi], f(lo) > 0 > f(hi) (Simo & Hughes 1998 Sec. 3.4:
         // f is decreasing in dg; convex for linear hardening)
         let (mut lo, mut hi) = (0.0, f64::INFINITY);
@@ -353,6 +369,7 @@ impl Material {
         }
         let d1 = 1.0 + ce * dg;
         let d2 = 1.0 + 2.0 * g * dg;
+        *guess = dg;
         let sum = (t[0] + t[1]) / d1;
         let dif = (t[1] - t[0]) / d2;
         *sig = [0.5 * (sum - dif), 0.5 * (sum + dif), t[2] / d2];

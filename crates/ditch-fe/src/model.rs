@@ -583,6 +583,7 @@ impl ModelBuilder {
             shell_tau: vec![[0.0; 2]; ns],
             shell_hg: vec![[0.0; 5]; ns],
             shell_strain: vec![[0.0; 6]; ns],
+            shell_dg: vec![0.0; ns * MAX_IP],
             shell_pressure: vec![0.0; ns],
             hex_const,
             hex_nodes,
@@ -663,6 +664,7 @@ pub struct Model {
     shell_tau: Vec<[f64; 2]>,
     shell_hg: Vec<[f64; 5]>,
     shell_strain: Vec<[f64; 6]>,
+    shell_dg: Vec<f64>,
     shell_pressure: Vec<f64>,
     hex_const: Vec<HexConst>,
     hex_nodes: Vec<[u32; 8]>,
@@ -1056,6 +1058,7 @@ impl Model {
                 tau: &mut self.shell_tau[e],
                 hg: &mut self.shell_hg[e],
                 strain: &mut self.shell_strain[e],
+                dg: &mut self.shell_dg[e * MAX_IP..(e + 1) * MAX_IP],
             };
             let out = shell::bt_shell(&x, &v, &w, dt, sc, mat, st).ok_or(FeError::ElementInverted {
                 element: e,
@@ -1370,7 +1373,14 @@ impl Model {
             let mut ep = [0.0; MAX_IP];
             let mut tau = [0.0; 2];
             let mut hg = [0.0; 5];
-            let st = ShellStateMut { sig: &mut sig, ep: &mut ep, tau: &mut tau, hg: &mut hg, strain: &mut [0.0; 6] };
+            let st = ShellStateMut {
+                sig: &mut sig,
+                ep: &mut ep,
+                tau: &mut tau,
+                hg: &mut hg,
+                strain: &mut [0.0; 6],
+                dg: &mut [0.0; MAX_IP],
+            };
             let mut sc1 = sc.clone();
             if let Hourglass::Viscous(_) = sc1.hg {
                 sc1.hg = Hourglass::Stiffness(0.0);

@@ -200,6 +200,8 @@ pub(crate) struct ShellStateMut<'a> {
     /// Accumulated mid-surface strain [e_xx, e_yy, g_xy] and curvature [k_xx, k_yy, 2 k_xy]
     /// (sums of the co-rotational increments; the strain at depth z is `e + z k`).
     pub strain: &'a mut [f64; 6],
+    /// Last plastic multiplier of each thickness point (Newton start).
+    pub dg: &'a mut [f64],
 }
 
 /// Output of one shell evaluation.
@@ -320,7 +322,7 @@ pub(crate) fn bt_core(
             let z = sc.z[k];
             let de = [dt * (dxx + z * kxx), dt * (dyy + z * kyy), dt * (gxy + z * kxy)];
             let old = st.sig[k];
-            mat.plane_stress_update_k(&sc.k, &mut st.sig[k], &mut st.ep[k], de);
+            mat.plane_stress_update_g(&sc.k, &mut st.sig[k], &mut st.ep[k], de, &mut st.dg[k]);
             let s = st.sig[k];
             de_int += sc.wz[k] * 0.5 * ((old[0] + s[0]) * de[0] + (old[1] + s[1]) * de[1] + (old[2] + s[2]) * de[2]);
         }
