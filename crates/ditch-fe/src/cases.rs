@@ -503,7 +503,7 @@ pub struct FirstYieldCase {
 
 impl Default for FirstYieldCase {
     fn default() -> Self {
-        Self { n: 64, side: 1.0, thickness: 0.01, young: 70e9, poisson: 0.3, yield_stress: 345e6 }
+        Self { n: 64, side: 1.0, thickness: 0.05, young: 70e9, poisson: 0.3, yield_stress: 345e6 }
     }
 }
 

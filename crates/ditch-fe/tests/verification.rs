@@ -1001,3 +1001,53 @@ fn plastic_plate_under_pressure_pulse_keeps_energy_balance() {
     // material: measured 6.2 % of the internal energy here (12 x 12, r = 0.05); bound 10 %
     assert!(e.hourglass.abs() < 0.10 * e.internal);
 }
+
+#[test]
+#[ignore = "heavy: explicit elastic-plastic 32 x 32 plate under a pressure ramp (~20k steps)"]
+fn clamped_plate_first_yield_explicit_ramp() {
+    // explicit J2 run with a slow pressure ramp (damped, quasi-static): the pressure at the
+    // first plastic point, against plate theory; the outer Gauss point sits at 0.906 h/2
+    let (n, a, h, nu, sy) = (32, 1.0, 0.05, 0.3, 345e6);
+    let mesh = PlateMesh { nx: n, ny: n, lx: a, ly: a, origin: [0.0; 3] };
+    let mut b = ModelBuilder::new();
+    b.add_material(Material::j2("al", 2700.0, 70e9, nu, Hardening::Linear { yield_stress: sy, modulus: 0.0 }));
+    let s = b.add_shell_section(ShellSection {
+        thickness: h,
+        integration_points: 5,
+        material: "al".into(),
+        hourglass: Hourglass::Stiffness(0.05),
+    });
+    mesh.add_to(&mut b, s).unwrap();
+    let mut m = b.build().unwrap();
+    for i in 0..m.n_nodes() {
+        m.fix(i, dof::RZ);
+    }
+    for i in mesh.edge_nodes() {
+        m.fix(i, dof::ALL);
+    }
+    let q_theory = sy * h * h / (6.0 * 0.0513 * a * a * (1.0 - nu + nu * nu).sqrt());
+    let d = 70e9 * h.powi(3) / (12.0 * (1.0 - nu * nu));
+    let w1 = 35.99 / (a * a) * (d / (2700.0 * h)).sqrt();
+    m.set_damping(w1);
+    let t_ramp = 0.1;
+    let rate = 1.5 * q_theory / t_ramp;
+    let dt = 0.9 * m.stable_dt();
+    let mut q_first = f64::NAN;
+    while m.time() < t_ramp {
+        let q = rate * m.time();
+        m.set_pressure_all(q);
+        m.step(dt).unwrap();
+        if (0..m.n_shells()).any(|e| m.shell_plastic_strain(e, 0) > 0.0 || m.shell_plastic_strain(e, 4) > 0.0) {
+            q_first = q;
+            break;
+        }
+    }
+    let lin = cases::first_yield_ratio(&cases::FirstYieldCase { n, ..Default::default() }).unwrap().0;
+    let z = 0.906_179_845_938_664;
+    println!(
+        "explicit ramp 32 x 32: first yield at q / q_theory = {:.4}; linear prediction at the outer Gauss point {:.4}",
+        q_first / q_theory,
+        lin / z
+    );
+    assert!((q_first / q_theory / (lin / z) - 1.0).abs() < 0.05);
+}
