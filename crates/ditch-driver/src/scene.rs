@@ -29,9 +29,10 @@ pub enum SceneError {
     },
 }
 
-/// A pressure gauge at a point. A fixed gauge interpolates the fluid (Shepard);
-/// a gauge on a body rides with it and reads the contact pressure on the body's
-/// surface over `window` (see [`RigidBody::contact_pressure`]).
+/// A pressure gauge at a point, fixed or riding on a body. It interpolates the
+/// fluid pressure (Shepard) at its point; a body gauge with a `window` > 0 reads
+/// instead the contact pressure on the body's surface over that face size (see
+/// [`RigidBody::contact_pressure`]).
 #[derive(Clone, Debug)]
 pub struct Gauge<V> {
     /// Name, used in history headers.
@@ -40,7 +41,7 @@ pub struct Gauge<V> {
     pub point: V,
     /// Body the gauge rides on.
     pub body: Option<usize>,
-    /// Size of a body gauge's face [m] (its diameter in 3D).
+    /// Face size of a contact-pressure body gauge [m] (diameter in 3D); 0 interpolates.
     pub window: f64,
 }
 
@@ -161,13 +162,13 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         }
     }
 
-    /// Pressure at gauge `k`: contact pressure on its body, or the Shepard-interpolated
-    /// fluid pressure for a fixed gauge (0 where dry).
+    /// Pressure at gauge `k`: the Shepard-interpolated fluid pressure at its point
+    /// (0 where dry), or the contact pressure on its body when it has a window.
     pub fn gauge_pressure(&self, k: usize) -> f64 {
         let g = &self.gauges[k];
         match g.body {
-            Some(b) => self.bodies[b].contact_pressure(self.gauge_point(k), g.window),
-            None => self.fluid.sample(g.point, 0.1).map_or(0.0, |s| s.p),
+            Some(b) if g.window > 0.0 => self.bodies[b].contact_pressure(self.gauge_point(k), g.window),
+            _ => self.fluid.sample(self.gauge_point(k), 0.1).map_or(0.0, |s| s.p),
         }
     }
 }

@@ -62,3 +62,19 @@ fn a_time_step_below_the_floor_stops_the_run() {
     assert!(matches!(e, SceneError::TimeStep { .. }), "{e}");
     assert!(e.to_string().contains("fell below the floor"));
 }
+
+/// The contact pressure is the nodal force along the face normal over the nodes' tributary
+/// length, and zero where the window holds no node.
+#[test]
+fn contact_pressure_is_force_over_tributary_length() {
+    let mut s = scene(0.0, 40.0);
+    s.step().unwrap();
+    let plate = &mut s.bodies[0];
+    plate.surface.node_force = vec![DVec2::new(0.0, -3.0), DVec2::new(0.0, -1.0)];
+    // The plate's face normal points down, to the water; water pushing it carries a +z force
+    // on its nodes. These nodes carry -z forces, a pull: the pressure is negative.
+    let n_len = 0.1;
+    let p = plate.contact_pressure(DVec2::new(0.1, 0.1), 1.0);
+    assert!((p - (-4.0 / n_len)).abs() < 1e-12, "{p}");
+    assert_eq!(plate.contact_pressure(DVec2::new(0.5, 0.1), 0.01), 0.0);
+}

@@ -157,12 +157,11 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
         let body = gs.body.as_ref().map(|n| case.bodies.iter().position(|b| &b.name == n).unwrap());
         // Body indices shift by one when the tank is a contact body.
         let shift = usize::from(case.tank.as_ref().is_some_and(|t| t.walls == WallKind::Contact));
-        let window = if gs.window > 0.0 { gs.window } else { 2.0 * dx };
         scene.gauges.push(Gauge {
             name: gs.name.clone(),
             point: V::from_slice(&gs.point),
             body: body.map(|b| b + shift),
-            window,
+            window: gs.window,
         });
     }
     Ok(scene)

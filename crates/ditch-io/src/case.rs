@@ -193,10 +193,11 @@ pub struct GaugeSpec {
     pub name: String,
     /// Point [m].
     pub point: Vec<f64>,
-    /// Name of the body it rides on; such a gauge reads the contact pressure on the body.
+    /// Name of the body it rides on.
     #[serde(default)]
     pub body: Option<String>,
-    /// Face size of a body gauge [m] (default 2 dx).
+    /// For a body gauge: read the contact pressure on the body over a face of this
+    /// size [m] instead of interpolating the fluid (default 0: interpolate).
     #[serde(default)]
     pub window: f64,
 }
