@@ -5,6 +5,7 @@
 //! miss, except a miss recorded in `validation/known_gaps.ron` that has not got worse.
 
 mod cases;
+mod fe_cases;
 mod gaps;
 mod report;
 
@@ -40,12 +41,13 @@ fn main() -> ExitCode {
     };
     let mut rows: Vec<CaseRow> = Vec::new();
     let mut failed = false;
-    for name in cases::NAMES {
+    for name in cases::NAMES.iter().chain(fe_cases::NAMES) {
         if only.as_deref().is_some_and(|o| o != *name) || !root.join("validation").join(name).is_dir() {
             continue;
         }
         eprintln!("== {name} ({mode:?})");
-        match cases::run(name, mode, &root) {
+        let result = fe_cases::run(name, mode == Mode::Quick, &root).unwrap_or_else(|| cases::run(name, mode, &root));
+        match result {
             Ok(row) => rows.push(row),
             Err(e) => {
                 eprintln!("error: {name}: {e}");
