@@ -42,6 +42,11 @@ fn go(case: &Case, t_end: Option<f64>, snapshots: Vec<f64>) -> Result<RunOutcome
     }
 }
 
+/// The report row of a case measured from one run.
+fn row(name: &str, case: &Case, o: &RunOutcome, metrics: Vec<Metric>) -> CaseRow {
+    CaseRow::new(name, case.dim, o.particles, o.steps as usize, o.wall_s, metrics)
+}
+
 fn col(o: &RunOutcome, name: &str) -> Result<Vec<f64>, String> {
     o.column(name).ok_or_else(|| format!("no history column {name}"))
 }
@@ -86,12 +91,10 @@ fn hydrostatic(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
     let drift = (rho.last().unwrap() / rho[0] - 1.0).abs();
     let zmax = mean_over(&t, &col(&o, "z_max")?, t0, t_end) + 0.5 * case.dx;
     let reference = "hydrostatics p = rho g (H - z)";
-    Ok(CaseRow::new(
+    Ok(row(
         name,
-        2,
-        o.particles,
-        o.steps as usize,
-        o.wall_s,
+        &case,
+        &o,
         vec![
             Metric::at_most("floor_pressure_error", (floor / (rho0 * g * h) - 1.0).abs(), 0.02, "-", reference),
             Metric::at_most("profile_l2_error", (num / den).sqrt(), 0.03, "-", reference),
@@ -156,12 +159,10 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
     )
     .map_err(|e| e.to_string())?;
     let shifted_limit = if mode == Mode::Quick { 0.06 } else { 0.04 };
-    Ok(CaseRow::new(
+    Ok(row(
         name,
-        2,
-        o.particles,
-        o.steps as usize,
-        o.wall_s,
+        &case,
+        &o,
         vec![
             Metric::at_most("front_rms_error_raw", raw, 0.30, "x/a", r),
             Metric::at_most("front_rms_error_shifted", best, shifted_limit, "x/a", r),
@@ -313,7 +314,7 @@ fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
             Metric::report("cp_max", cp, "-", "recalled: 6.927 (not verified)"),
         ]
     };
-    Ok(CaseRow::new(name, 2, o.particles, o.steps as usize, o.wall_s, metrics))
+    Ok(row(name, &case, &o, metrics))
 }
 
 fn lobovsky(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
