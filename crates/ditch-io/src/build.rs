@@ -64,41 +64,79 @@ impl Geometry for DVec2 {
                 let c: Vec<DVec2> = points.iter().map(|p| DVec2::from_slice(p)).collect();
                 polyline(name, &c, velocity, face)
             }
+            Shape::Box { min, max } => {
+                let (lo, hi) = (DVec2::from_slice(min), DVec2::from_slice(max));
+                let c = [DVec2::new(lo.x, hi.y), hi, DVec2::new(hi.x, lo.y), lo, DVec2::new(lo.x, hi.y)];
+                polyline(name, &c, velocity, face)
+            }
+            Shape::Triangles { .. } => return Err(format!("body `{name}`: a triangle list is a 3D shape")),
         })
     }
 }
 
+/// A rectangle `origin + s u + t v` (s, t in [0, 1]) as triangles at most `face` across,
+/// normals along u x v, appended to `nodes` and `tris`.
+fn quad_grid(origin: DVec3, u: DVec3, v: DVec3, face: f64, nodes: &mut Vec<DVec3>, tris: &mut Vec<[u32; 3]>) {
+    let (nu, nv) = ((u.length() / face).ceil().max(1.0) as usize, (v.length() / face).ceil().max(1.0) as usize);
+    let base = nodes.len() as u32;
+    for j in 0..=nv {
+        for i in 0..=nu {
+            nodes.push(origin + u * (i as f64 / nu as f64) + v * (j as f64 / nv as f64));
+        }
+    }
+    let id = |i: usize, j: usize| base + (j * (nu + 1) + i) as u32;
+    for j in 0..nv {
+        for i in 0..nu {
+            tris.push([id(i, j), id(i + 1, j), id(i, j + 1)]);
+            tris.push([id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+}
+
+/// The faces of the box `lo..hi`, normals out of it (`outward`) or into it; the top
+/// face (+z) is left out when `open_top`.
+fn box_faces(lo: DVec3, hi: DVec3, face: f64, outward: bool, open_top: bool) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let d = hi - lo;
+    let (ex, ey, ez) = (DVec3::X * d.x, DVec3::Y * d.y, DVec3::Z * d.z);
+    // (origin, u, v) with u x v pointing out of the box.
+    let mut sides = vec![
+        (lo, ey, ex),      // bottom, -z
+        (lo, ex, ez),      // front, -y
+        (lo + ey, ez, ex), // back, +y
+        (lo, ez, ey),      // left, -x
+        (lo + ex, ey, ez), // right, +x
+    ];
+    if !open_top {
+        sides.push((lo + ez, ex, ey)); // top, +z
+    }
+    let (mut nodes, mut tris) = (Vec::new(), Vec::new());
+    for (o, u, v) in sides {
+        let (u, v) = if outward { (u, v) } else { (v, u) };
+        quad_grid(o, u, v, face, &mut nodes, &mut tris);
+    }
+    (nodes, tris)
+}
+
 impl Geometry for DVec3 {
-    fn tank_body(_: Self, _: Self, _: f64) -> Result<RigidBody<Self>, String> {
-        Err("contact tank walls are 2D only for now: use `walls: Ghost` in 3D".into())
+    fn tank_body(min: Self, max: Self, face: f64) -> Result<RigidBody<Self>, String> {
+        let (nodes, tris) = box_faces(min, max, face, false, true);
+        Ok(RigidBody::triangles("tank", nodes, tris, DVec3::ZERO))
     }
 
     fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String> {
-        match shape {
-            Shape::Plate { centre, width, depth, .. } => {
-                // The wetted lower face, as a grid of triangle pairs with normals down (-z).
+        let (nodes, tris) = match shape {
+            Shape::Plate { centre, width, thickness, depth } => {
                 let c = DVec3::from_slice(centre);
-                let (nx, ny) = ((width / face).ceil() as usize, (depth / face).ceil() as usize);
-                let mut nodes = Vec::new();
-                for j in 0..=ny {
-                    for i in 0..=nx {
-                        let x = c.x - 0.5 * width + width * i as f64 / nx as f64;
-                        let y = c.y - 0.5 * depth + depth * j as f64 / ny as f64;
-                        nodes.push(DVec3::new(x, y, c.z));
-                    }
-                }
-                let id = |i: usize, j: usize| (j * (nx + 1) + i) as u32;
-                let mut tris = Vec::new();
-                for j in 0..ny {
-                    for i in 0..nx {
-                        tris.push([id(i, j), id(i, j + 1), id(i + 1, j)]);
-                        tris.push([id(i + 1, j), id(i, j + 1), id(i + 1, j + 1)]);
-                    }
-                }
-                Ok(RigidBody::triangles(name, nodes, tris, velocity))
+                let half = DVec3::new(0.5 * width, 0.5 * depth, 0.0);
+                box_faces(c - half, c + half + DVec3::Z * *thickness, face, true, false)
             }
-            _ => Err(format!("body `{name}`: only plates exist in 3D so far")),
-        }
+            Shape::Box { min, max } => box_faces(DVec3::from_slice(min), DVec3::from_slice(max), face, true, false),
+            Shape::Triangles { nodes, triangles } => {
+                (nodes.iter().map(|p| DVec3::from_slice(p)).collect(), triangles.clone())
+            }
+            _ => return Err(format!("body `{name}`: wedges and polylines are 2D shapes")),
+        };
+        Ok(RigidBody::triangles(name, nodes, tris, velocity))
     }
 }
 
@@ -165,4 +203,39 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
         });
     }
     Ok(scene)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ditch_math::{Face, Triangle};
+
+    #[test]
+    fn box_faces_cover_the_box_with_normals_out_or_in() {
+        let (lo, hi) = (DVec3::ZERO, DVec3::new(1.0, 0.5, 0.25));
+        let centre = 0.5 * (lo + hi);
+        for (outward, open_top, area) in [(true, false, 1.75), (false, true, 1.25)] {
+            let (nodes, tris) = box_faces(lo, hi, 0.1, outward, open_top);
+            let mut total = 0.0;
+            for t in &tris {
+                let tri = Triangle::new(nodes[t[0] as usize], nodes[t[1] as usize], nodes[t[2] as usize]);
+                let c = (tri.v[0] + tri.v[1] + tri.v[2]) / 3.0;
+                let out = (c - centre).dot(tri.normal());
+                assert!(if outward { out > 0.0 } else { out < 0.0 }, "normal {:?} at {c:?}", tri.normal());
+                total += tri.measure();
+            }
+            assert!((total - area).abs() < 1e-12, "area {total}");
+        }
+    }
+
+    #[test]
+    fn a_2d_box_is_drawn_clockwise() {
+        let shape = Shape::Box { min: vec![0.0, 0.0], max: vec![1.0, 0.5] };
+        let b = DVec2::body("b", &shape, DVec2::ZERO, 0.25).unwrap();
+        for k in 0..b.surface.faces.len() {
+            let f = b.surface.face(k);
+            let mid = 0.5 * (f.a + f.b);
+            assert!((mid - DVec2::new(0.5, 0.25)).dot(f.normal()) > 0.0);
+        }
+    }
 }

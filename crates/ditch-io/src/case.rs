@@ -167,6 +167,20 @@ pub enum Shape {
         /// Points [[x, z], ...] [m].
         points: Vec<Vec<f64>>,
     },
+    /// An axis-aligned solid box, faces pointing out.
+    Box {
+        /// Lower corner [m].
+        min: Vec<f64>,
+        /// Upper corner [m].
+        max: Vec<f64>,
+    },
+    /// A 3D triangle list, right-hand normals toward the water.
+    Triangles {
+        /// Node coordinates [[x, y, z], ...] [m].
+        nodes: Vec<Vec<f64>>,
+        /// Node indices of each triangle.
+        triangles: Vec<[u32; 3]>,
+    },
 }
 
 /// A rigid body.
@@ -375,6 +389,32 @@ impl Case {
                     }
                     for p in points {
                         vec_ok("points", p)?;
+                    }
+                }
+                Shape::Box { min, max } => {
+                    vec_in("bodies", "min", min)?;
+                    vec_in("bodies", "max", max)?;
+                    if (0..self.dim).any(|a| max[a] <= min[a]) {
+                        return Err(err_in("bodies", "max", format!("{max:?}"), "a box needs max > min on every axis"));
+                    }
+                }
+                Shape::Triangles { nodes, triangles } => {
+                    if self.dim != 3 || triangles.is_empty() {
+                        return Err(err(
+                            "triangles",
+                            format!("{} triangles", triangles.len()),
+                            "a 3D triangle list needs triangles",
+                        ));
+                    }
+                    for p in nodes {
+                        vec_ok("nodes", p)?;
+                    }
+                    if let Some(t) = triangles.iter().find(|t| t.iter().any(|&k| k as usize >= nodes.len())) {
+                        return Err(err(
+                            "triangles",
+                            format!("{t:?}"),
+                            &format!("node index beyond the {} nodes", nodes.len()),
+                        ));
                     }
                 }
             }
