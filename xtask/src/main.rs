@@ -55,10 +55,7 @@ fn main() -> ExitCode {
             }
         }
     }
-    println!(
-        "\n{:<24} {:<28} {:>12} {:>12} {:>6}  {:<8} {}",
-        "case", "metric", "value", "limit", "", "unit", "reference"
-    );
+    println!("\n{:<24} {:<28} {:>12} {:>12} {:>6}  {:<8} reference", "case", "metric", "value", "limit", "", "unit");
     for r in &rows {
         println!(
             "{:<24} particles {} steps {} wall {:.1} s, {:.2} MIPPS{}",

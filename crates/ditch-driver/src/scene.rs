@@ -130,7 +130,8 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         if self.dt_max < dt {
             dt = self.dt_max;
         }
-        if !(dt >= self.dt_floor) || dt <= 0.0 {
+        // NaN fails both tests: a non-finite step stops the run too.
+        if dt.is_nan() || dt < self.dt_floor || dt <= 0.0 {
             return Err(SceneError::TimeStep { dt, floor: self.dt_floor, step: self.step, t: self.t, by });
         }
         f.advance(dt);

@@ -361,7 +361,7 @@ impl Case {
             match &b.shape {
                 Shape::Plate { centre, width, thickness, depth } => {
                     vec_ok("centre", centre)?;
-                    if !(*width > 0.0 && *thickness > 0.0) || (self.dim == 3 && !(*depth > 0.0)) {
+                    if !(*width > 0.0 && *thickness > 0.0 && (self.dim == 2 || *depth > 0.0)) {
                         return Err(err(
                             "width",
                             format!("{width} x {thickness} x {depth}"),

@@ -1,4 +1,5 @@
 //! Kernel evaluation throughput.
+#![allow(missing_docs)] // criterion_group! generates an undocumented function
 use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use ditch_kernels::{CubicSpline, Kernel, Wendland};
 use ditch_math::DVec3;

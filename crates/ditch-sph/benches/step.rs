@@ -1,6 +1,7 @@
 //! One fluid step (predict, amortised neighbour refresh, rates, time step, leap-frog)
 //! of a collapsing water block of about 100k particles, h = 1.3 dx, in 2D and 3D.
 //! Throughput in particle-steps: divide 100k by the time per step for MIPPS.
+#![allow(missing_docs)] // criterion_group! generates an undocumented function
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ditch_kernels::{Tait, Wendland};

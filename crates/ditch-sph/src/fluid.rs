@@ -280,9 +280,9 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
     pub fn check(&self, step: u64) -> Result<(), FluidError> {
         let p = &self.parts;
         let (lo, hi) = (self.params.rho_range.0 * self.eos.rho0(), self.params.rho_range.1 * self.eos.rho0());
-        let bad = (0..p.n_fluid).into_par_iter().find_first(|&i| {
-            !(p.rho_n[i] >= lo && p.rho_n[i] <= hi) || !p.pos[i].is_finite_v() || !p.vel_n[i].is_finite_v()
-        });
+        let bad = (0..p.n_fluid)
+            .into_par_iter()
+            .find_first(|&i| !((lo..=hi).contains(&p.rho_n[i]) && p.pos[i].is_finite_v() && p.vel_n[i].is_finite_v()));
         match bad {
             None => Ok(()),
             Some(i) => {
