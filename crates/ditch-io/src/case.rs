@@ -57,6 +57,47 @@ pub struct Case {
     /// A time-step floor below which the run stops [s] (default 1e-9).
     #[serde(default = "default_dt_floor")]
     pub dt_floor: f64,
+    /// Histories to plot against reference data (body forces and gauges are always plotted).
+    #[serde(default)]
+    pub plots: Vec<PlotSpec>,
+}
+
+/// A history column plotted against time, with reference points from a CSV.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlotSpec {
+    /// History column, e.g. `x_max`.
+    pub column: String,
+    /// Reference points.
+    pub reference: Reference,
+}
+
+/// Reference points: columns `x` and `y` of a CSV ('#' comment lines, a header of
+/// names), mapped to SI by t = x * x_scale and value = y * y_scale + y_offset.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Reference {
+    /// CSV path, relative to the case file.
+    pub file: String,
+    /// Legend label.
+    pub label: String,
+    /// Column for time.
+    pub x: String,
+    /// Column for the value.
+    pub y: String,
+    /// Time scale (default 1).
+    #[serde(default = "one")]
+    pub x_scale: f64,
+    /// Value scale (default 1).
+    #[serde(default = "one")]
+    pub y_scale: f64,
+    /// Value offset (default 0).
+    #[serde(default)]
+    pub y_offset: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 fn default_h_factor() -> f64 {

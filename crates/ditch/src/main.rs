@@ -10,6 +10,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use ditch_io::OutputDir;
 use ditch_io::case::Case;
+use ditch_io::history::read_csv;
 use ditch_io::plot::{Series, plot_series};
 use ditch_io::run::{RunOptions, run_case};
 
@@ -124,6 +125,30 @@ fn run(path: &Path, out: &Path, threads: Option<usize>, force: bool) -> Result<(
         let file = dir.plot_path(name);
         plot_series(&file, name, "t [s]", &format!("{name} [{unit}]"), &[Series::new("ditch", &t, &y)], None)
             .map_err(|e| e.to_string())?;
+        plots.push(file);
+    }
+    for spec in &case.plots {
+        let (unit, y) = match outcome.columns.iter().find(|(n, _)| *n == spec.column) {
+            Some((_, u)) => (u.clone(), outcome.column(&spec.column).unwrap_or_default()),
+            None => return Err(format!("{}: plots: no history column `{}`", path.display(), spec.column)),
+        };
+        let r = &spec.reference;
+        let csv = path.parent().unwrap_or(Path::new(".")).join(&r.file);
+        let table = read_csv(&csv).map_err(|e| e.to_string())?;
+        let rx: Vec<f64> = table.require(&r.x).map_err(|e| e.to_string())?.iter().map(|v| v * r.x_scale).collect();
+        let ry: Vec<f64> =
+            table.require(&r.y).map_err(|e| e.to_string())?.iter().map(|v| v * r.y_scale + r.y_offset).collect();
+        let file = dir.plot_path(&format!("{}_vs_reference", spec.column));
+        let label = format!("{} [{unit}]", spec.column);
+        plot_series(
+            &file,
+            &spec.column,
+            "t [s]",
+            &label,
+            &[Series::new("ditch", &t, &y)],
+            Some(&Series::new(&r.label, &rx, &ry)),
+        )
+        .map_err(|e| e.to_string())?;
         plots.push(file);
     }
     eprintln!("ditch: {} steps in {:.1} s ({:.2} MIPPS)", outcome.steps, outcome.wall_s, outcome.mipps());

@@ -467,3 +467,22 @@ fn a_tiny_run_writes_frames_histories_pvd_and_plots() {
     // Nothing else at the top: the three folders and the PVD.
     assert_eq!(names(&res), ["frames", "histories", "plots", "run.pvd"]);
 }
+
+#[test]
+fn a_history_is_plotted_against_its_reference_csv() {
+    let plots = r#"    plots: [(column: "centre_p", reference: (file: "ref.csv", label: "theory", x: "T", y: "P",
+             x_scale: 0.001, y_scale: 1000.0))],
+    output:"#;
+    let dir = case_dir(&edit("    output:", plots));
+    fs::write(dir.path().join("ref.csv"), "# a reference\nT,P\n1,2\n2,3\n").unwrap();
+    let o = ditch(dir.path(), &["run", "case.ron", "--out", "out"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let png = fs::read(dir.path().join("out/plots/centre_p_vs_reference.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
+
+    let bad = edit("    output:", &plots.replace("column: \"centre_p\"", "column: \"nowhere\""));
+    let dir = case_dir(&bad);
+    let o = ditch(dir.path(), &["run", "case.ron", "--out", "out"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("no history column `nowhere`"), "{}", stderr(&o));
+}
