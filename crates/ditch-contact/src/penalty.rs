@@ -97,6 +97,10 @@ pub struct Contact<V> {
     dims: [usize; 3],
     start: Vec<u32>,
     items: Vec<u32>,
+    // scratch of the bucket build, reused so that a step allocates nothing once warm
+    boxes: Vec<(V, V)>,
+    ranges: Vec<[(usize, usize); 3]>,
+    fill: Vec<u32>,
 }
 
 impl<V: Vector> Contact<V> {
@@ -111,6 +115,9 @@ impl<V: Vector> Contact<V> {
             dims: [1; 3],
             start: Vec::new(),
             items: Vec::new(),
+            boxes: Vec::new(),
+            ranges: Vec::new(),
+            fill: Vec::new(),
         }
     }
 
@@ -135,21 +142,21 @@ impl<V: Vector> Contact<V> {
 
     /// Bucket the faces: every cell their box, grown by the contact reach, overlaps.
     fn build_buckets(&mut self, s: &MasterSurface<V>, reach: f64) {
-        let boxes: Vec<(V, V)> = (0..s.faces.len())
-            .map(|k| {
-                let f = s.face(k);
-                let (mut lo, mut hi) = (f.vertex(0), f.vertex(0));
-                for v in 1..<V::Face as Face<V>>::NV {
-                    lo = lo.min_c(f.vertex(v));
-                    hi = hi.max_c(f.vertex(v));
-                }
-                let mut e = V::ZERO;
-                for a in 0..V::DIM {
-                    e[a] = reach;
-                }
-                (lo - e, hi + e)
-            })
-            .collect();
+        let mut boxes = std::mem::take(&mut self.boxes);
+        boxes.clear();
+        boxes.extend((0..s.faces.len()).map(|k| {
+            let f = s.face(k);
+            let (mut lo, mut hi) = (f.vertex(0), f.vertex(0));
+            for v in 1..<V::Face as Face<V>>::NV {
+                lo = lo.min_c(f.vertex(v));
+                hi = hi.max_c(f.vertex(v));
+            }
+            let mut e = V::ZERO;
+            for a in 0..V::DIM {
+                e[a] = reach;
+            }
+            (lo - e, hi + e)
+        }));
         let (mut lo, mut hi) = boxes.first().copied().unwrap_or((V::ZERO, V::ZERO));
         for &(a, b) in &boxes {
             lo = lo.min_c(a);
@@ -176,7 +183,8 @@ impl<V: Vector> Contact<V> {
         self.start.resize(ncell + 1, 0);
         self.items.clear();
         // count, then fill (two passes over the same cell ranges)
-        let mut ranges = Vec::with_capacity(boxes.len());
+        let mut ranges = std::mem::take(&mut self.ranges);
+        ranges.clear();
         for &(a, b) in &boxes {
             let mut r = [(0usize, 0usize); 3];
             for d in 0..V::DIM {
@@ -203,13 +211,16 @@ impl<V: Vector> Contact<V> {
             self.start[c + 1] += self.start[c];
         }
         self.items.resize(self.start[ncell] as usize, 0);
-        let mut fill = self.start.clone();
+        let mut fill = std::mem::take(&mut self.fill);
+        fill.clear();
+        fill.extend_from_slice(&self.start);
         for (k, r) in ranges.iter().enumerate() {
             for_cells(r, &self.dims, &mut |c| {
                 self.items[fill[c] as usize] = k as u32;
                 fill[c] += 1;
             });
         }
+        (self.boxes, self.ranges, self.fill) = (boxes, ranges, fill);
     }
 
     /// Contact forces between `slaves` and `surface`: adds the force on each slave

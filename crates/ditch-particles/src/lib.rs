@@ -51,6 +51,10 @@ pub struct Particles<V> {
     pub id: Vec<u32>,
     /// Number of fluid particles; entries beyond are ghosts.
     pub n_fluid: usize,
+    // reorder scratch, swapped with the fields so that a re-sort allocates nothing once warm
+    tmp_v: Vec<V>,
+    tmp_f: Vec<f64>,
+    tmp_u: Vec<u32>,
 }
 
 impl<V: Vector> Particles<V> {
@@ -124,22 +128,24 @@ impl<V: Vector> Particles<V> {
     pub fn permute(&mut self, perm: &[u32]) {
         assert_eq!(perm.len(), self.n_fluid);
         assert_eq!(self.len(), self.n_fluid, "drop ghosts before permuting");
-        fn apply<T: Copy>(perm: &[u32], a: &mut Vec<T>) {
-            let b: Vec<T> = perm.iter().map(|&k| a[k as usize]).collect();
-            *a = b;
+        fn apply<T: Copy>(perm: &[u32], a: &mut Vec<T>, tmp: &mut Vec<T>) {
+            tmp.clear();
+            tmp.extend(perm.iter().map(|&k| a[k as usize]));
+            std::mem::swap(a, tmp);
         }
-        apply(perm, &mut self.pos);
-        apply(perm, &mut self.vel);
-        apply(perm, &mut self.vel_n);
-        apply(perm, &mut self.acc);
-        apply(perm, &mut self.rho);
-        apply(perm, &mut self.rho_n);
-        apply(perm, &mut self.drho);
-        apply(perm, &mut self.p);
-        apply(perm, &mut self.c);
-        apply(perm, &mut self.mass);
-        apply(perm, &mut self.h);
-        apply(perm, &mut self.id);
+        let (tv, tf, tu) = (&mut self.tmp_v, &mut self.tmp_f, &mut self.tmp_u);
+        apply(perm, &mut self.pos, tv);
+        apply(perm, &mut self.vel, tv);
+        apply(perm, &mut self.vel_n, tv);
+        apply(perm, &mut self.acc, tv);
+        apply(perm, &mut self.rho, tf);
+        apply(perm, &mut self.rho_n, tf);
+        apply(perm, &mut self.drho, tf);
+        apply(perm, &mut self.p, tf);
+        apply(perm, &mut self.c, tf);
+        apply(perm, &mut self.mass, tf);
+        apply(perm, &mut self.h, tf);
+        apply(perm, &mut self.id, tu);
     }
 
     /// Sum of fluid masses [kg].
