@@ -6,12 +6,13 @@ use ditch_math::{DVec2, DVec3, Vector};
 use ditch_particles::Particles;
 use ditch_sph::{Fluid, MirrorPlane};
 
-use crate::case::{Case, Shape, WallKind};
+use crate::case::{Case, Shape, WallKind, tank_walls};
 
 /// What a dimension needs to turn case geometry into faces.
 pub trait Geometry: Vector {
-    /// Tank walls as a contact body (the water inside).
-    fn tank_body(min: Self, max: Self, face: f64) -> Result<RigidBody<Self>, String>;
+    /// The named tank walls (see [`crate::case::tank_walls`]) as one contact body, normals
+    /// toward the water inside.
+    fn tank_body(min: Self, max: Self, face: f64, walls: &[&str]) -> RigidBody<Self>;
     /// A body's faces.
     fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String>;
 }
@@ -19,9 +20,7 @@ pub trait Geometry: Vector {
 /// Points from `a` to `b` (inclusive) at most `face` apart.
 fn subdivide(a: DVec2, b: DVec2, face: f64, out: &mut Vec<DVec2>) {
     let n = ((b - a).length() / face).ceil().max(1.0) as usize;
-    if out.last() != Some(&a) {
-        out.push(a);
-    }
+    out.push(a);
     for k in 1..=n {
         out.push(a + (b - a) * (k as f64 / n as f64));
     }
@@ -31,15 +30,25 @@ fn polyline(name: &str, corners: &[DVec2], velocity: DVec2, face: f64) -> RigidB
     let mut pts = Vec::new();
     for w in corners.windows(2) {
         subdivide(w[0], w[1], face, &mut pts);
+        pts.pop();
     }
+    pts.extend(corners.last());
     RigidBody::polyline(name, &pts, velocity)
 }
 
 impl Geometry for DVec2 {
-    fn tank_body(min: Self, max: Self, face: f64) -> Result<RigidBody<Self>, String> {
+    fn tank_body(min: Self, max: Self, face: f64, walls: &[&str]) -> RigidBody<Self> {
         // Left wall down, floor to the right, right wall up: normals face the water.
-        let c = [DVec2::new(min.x, max.y), min, DVec2::new(max.x, min.y), max];
-        Ok(polyline("tank", &c, DVec2::ZERO, face))
+        let (tl, br) = (DVec2::new(min.x, max.y), DVec2::new(max.x, min.y));
+        let (mut nodes, mut faces) = (Vec::new(), Vec::new());
+        for (name, a, b) in [("x_min", tl, min), ("z_min", min, br), ("x_max", br, max)] {
+            if walls.contains(&name) {
+                let first = nodes.len() as u32;
+                subdivide(a, b, face, &mut nodes);
+                faces.extend((first..nodes.len() as u32 - 1).map(|k| [k, k + 1, k]));
+            }
+        }
+        RigidBody::new("tank", nodes, faces, DVec2::ZERO)
     }
 
     fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String> {
@@ -93,34 +102,34 @@ fn quad_grid(origin: DVec3, u: DVec3, v: DVec3, face: f64, nodes: &mut Vec<DVec3
     }
 }
 
-/// The faces of the box `lo..hi`, normals out of it (`outward`) or into it; the top
-/// face (+z) is left out when `open_top`.
-fn box_faces(lo: DVec3, hi: DVec3, face: f64, outward: bool, open_top: bool) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+/// The named faces (`x_min` ... `z_max`) of the box `lo..hi`, normals out of it
+/// (`outward`) or into it.
+fn box_faces(lo: DVec3, hi: DVec3, face: f64, outward: bool, names: &[&str]) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let d = hi - lo;
     let (ex, ey, ez) = (DVec3::X * d.x, DVec3::Y * d.y, DVec3::Z * d.z);
-    // (origin, u, v) with u x v pointing out of the box.
-    let mut sides = vec![
-        (lo, ey, ex),      // bottom, -z
-        (lo, ex, ez),      // front, -y
-        (lo + ey, ez, ex), // back, +y
-        (lo, ez, ey),      // left, -x
-        (lo + ex, ey, ez), // right, +x
+    // (name, origin, u, v) with u x v pointing out of the box.
+    let sides = [
+        ("z_min", lo, ey, ex),
+        ("y_min", lo, ex, ez),
+        ("y_max", lo + ey, ez, ex),
+        ("x_min", lo, ez, ey),
+        ("x_max", lo + ex, ey, ez),
+        ("z_max", lo + ez, ex, ey),
     ];
-    if !open_top {
-        sides.push((lo + ez, ex, ey)); // top, +z
-    }
     let (mut nodes, mut tris) = (Vec::new(), Vec::new());
-    for (o, u, v) in sides {
+    for (_, o, u, v) in sides.into_iter().filter(|s| names.contains(&s.0)) {
         let (u, v) = if outward { (u, v) } else { (v, u) };
         quad_grid(o, u, v, face, &mut nodes, &mut tris);
     }
     (nodes, tris)
 }
 
+const ALL_SIDES: &[&str] = &["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
+
 impl Geometry for DVec3 {
-    fn tank_body(min: Self, max: Self, face: f64) -> Result<RigidBody<Self>, String> {
-        let (nodes, tris) = box_faces(min, max, face, false, true);
-        Ok(RigidBody::triangles("tank", nodes, tris, DVec3::ZERO))
+    fn tank_body(min: Self, max: Self, face: f64, walls: &[&str]) -> RigidBody<Self> {
+        let (nodes, tris) = box_faces(min, max, face, false, walls);
+        RigidBody::triangles("tank", nodes, tris, DVec3::ZERO)
     }
 
     fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String> {
@@ -128,9 +137,9 @@ impl Geometry for DVec3 {
             Shape::Plate { centre, width, thickness, depth } => {
                 let c = DVec3::from_slice(centre);
                 let half = DVec3::new(0.5 * width, 0.5 * depth, 0.0);
-                box_faces(c - half, c + half + DVec3::Z * *thickness, face, true, false)
+                box_faces(c - half, c + half + DVec3::Z * *thickness, face, true, ALL_SIDES)
             }
-            Shape::Box { min, max } => box_faces(DVec3::from_slice(min), DVec3::from_slice(max), face, true, false),
+            Shape::Box { min, max } => box_faces(DVec3::from_slice(min), DVec3::from_slice(max), face, true, ALL_SIDES),
             Shape::Triangles { nodes, triangles } => {
                 (nodes.iter().map(|p| DVec3::from_slice(p)).collect(), triangles.clone())
             }
@@ -168,21 +177,24 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
     let mut bodies = Vec::new();
     if let Some(t) = &case.tank {
         let (lo, hi) = (V::from_slice(&t.min), V::from_slice(&t.max));
-        match t.walls {
-            WallKind::Ghost => {
-                for a in 0..V::DIM {
-                    planes.push(MirrorPlane { axis: a, position: lo[a], side: 1.0 });
-                    if a + 1 < V::DIM {
-                        planes.push(MirrorPlane { axis: a, position: hi[a], side: -1.0 });
-                    }
-                }
+        // Walls in tank_walls order: per axis the low side, then the high one but for the open top.
+        let mut contact = Vec::new();
+        for (k, &name) in tank_walls(V::DIM).iter().enumerate() {
+            let (axis, high) = (k / 2, k % 2 == 1);
+            match t.wall(name) {
+                WallKind::Ghost if high => planes.push(MirrorPlane { axis, position: hi[axis], side: -1.0 }),
+                WallKind::Ghost => planes.push(MirrorPlane { axis, position: lo[axis], side: 1.0 }),
+                WallKind::Contact => contact.push(name),
             }
-            WallKind::Contact => bodies.push(V::tank_body(lo, hi, face(0.0))?),
+        }
+        if !contact.is_empty() {
+            bodies.push(V::tank_body(lo, hi, face(0.0), &contact));
         }
     }
     if planes.len() > 8 {
         return Err(format!("{} mirror planes: at most 8", planes.len()));
     }
+    let bodies_before = bodies.len();
     for b in &case.bodies {
         let v = b.velocity.as_deref().map_or(V::ZERO, V::from_slice);
         bodies.push(V::body(&b.name, &b.shape, v, face(b.face_size))?);
@@ -193,12 +205,11 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
     scene.dt_floor = case.dt_floor;
     for gs in &case.gauges {
         let body = gs.body.as_ref().map(|n| case.bodies.iter().position(|b| &b.name == n).unwrap());
-        // Body indices shift by one when the tank is a contact body.
-        let shift = usize::from(case.tank.as_ref().is_some_and(|t| t.walls == WallKind::Contact));
+        // Case body k is scene body k + 1 when the tank has contact walls.
         scene.gauges.push(Gauge {
             name: gs.name.clone(),
             point: V::from_slice(&gs.point),
-            body: body.map(|b| b + shift),
+            body: body.map(|b| b + bodies_before),
             window: gs.window,
         });
     }
@@ -214,8 +225,9 @@ mod tests {
     fn box_faces_cover_the_box_with_normals_out_or_in() {
         let (lo, hi) = (DVec3::ZERO, DVec3::new(1.0, 0.5, 0.25));
         let centre = 0.5 * (lo + hi);
-        for (outward, open_top, area) in [(true, false, 1.75), (false, true, 1.25)] {
-            let (nodes, tris) = box_faces(lo, hi, 0.1, outward, open_top);
+        let tank = &ALL_SIDES[..5];
+        for (outward, names, area) in [(true, ALL_SIDES, 1.75), (false, tank, 1.25)] {
+            let (nodes, tris) = box_faces(lo, hi, 0.1, outward, names);
             let mut total = 0.0;
             for t in &tris {
                 let tri = Triangle::new(nodes[t[0] as usize], nodes[t[1] as usize], nodes[t[2] as usize]);
@@ -226,6 +238,23 @@ mod tests {
             }
             assert!((total - area).abs() < 1e-12, "area {total}");
         }
+    }
+
+    #[test]
+    fn walls_are_chosen_per_wall() {
+        let text = r#"(dim: 2, dx: 0.02, t_end: 0.01,
+            water: (rho0: 1000.0, c0: 20.0, gamma: 7.0, p0: 0.0, p_min: -1e4),
+            blocks: [(min: [0.0, 0.0], max: [0.2, 0.1])],
+            tank: Some((min: [0.0, 0.0], max: [0.4, 0.3], per_wall: [("z_min", Contact)])),
+            gauges: [(name: "g", point: [0.1, 0.0])])"#;
+        let case = Case::parse(std::path::Path::new("t.ron"), text).unwrap();
+        let scene = build::<DVec2, ditch_kernels::Wendland>(&case).unwrap();
+        assert_eq!(scene.fluid.planes.iter().map(|p| (p.axis, p.side)).collect::<Vec<_>>(), vec![(0, 1.0), (0, -1.0)]);
+        let floor = &scene.bodies[0].surface;
+        assert!((0..floor.faces.len()).all(|k| floor.face(k).normal() == DVec2::Y && floor.face(k).a.y == 0.0));
+        let bad = text.replace("\"z_min\"", "\"roof\"");
+        let e = Case::parse(std::path::Path::new("t.ron"), &bad).unwrap_err().to_string();
+        assert!(e.contains("per_wall") && e.contains("roof"), "{e}");
     }
 
     #[test]

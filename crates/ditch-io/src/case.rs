@@ -158,9 +158,25 @@ pub struct Tank {
     pub min: Vec<f64>,
     /// Upper corner [m]; the top is open.
     pub max: Vec<f64>,
-    /// Wall model (default Ghost).
+    /// Wall model of every wall (default Ghost).
     #[serde(default)]
     pub walls: WallKind,
+    /// Exceptions per wall: `[("z_min", Contact)]`; walls are `x_min`, `x_max`,
+    /// `y_min`, `y_max` (3D) and `z_min` (the floor); the top is open.
+    #[serde(default)]
+    pub per_wall: Vec<(String, WallKind)>,
+}
+
+/// The wall names of a tank in `dim` dimensions, in the order (axis, low side first).
+pub fn tank_walls(dim: usize) -> &'static [&'static str] {
+    if dim == 2 { &["x_min", "x_max", "z_min"] } else { &["x_min", "x_max", "y_min", "y_max", "z_min"] }
+}
+
+impl Tank {
+    /// The model of wall `name`.
+    pub fn wall(&self, name: &str) -> WallKind {
+        self.per_wall.iter().find(|(n, _)| n == name).map_or(self.walls, |(_, k)| *k)
+    }
 }
 
 /// A symmetry plane.
@@ -380,6 +396,14 @@ impl Case {
         if let Some(t) = &self.tank {
             vec_in("tank", "min", &t.min)?;
             vec_in("tank", "max", &t.max)?;
+            if let Some((n, _)) = t.per_wall.iter().find(|(n, _)| !tank_walls(self.dim).contains(&n.as_str())) {
+                return Err(err_in(
+                    "tank",
+                    "per_wall",
+                    format!("{n:?}"),
+                    &format!("walls are {:?}", tank_walls(self.dim)),
+                ));
+            }
             for b in &self.blocks {
                 if (0..self.dim).any(|a| b.min[a] < t.min[a] - 1e-12 || b.max[a] > t.max[a] + 1e-12) {
                     return Err(err(
