@@ -66,6 +66,8 @@ pub struct Fluid<V: Vector, K: Kernel, E: EquationOfState> {
     scratch: Vec<f64>,
     perm: Vec<u32>,
     rebuilds: usize,
+    /// Largest h, as of the last neighbour rebuild.
+    hmax: f64,
     dt_prev: f64,
     last_shepard: f64,
     _k: std::marker::PhantomData<K>,
@@ -77,6 +79,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         let hmax = parts.h.iter().cloned().fold(0.0, f64::max);
         let mut f = Self {
             search: VerletSearch::new(params.skin * hmax),
+            hmax,
             parts,
             eos,
             params,
@@ -140,9 +143,9 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
             return;
         }
         self.parts.truncate_ghosts();
+        self.hmax = self.parts.h.iter().cloned().fold(0.0, f64::max);
         if self.rebuilds % self.params.sort_every.max(1) == 0 {
-            let hmax = self.parts.h.iter().cloned().fold(0.0, f64::max);
-            cell_sort_permutation(&self.parts.pos, K::SUPPORT * hmax, &mut self.perm);
+            cell_sort_permutation(&self.parts.pos, K::SUPPORT * self.hmax, &mut self.perm);
             self.parts.permute(&self.perm);
         }
         let skin = self.search.skin();
@@ -333,8 +336,9 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         self.search.skin()
     }
 
-    /// Largest smoothing length [m].
+    /// Largest smoothing length [m], as of the last neighbour rebuild (which any
+    /// change of h large enough to matter triggers).
     pub fn max_h(&self) -> f64 {
-        self.parts.h.iter().cloned().fold(0.0, f64::max)
+        self.hmax
     }
 }
