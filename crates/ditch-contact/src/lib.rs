@@ -8,13 +8,17 @@
 //! crate knows no particle and no element, so the fluid and the structure stay
 //! independent of each other.
 //!
-//! Not for: tied contact or friction (yet), self-contact of structures.
+//! Faces are one-sided (outer faces of solids) or two-sided (shell and beam
+//! mid-surfaces, with half their thickness added to the reach); optional Coulomb
+//! friction.
+//!
+//! Not for: tied contact (yet), self-contact of structures.
 //!
 //! ```
 //! use ditch_contact::{ContactParams, MasterSurface, Slaves, Contact};
 //! use ditch_math::DVec2;
 //! // A floor segment from (-1, 0) to (1, 0): its normal points up (+z).
-//! let floor = MasterSurface::new(vec![DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0)], vec![[0, 1, 0]], 0.0);
+//! let floor = MasterSurface::new(vec![DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0)], vec![[0, 1, 0]]);
 //! let params = ContactParams { thickness: 0.01, ..ContactParams::default() };
 //! let mut contact = Contact::new(params, 100.0);
 //! let (pos, vel, mass) = ([DVec2::new(0.0, 0.004)], [DVec2::ZERO], [0.1]);

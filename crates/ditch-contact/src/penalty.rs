@@ -15,13 +15,20 @@ pub struct ContactParams {
     pub kappa: f64,
     /// Damping as a fraction of critical damping of the slave on its spring (default 0.1).
     pub damping: f64,
+    /// Coulomb friction coefficient mu (default 0: free slip).
+    pub friction: f64,
 }
 
 impl Default for ContactParams {
     fn default() -> Self {
-        Self { thickness: 0.0, kappa: 1.0, damping: 0.1 }
+        Self { thickness: 0.0, kappa: 1.0, damping: 0.1, friction: 0.0 }
     }
 }
+
+/// Friction is Coulomb's, `|f_t| = mu f_n` against the sliding velocity v_t, regularised
+/// as `mu f_n v_t / sqrt(|v_t|^2 + v_eps^2)` so that it vanishes smoothly at rest; v_eps is
+/// this fraction of the reference sound speed (a few cm/s in water at c0 = 100 m/s).
+const FRICTION_REGULARISATION: f64 = 1e-4;
 
 /// Slave points: positions, velocities and masses (read-only).
 #[derive(Clone, Copy)]
@@ -35,27 +42,44 @@ pub struct Slaves<'a, V> {
 }
 
 /// A master surface: nodes with velocities, faces as node triples (a 2D
-/// segment uses the first two), an extra thickness (half a shell's), and the
+/// segment uses the first two), the half thickness of each face, and the
 /// forces the contact puts on its nodes.
+///
+/// A face with half thickness 0 is the outer face of a solid: one-sided, slaves live on
+/// the side its normal points to, and a slave just behind it is pushed back out. A face
+/// with half thickness > 0 is the mid-surface of a shell or beam: two-sided, each slave is
+/// pushed away from the side it is on, and the contact thickness grows by the half thickness.
 #[derive(Clone, Debug)]
 pub struct MasterSurface<V> {
     /// Node positions.
     pub nodes: Vec<V>,
     /// Node velocities.
     pub node_vel: Vec<V>,
-    /// Faces as node indices; the normal of a face points to the side slaves live on.
+    /// Faces as node indices; the normal of a one-sided face points to the side slaves live on.
     pub faces: Vec<[u32; 3]>,
-    /// Added to the contact thickness (half the shell thickness, for shells).
-    pub extra_thickness: f64,
+    /// Half thickness of each face (empty: all 0), added to the contact thickness.
+    pub half_thickness: Vec<f64>,
     /// Contact forces on the nodes, accumulated by [`Contact::apply`].
     pub node_force: Vec<V>,
 }
 
 impl<V: Vector> MasterSurface<V> {
-    /// A surface at rest from nodes and faces.
-    pub fn new(nodes: Vec<V>, faces: Vec<[u32; 3]>, extra_thickness: f64) -> Self {
+    /// A surface at rest from nodes and one-sided faces.
+    pub fn new(nodes: Vec<V>, faces: Vec<[u32; 3]>) -> Self {
         let n = nodes.len();
-        Self { nodes, node_vel: vec![V::ZERO; n], faces, extra_thickness, node_force: vec![V::ZERO; n] }
+        Self { nodes, node_vel: vec![V::ZERO; n], faces, half_thickness: Vec::new(), node_force: vec![V::ZERO; n] }
+    }
+
+    /// The same surface with a half thickness per face (shell and beam mid-surfaces).
+    pub fn with_half_thickness(mut self, half_thickness: Vec<f64>) -> Self {
+        assert_eq!(half_thickness.len(), self.faces.len(), "one half thickness per face");
+        self.half_thickness = half_thickness;
+        self
+    }
+
+    /// Half thickness of face `k`.
+    pub fn face_half_thickness(&self, k: usize) -> f64 {
+        self.half_thickness.get(k).copied().unwrap_or(0.0)
     }
 
     /// Face `k` as geometry.
@@ -141,7 +165,9 @@ impl<V: Vector> Contact<V> {
     }
 
     /// Bucket the faces: every cell their box, grown by the contact reach, overlaps.
-    fn build_buckets(&mut self, s: &MasterSurface<V>, reach: f64) {
+    fn build_buckets(&mut self, s: &MasterSurface<V>, t: f64) {
+        let reach_of = |k: usize| t + s.face_half_thickness(k);
+        let reach = (0..s.faces.len()).map(reach_of).fold(t, f64::max);
         let mut boxes = std::mem::take(&mut self.boxes);
         boxes.clear();
         boxes.extend((0..s.faces.len()).map(|k| {
@@ -153,7 +179,7 @@ impl<V: Vector> Contact<V> {
             }
             let mut e = V::ZERO;
             for a in 0..V::DIM {
-                e[a] = reach;
+                e[a] = reach_of(k);
             }
             (lo - e, hi + e)
         }));
@@ -229,7 +255,7 @@ impl<V: Vector> Contact<V> {
     /// two faces of a flat wall is not pushed twice); nodal reactions are gathered in
     /// slave order, so the result does not depend on the thread count.
     pub fn apply(&mut self, slaves: Slaves<'_, V>, surface: &mut MasterSurface<V>, slave_force: &mut [V]) {
-        let t = self.params.thickness + surface.extra_thickness;
+        let t = self.params.thickness;
         for f in surface.node_force.iter_mut() {
             *f = V::ZERO;
         }
@@ -237,7 +263,8 @@ impl<V: Vector> Contact<V> {
             return;
         }
         self.build_buckets(surface, t);
-        let (kappa, zeta, w_c) = (self.params.kappa, self.params.damping, self.c_ref / t);
+        let (kappa, zeta, mu) = (self.params.kappa, self.params.damping, self.params.friction);
+        let v_eps2 = (FRICTION_REGULARISATION * self.c_ref).powi(2);
         let mut hits = std::mem::take(&mut self.hits);
         hits.resize(slaves.pos.len(), None);
         let this = &*self;
@@ -246,23 +273,35 @@ impl<V: Vector> Contact<V> {
             *hit = None;
             let x = slaves.pos[i];
             let Some(cell) = this.cell_of(x) else { return };
-            let (mut best, mut best_d2) = (None, f64::INFINITY);
+            // nearest face surface: distance to the face minus its half thickness
+            let (mut best, mut best_gap) = (None, f64::INFINITY);
             for &k in &this.items[this.start[cell] as usize..this.start[cell + 1] as usize] {
                 let face = surf.face(k as usize);
                 let (c, w) = face.closest(x);
-                let d2 = (x - c).norm2();
-                if d2 < best_d2 {
-                    best_d2 = d2;
-                    best = Some((k, face, w, c));
+                let ht = surf.face_half_thickness(k as usize);
+                let d = (x - c).norm2().sqrt();
+                if d - ht < best_gap {
+                    best_gap = d - ht;
+                    best = Some((k, face, w, c, d, ht));
                 }
             }
-            let Some((k, face, w, c)) = best else { return };
-            let n = face.normal();
+            let Some((k, face, w, c, d, ht)) = best else { return };
+            let tk = t + ht;
+            let mut n = face.normal();
             // Signed distance: the true distance to the closest point (which may be an edge
-            // or vertex), on the side the normal says. Slaves behind a face by more than t
-            // have tunnelled or belong to the other side.
-            let s = best_d2.sqrt().copysign((x - c).dot(n));
-            if s >= t || s <= -t {
+            // or vertex), on the side the normal says. Behind a one-sided face by more than t
+            // a slave has tunnelled or belongs to the other side; a two-sided face pushes
+            // each slave to the side it is on.
+            let side = (x - c).dot(n);
+            let s = if ht > 0.0 {
+                if side < 0.0 {
+                    n = -n;
+                }
+                d
+            } else {
+                d.copysign(side)
+            };
+            if s >= tk || s <= -tk {
                 return;
             }
             let nodes = surf.faces[k as usize];
@@ -271,10 +310,17 @@ impl<V: Vector> Contact<V> {
                 vf += surf.node_vel[nodes[v] as usize] * w[v];
             }
             let m = slaves.mass[i];
+            let w_c = this.c_ref / tk;
             let k_pen = kappa * m * w_c * w_c;
-            let vn = (slaves.vel[i] - vf).dot(n);
-            let fn_ = (k_pen * (t - s) - 2.0 * zeta * (k_pen * m).sqrt() * vn).max(0.0);
-            *hit = Some(Hit { face: k, w, force: n * fn_ });
+            let v_rel = slaves.vel[i] - vf;
+            let vn = v_rel.dot(n);
+            let fn_ = (k_pen * (tk - s) - 2.0 * zeta * (k_pen * m).sqrt() * vn).max(0.0);
+            let mut force = n * fn_;
+            if mu > 0.0 {
+                let vt = v_rel - n * vn;
+                force -= vt * (mu * fn_ / (vt.norm2() + v_eps2).sqrt());
+            }
+            *hit = Some(Hit { face: k, w, force });
         });
         for (i, h) in hits.iter().enumerate() {
             if let Some(h) = h {

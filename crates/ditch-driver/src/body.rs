@@ -23,7 +23,7 @@ pub struct RigidBody<V> {
 impl<V: Vector> RigidBody<V> {
     /// A body from nodes and faces.
     pub fn new(name: &str, nodes: Vec<V>, faces: Vec<[u32; 3]>, velocity: V) -> Self {
-        let mut surface = MasterSurface::new(nodes, faces, 0.0);
+        let mut surface = MasterSurface::new(nodes, faces);
         surface.node_vel.iter_mut().for_each(|v| *v = velocity);
         let nv = <V::Face as Face<V>>::NV;
         let mut tributary = vec![0.0; surface.nodes.len()];
