@@ -1,0 +1,60 @@
+//! Damping zones: particles brought back smoothly to their undisturbed state.
+
+use serde::{Deserialize, Serialize};
+
+/// A slab `start..end` across `axis` in which particles are relaxed toward their
+/// initial state: position (every component but the periodic axes), velocity and density
+/// (the undisturbed hydrostatic state they started in), as the damping zone of
+/// Groenenboom & Siemann (2015, section 3.4) that makes re-entering water undisturbed.
+///
+/// The strength ramps smoothly from 0 at `start` to 1 at `end` with the smoothstep
+/// s = xi^2 (3 - 2 xi), so the zone adds no step to the flow; in it a state q relaxes as
+/// dq/dt = -s (q - q0) / tau, integrated exactly over each step
+/// (q += (1 - exp(-s dt / tau)) (q0 - q)), so the result does not depend on the step.
+/// Coordinates along a translating axis are relative to the domain's t = 0 position and
+/// move with it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingZone {
+    /// Axis across the zone.
+    pub axis: usize,
+    /// Where damping begins (strength 0) [m].
+    pub start: f64,
+    /// Where it is complete (strength 1, usually the domain face) [m].
+    pub end: f64,
+    /// Relaxation time tau at full strength [s]: small against the time water takes to
+    /// cross the zone.
+    pub relaxation_time: f64,
+}
+
+impl DampingZone {
+    /// Strength in 0..=1 at coordinate `x` along the axis (shifted by the domain's translation).
+    #[inline]
+    pub fn strength(&self, x: f64, shift: f64) -> f64 {
+        let xi = ((x - shift - self.start) / (self.end - self.start)).clamp(0.0, 1.0);
+        xi * xi * (3.0 - 2.0 * xi)
+    }
+
+    /// Fraction of the way back to the initial state covered in a step `dt` at strength `s`.
+    #[inline]
+    pub fn blend(&self, s: f64, dt: f64) -> f64 {
+        if s <= 0.0 { 0.0 } else { 1.0 - (-s * dt / self.relaxation_time).exp() }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ramp_is_smooth_and_bounded() {
+        let z = DampingZone { axis: 0, start: 1.0, end: 0.0, relaxation_time: 1e-3 };
+        assert_eq!(z.strength(1.5, 0.0), 0.0);
+        assert_eq!(z.strength(-0.5, 0.0), 1.0);
+        assert!((z.strength(0.5, 0.0) - 0.5).abs() < 1e-15);
+        assert!((z.strength(1.5, 1.0) - 0.5).abs() < 1e-15, "moves with the shift");
+        // two half steps blend as much as one full step
+        let (a, b) = (z.blend(0.7, 1e-4), z.blend(0.7, 2e-4));
+        assert!((1.0 - (1.0 - a) * (1.0 - a) - b).abs() < 1e-14);
+    }
+}

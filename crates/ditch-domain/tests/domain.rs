@@ -1,0 +1,67 @@
+//! Domain invariants: wrapping keeps every particle and its properties and puts it in the
+//! box; damping leaves the undisturbed state alone and converges to it.
+
+use ditch_domain::{DampingZone, Domain, PeriodicAxis};
+use ditch_math::DVec3;
+use ditch_particles::Particles;
+use proptest::prelude::*;
+
+fn cloud(pts: &[(f64, f64, f64)]) -> Particles<DVec3> {
+    let mut p = Particles::default();
+    for (k, &(x, y, z)) in pts.iter().enumerate() {
+        p.push(DVec3::new(x, y, z), DVec3::new(1.0, 0.0, 0.0), 1000.0 + k as f64, 0.5 + k as f64, 0.01);
+    }
+    p
+}
+
+proptest! {
+    /// After any translation, every particle lies in the shifted box on the periodic axes,
+    /// has moved by whole periods only, and keeps mass, velocity and density.
+    #[test]
+    fn wrapping_is_by_whole_periods(pts in prop::collection::vec((-3.0..3.0f64, -1.0..1.0f64, 0.0..1.0f64), 1..100),
+                                    shift in -5.0..5.0f64) {
+        let mut p = cloud(&pts);
+        let before = p.clone();
+        let axes = vec![
+            PeriodicAxis { axis: 0, lo: -1.0, hi: 1.0, translating: true },
+            PeriodicAxis { axis: 1, lo: -0.5, hi: 0.5, translating: false },
+        ];
+        let mut d = Domain::new(axes, vec![], &p);
+        d.translate(shift);
+        d.apply(&mut p, 1e-3);
+        for i in 0..p.n_fluid {
+            let (x, x0) = (p.pos[i], before.pos[i]);
+            prop_assert!(x.x >= -1.0 + shift && x.x < 1.0 + shift, "{x}");
+            prop_assert!(x.y >= -0.5 && x.y < 0.5, "{x}");
+            prop_assert_eq!(x.z, x0.z);
+            let periods = ((x.x - x0.x) / 2.0, (x.y - x0.y) / 1.0);
+            prop_assert!((periods.0 - periods.0.round()).abs() < 1e-9 && (periods.1 - periods.1.round()).abs() < 1e-9);
+            prop_assert_eq!((p.mass[i], p.rho[i], p.vel[i]), (before.mass[i], before.rho[i], before.vel[i]));
+        }
+    }
+}
+
+/// The undisturbed state is a fixed point of the damping (to round-off), and a disturbed
+/// particle held in the zone converges to it.
+#[test]
+fn damping_restores_the_initial_state() {
+    let mut p = cloud(&[(0.9, 0.0, 0.3), (0.5, 0.0, 0.3)]);
+    let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3 };
+    let axes = vec![PeriodicAxis { axis: 0, lo: 0.0, hi: 1.0, translating: false }];
+    let mut d = Domain::new(axes, vec![zone], &p);
+    let undisturbed = p.clone();
+    d.apply(&mut p, 1e-4);
+    assert_eq!(p.pos, undisturbed.pos);
+    assert_eq!(p.vel, undisturbed.vel);
+    assert_eq!(p.rho, undisturbed.rho);
+    p.pos[0].z = 0.5;
+    p.vel[0] = DVec3::new(-3.0, 0.0, 2.0);
+    p.rho[0] = 1100.0;
+    p.pos[1].z = 0.5; // outside the zone: untouched
+    for _ in 0..1000 {
+        d.apply(&mut p, 1e-4);
+    }
+    assert!((p.pos[0].z - 0.3).abs() < 1e-6 && (p.vel[0] - DVec3::X).length() < 1e-5);
+    assert!((p.rho[0] - 1000.0).abs() < 1e-3);
+    assert_eq!(p.pos[1].z, 0.5);
+}
