@@ -1,6 +1,7 @@
 //! Criterion benchmarks of the neighbour search: about 100k particles on a
 //! jittered lattice (spacing dx = 1), interaction radius R = 2.6 dx, skin 0.1 R,
-//! in 2D and 3D.
+//! in 2D and 3D; and a two-scale cloud (radius ratio 4) against a uniform one
+//! and against a single grid sized by the largest radius.
 
 use std::hint::black_box;
 
@@ -109,9 +110,92 @@ fn bench_dim<V: Vector>(c: &mut Criterion, name: &str, n_side: usize) {
     g.finish();
 }
 
+/// Points on a lattice of `dims` (one count per axis) with spacing `dx`
+/// from `origin`, each jittered by up to ±0.2 dx.
+fn block<V: Vector>(dims: &[usize], dx: f64, origin: V, u: &mut impl FnMut() -> f64) -> Vec<V> {
+    let n: usize = dims.iter().product();
+    (0..n)
+        .map(|k| {
+            let (mut x, mut k) = (origin, k);
+            for (a, &m) in dims.iter().enumerate() {
+                x[a] += dx * ((k % m) as f64 + 0.4 * (u() - 0.5));
+                k /= m;
+            }
+            x
+        })
+        .collect()
+}
+
+/// Rebuild benchmarks of one cloud, in its own order and sorted by the
+/// search grid's cell order; prints its pairs so that the time per pair can be
+/// read off.
+fn bench_rebuilds<V: Vector>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    pos: &[V],
+    radius: &[f64],
+    max_levels: usize,
+) {
+    let n = pos.len();
+    let mut s = VerletSearch::new(SKIN);
+    s.set_max_levels(max_levels);
+    s.rebuild(pos, radius);
+    let pairs = s.list().n_pairs();
+    eprintln!(
+        "{name}: {n} particles, {pairs} entries ({:.1} per particle), {} levels",
+        pairs as f64 / n as f64,
+        s.grid().n_levels()
+    );
+    g.bench_function(BenchmarkId::new(format!("{name}_rebuild"), pairs), |b| {
+        b.iter(|| s.rebuild(black_box(pos), radius))
+    });
+    let perm = s.grid().sorted_indices().to_vec();
+    let (mut sorted, mut rs, mut scratch, mut scratch_r) = (pos.to_vec(), radius.to_vec(), Vec::new(), Vec::new());
+    apply_permutation(&perm, &mut sorted, &mut scratch);
+    apply_permutation(&perm, &mut rs, &mut scratch_r);
+    g.bench_function(BenchmarkId::new(format!("{name}_rebuild_cell_sorted"), pairs), |b| {
+        b.iter(|| s.rebuild(black_box(&sorted), &rs))
+    });
+}
+
+/// A fine block (spacing 1, R = 2.6) beside a coarse one (spacing 4,
+/// R = 10.4), against a uniform cloud of about as many pairs (R = 2.6
+/// everywhere) and against the two-scale cloud on a single grid sized by the
+/// largest radius.
+fn bench_multiscale<V: Vector>(c: &mut Criterion, name: &str, fine: &[usize], coarse: &[usize], uniform: &[usize]) {
+    let mut u = rng(7);
+    let mut pos = block::<V>(fine, 1.0, V::ZERO, &mut u);
+    let mut radius = vec![R; pos.len()];
+    // Coarse block to the +x side of the fine one, a mean spacing away.
+    let x0 = V::unit(0) * (fine[0] as f64 - 1.0 + 2.5);
+    pos.extend(block::<V>(coarse, 4.0, x0, &mut u));
+    radius.resize(pos.len(), 4.0 * R);
+    let uni = block::<V>(uniform, 1.0, V::ZERO, &mut u);
+    let uni_r = vec![R; uni.len()];
+
+    let mut g = c.benchmark_group(format!("multiscale_{name}"));
+    g.sample_size(10);
+    bench_rebuilds(&mut g, "uniform", &uni, &uni_r, VerletSearch::<V>::MAX_LEVELS);
+    bench_rebuilds(&mut g, "two_level", &pos, &radius, VerletSearch::<V>::MAX_LEVELS);
+    bench_rebuilds(&mut g, "single_grid", &pos, &radius, 1);
+    g.finish();
+}
+
 fn benches(c: &mut Criterion) {
     bench_dim::<DVec2>(c, "2d", 317);
     bench_dim::<DVec3>(c, "3d", 47);
+    // Equal areas: a fine square 307 x 307 beside a coarse one of the same
+    // size (77 x 77 particles), 100 178 particles; uniform 317 x 317.
+    bench_multiscale::<DVec2>(c, "2d_equal_area", &[307, 307], &[77, 77], &[317, 317]);
+    // Equal counts: a fine strip 56 x 896 beside a coarse square 896 x 896
+    // (224 x 224 particles), 100 352 particles.
+    bench_multiscale::<DVec2>(c, "2d_equal_count", &[56, 896], &[224, 224], &[317, 317]);
+    // 3D, equal volumes: a fine cube 40^3 beside a coarse one (10^3
+    // particles), 65 000 particles; uniform 40^3.
+    bench_multiscale::<DVec3>(c, "3d_equal_volume", &[40, 40, 40], &[10, 10, 10], &[40, 40, 40]);
+    // 3D, equal counts: a fine cube 30^3 beside a coarse cube 120^3 (30^3
+    // particles); uniform 38^3.
+    bench_multiscale::<DVec3>(c, "3d_equal_count", &[30, 30, 30], &[30, 30, 30], &[38, 38, 38]);
 }
 
 mod group {
