@@ -25,6 +25,21 @@ pub struct DampingZone {
     /// Relaxation time tau at full strength [s]: small against the time water takes to
     /// cross the zone.
     pub relaxation_time: f64,
+    /// What is restored (default all of the initial state).
+    #[serde(default)]
+    pub restore: Restore,
+}
+
+/// The part of the initial state a damping zone restores.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Restore {
+    /// Position (but along periodic axes), velocity and density: water re-entering a
+    /// translating domain comes back undisturbed.
+    #[default]
+    All,
+    /// Velocity only: a wave absorber at a side or the bottom, which leaves the level
+    /// and the hydrostatic state to the flow.
+    Velocity,
 }
 
 impl DampingZone {
@@ -48,7 +63,7 @@ mod tests {
 
     #[test]
     fn the_ramp_is_smooth_and_bounded() {
-        let z = DampingZone { axis: 0, start: 1.0, end: 0.0, relaxation_time: 1e-3 };
+        let z = DampingZone { axis: 0, start: 1.0, end: 0.0, relaxation_time: 1e-3, restore: Restore::All };
         assert_eq!(z.strength(1.5, 0.0), 0.0);
         assert_eq!(z.strength(-0.5, 0.0), 1.0);
         assert!((z.strength(0.5, 0.0) - 0.5).abs() < 1e-15);

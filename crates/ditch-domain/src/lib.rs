@@ -10,12 +10,12 @@
 //! [`Domain::apply`] acts on a [`Particles`] store after each step: it wraps the fluid
 //! particles into the (shifted) periodic box and relaxes those in damping zones. The
 //! neighbour search and the rates must see the same box (minimum-image pairs across the
-//! faces): [`Domain::periodic_bounds`] gives its current faces.
+//! faces): [`Domain::periodic_box`] gives it as a `ditch_neighbours::Periodic`.
 //!
 //! Not for: open inflow/outflow boundaries, wave making.
 //!
 //! ```
-//! use ditch_domain::{DampingZone, Domain, PeriodicAxis};
+//! use ditch_domain::{DampingZone, Domain, PeriodicAxis, Restore};
 //! use ditch_math::DVec2;
 //! use ditch_particles::Particles;
 //! let mut p = Particles::<DVec2>::default();
@@ -23,7 +23,7 @@
 //! p.push(DVec2::new(0.95, 0.1), DVec2::ZERO, 1000.0, 1.0, 0.01);
 //! let x = PeriodicAxis { axis: 0, lo: 0.0, hi: 1.0, translating: true };
 //! // damping over the front 0.2 m, complete at the face
-//! let front = DampingZone { axis: 0, start: 0.8, end: 1.0, relaxation_time: 1e-3 };
+//! let front = DampingZone { axis: 0, start: 0.8, end: 1.0, relaxation_time: 1e-3, restore: Restore::All };
 //! let mut d = Domain::new(vec![x], vec![front], &p);
 //! d.translate(0.1);                     // the structure moved 0.1 m forward
 //! p.vel[0] = DVec2::new(0.0, 3.0);       // disturbed in the wake
@@ -36,10 +36,11 @@
 mod damping;
 mod periodic;
 
-pub use damping::DampingZone;
+pub use damping::{DampingZone, Restore};
 pub use periodic::PeriodicAxis;
 
 use ditch_math::Vector;
+use ditch_neighbours::Periodic;
 use ditch_particles::Particles;
 use rayon::prelude::*;
 
@@ -80,9 +81,17 @@ impl<V: Vector> Domain<V> {
         self.shift
     }
 
-    /// Current faces of each periodic axis: (axis, lo, hi).
-    pub fn periodic_bounds(&self) -> Vec<(usize, f64, f64)> {
-        self.periodic.iter().map(|p| (p.axis, p.lo + self.shift_of(p.axis), p.hi + self.shift_of(p.axis))).collect()
+    /// The periodic box as it is now (translated faces moved), for the neighbour search
+    /// and the pair separations; `None` without periodic axes.
+    pub fn periodic_box(&self) -> Option<Periodic<V>> {
+        if self.periodic.is_empty() {
+            return None;
+        }
+        let (mut lo, mut hi, mut axes) = (V::ZERO, V::ZERO, [false; 3]);
+        for p in &self.periodic {
+            (lo[p.axis], hi[p.axis], axes[p.axis]) = (p.lo + self.shift_of(p.axis), p.hi + self.shift_of(p.axis), true);
+        }
+        Some(Periodic::new(lo, hi, axes))
     }
 
     /// Particles wrapped across a periodic face so far.
@@ -98,6 +107,7 @@ impl<V: Vector> Domain<V> {
     /// those in damping zones toward their initial state (see [`DampingZone`]).
     pub fn apply(&mut self, parts: &mut Particles<V>, dt: f64) {
         let n = parts.n_fluid;
+        let boxed = self.periodic_box();
         let (periodic, zones) = (&self.periodic, &self.zones);
         let shifts: Vec<f64> = (0..3).map(|a| self.shift_of(a)).collect();
         let (x0, v0, rho0) = (&self.x0, &self.v0, &self.rho0);
@@ -108,20 +118,25 @@ impl<V: Vector> Domain<V> {
             .zip(&p.id[..n])
             .map(|(((x, v, vn), (rho, rho_n)), &id)| {
                 let mut moved = 0;
-                for a in periodic {
-                    moved |= a.wrap(x, shifts[a.axis]) as u64;
+                if let Some(b) = &boxed {
+                    let w = b.wrap(*x);
+                    moved = (w != *x) as u64;
+                    *x = w;
                 }
                 let id = id as usize;
                 for z in zones {
                     let b = z.blend(z.strength(x[z.axis], shifts[z.axis]), dt);
                     if b > 0.0 {
+                        *v += (v0[id] - *v) * b;
+                        *vn += (v0[id] - *vn) * b;
+                        if z.restore == Restore::Velocity {
+                            continue;
+                        }
                         for c in 0..V::DIM {
                             if !periodic.iter().any(|a| a.axis == c) {
                                 x[c] += b * (x0[id][c] - x[c]);
                             }
                         }
-                        *v += (v0[id] - *v) * b;
-                        *vn += (v0[id] - *vn) * b;
                         *rho += b * (rho0[id] - *rho);
                         *rho_n += b * (rho0[id] - *rho_n);
                     }

@@ -1,7 +1,7 @@
 //! Domain invariants: wrapping keeps every particle and its properties and puts it in the
 //! box; damping leaves the undisturbed state alone and converges to it.
 
-use ditch_domain::{DampingZone, Domain, PeriodicAxis};
+use ditch_domain::{DampingZone, Domain, PeriodicAxis, Restore};
 use ditch_math::DVec3;
 use ditch_particles::Particles;
 use proptest::prelude::*;
@@ -46,7 +46,7 @@ proptest! {
 #[test]
 fn damping_restores_the_initial_state() {
     let mut p = cloud(&[(0.9, 0.0, 0.3), (0.5, 0.0, 0.3)]);
-    let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3 };
+    let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3, restore: Restore::All };
     let axes = vec![PeriodicAxis { axis: 0, lo: 0.0, hi: 1.0, translating: false }];
     let mut d = Domain::new(axes, vec![zone], &p);
     let undisturbed = p.clone();
@@ -64,4 +64,20 @@ fn damping_restores_the_initial_state() {
     assert!((p.pos[0].z - 0.3).abs() < 1e-6 && (p.vel[0] - DVec3::X).length() < 1e-5);
     assert!((p.rho[0] - 1000.0).abs() < 1e-3);
     assert_eq!(p.pos[1].z, 0.5);
+}
+
+/// A velocity-only zone (a wave absorber) damps the velocity and leaves position and density.
+#[test]
+fn a_velocity_zone_keeps_the_level() {
+    let mut p = cloud(&[(0.9, 0.0, 0.3)]);
+    let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3, restore: Restore::Velocity };
+    let mut d = Domain::new(vec![], vec![zone], &p);
+    p.pos[0].z = 0.35;
+    p.rho[0] = 1010.0;
+    p.vel[0] = DVec3::new(0.0, 0.0, 5.0);
+    for _ in 0..1000 {
+        d.apply(&mut p, 1e-4);
+    }
+    assert!((p.vel[0] - DVec3::X).length() < 1e-5);
+    assert_eq!((p.pos[0].z, p.rho[0]), (0.35, 1010.0));
 }

@@ -6,10 +6,10 @@
 
 use ditch_kernels::Kernel;
 use ditch_math::{Matrix, Vector};
-use ditch_neighbours::NeighbourList;
+use ditch_neighbours::{NeighbourList, Periodic};
 use rayon::prelude::*;
 
-use crate::rates::{Diffusion, Pair};
+use crate::rates::{Diffusion, Pair, separation};
 
 /// eps of the regularised 1 / (r^2 + eps h^2) in the diffusion terms.
 const EPS: f64 = 0.01;
@@ -87,6 +87,7 @@ pub fn renormalised_gradient<V: Vector, K: Kernel>(
     vol: &[f64],
     h: &[f64],
     nl: &NeighbourList,
+    periodic: Option<&Periodic<V>>,
     out: &mut [V],
 ) {
     out.par_iter_mut().enumerate().for_each(|(i, g)| {
@@ -94,7 +95,7 @@ pub fn renormalised_gradient<V: Vector, K: Kernel>(
         let mut s = V::ZERO;
         for &j in nl.neighbours(i) {
             let j = j as usize;
-            let rij = pos[i] - pos[j];
+            let rij = separation(periodic, pos[i], pos[j]);
             let r = rij.norm();
             let hij = 0.5 * (h[i] + h[j]);
             if r >= K::SUPPORT * hij || r == 0.0 {
@@ -116,6 +117,7 @@ pub fn shepard_density<V: Vector, K: Kernel>(
     mass: &[f64],
     h: &[f64],
     nl: &NeighbourList,
+    periodic: Option<&Periodic<V>>,
     out: &mut [f64],
 ) {
     out.par_iter_mut().enumerate().for_each(|(i, o)| {
@@ -124,7 +126,7 @@ pub fn shepard_density<V: Vector, K: Kernel>(
         for &j in nl.neighbours(i) {
             let j = j as usize;
             let hij = 0.5 * (h[i] + h[j]);
-            let w = K::w::<V>((pos[i] - pos[j]).norm(), hij);
+            let w = K::w::<V>(separation(periodic, pos[i], pos[j]).norm(), hij);
             num += mass[j] * w;
             den += mass[j] / rho[j] * w;
         }

@@ -2,7 +2,7 @@
 
 use ditch_kernels::{EquationOfState, Kernel};
 use ditch_math::Vector;
-use ditch_neighbours::{VerletSearch, cell_sort_permutation};
+use ditch_neighbours::{Periodic, VerletSearch, cell_sort_permutation};
 use ditch_particles::Particles;
 use rayon::prelude::*;
 
@@ -60,6 +60,7 @@ pub struct Fluid<V: Vector, K: Kernel, E: EquationOfState> {
     /// Per-ghost (position, velocity, density, pressure, sound speed), reused.
     ghost_state: Vec<(V, V, f64, f64, f64)>,
     search: VerletSearch<V>,
+    periodic: Option<Periodic<V>>,
     radius: Vec<f64>,
     vol: Vec<f64>,
     grad: Vec<V>,
@@ -79,6 +80,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         let hmax = parts.h.iter().cloned().fold(0.0, f64::max);
         let mut f = Self {
             search: VerletSearch::new(params.skin * hmax),
+            periodic: None,
             hmax,
             parts,
             eos,
@@ -100,6 +102,21 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         f.predict();
         f.refresh_neighbours(true);
         f
+    }
+
+    /// Make the domain periodic along the box's periodic axes: neighbours and every pair
+    /// separation are then minimum images across its faces (the particles themselves are
+    /// wrapped by the caller, e.g. `ditch_domain`). Only the box lengths matter, so a box
+    /// that translates needs no update. No mirror plane may lie across a periodic axis.
+    pub fn set_periodic(&mut self, periodic: Option<Periodic<V>>) {
+        self.periodic = periodic;
+        self.search.set_periodic(periodic);
+        self.refresh_neighbours(true);
+    }
+
+    /// The periodic box, if any.
+    pub fn periodic(&self) -> Option<&Periodic<V>> {
+        self.periodic.as_ref()
     }
 
     /// Number of fluid particles.
@@ -196,7 +213,9 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         let n = self.parts.n_fluid;
         let p = &mut self.parts;
         let nl = self.search.list();
-        let fields = Fields { pos: &p.pos, vel: &p.vel_n, rho: &p.rho_n, p: &p.p, c: &p.c, mass: &p.mass, h: &p.h };
+        let per = self.periodic.as_ref();
+        let fields =
+            Fields { pos: &p.pos, vel: &p.vel_n, rho: &p.rho_n, p: &p.p, c: &p.c, periodic: per, mass: &p.mass, h: &p.h };
         let visc = Viscosity { alpha: self.params.alpha, beta: self.params.beta, eta2: self.params.eta2 };
         let (acc, drho) = (&mut p.acc[..n], &mut p.drho[..n]);
         let c0 = self.eos.c0();
@@ -210,7 +229,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
                 fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
             }
             Correction::DeltaSph { delta } => {
-                renormalised_gradient::<V, K>(fields.pos, fields.rho, vol, fields.h, nl, &mut self.grad);
+                renormalised_gradient::<V, K>(fields.pos, fields.rho, vol, fields.h, nl, per, &mut self.grad);
                 let d = DeltaSph { coef: 2.0 * delta * c0, rho: fields.rho, vol, grad: &self.grad };
                 fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
             }
@@ -237,7 +256,8 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         self.last_shepard = t;
         let p = &mut self.parts;
         let n = p.n_fluid;
-        shepard_density::<V, K>(&p.pos, &p.rho_n, &p.mass, &p.h, self.search.list(), &mut self.scratch[..n]);
+        let per = self.periodic.as_ref();
+        shepard_density::<V, K>(&p.pos, &p.rho_n, &p.mass, &p.h, self.search.list(), per, &mut self.scratch[..n]);
         for i in 0..n {
             p.rho[i] += self.scratch[i] - p.rho_n[i];
             p.rho_n[i] = self.scratch[i];

@@ -27,13 +27,17 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         let grid = self.neighbour_grid();
         let (mut w_sum, mut p_sum, mut v_sum) = (0.0, 0.0, V::ZERO);
         let reach = K::SUPPORT * hmax + self.skin();
-        grid.for_each_within(&p.pos, x, reach, |j| {
-            let r = (x - p.pos[j]).norm();
+        let mut add = |j: usize| {
+            let r = crate::rates::separation(self.periodic(), x, p.pos[j]).norm();
             let w = K::w::<V>(r, p.h[j]) * p.mass[j] / p.rho_n[j];
             w_sum += w;
             p_sum += w * p.p[j];
             v_sum += p.vel_n[j] * w;
-        });
+        };
+        match self.periodic() {
+            None => grid.for_each_within(&p.pos, x, reach, &mut add),
+            Some(per) => grid.for_each_within_periodic(&p.pos, per.wrap(x), reach, per, &mut add),
+        }
         (w_sum > 0.0 && w_sum >= min_colour).then(|| Sample { p: p_sum / w_sum, v: v_sum / w_sum, colour: w_sum })
     }
 }

@@ -6,8 +6,18 @@
 
 use ditch_kernels::Kernel;
 use ditch_math::Vector;
-use ditch_neighbours::NeighbourList;
+use ditch_neighbours::{NeighbourList, Periodic};
 use rayon::prelude::*;
+
+/// x_a - x_b, the minimum image across the faces of a periodic domain. The branch is
+/// the same for every pair of a run, so a non-periodic scene pays nothing measurable.
+#[inline(always)]
+pub fn separation<V: Vector>(periodic: Option<&Periodic<V>>, a: V, b: V) -> V {
+    match periodic {
+        None => a - b,
+        Some(p) => p.delta(a, b),
+    }
+}
 
 /// What a pair term needs: index pair, separation and kernel slope.
 #[derive(Clone, Copy, Debug)]
@@ -55,6 +65,8 @@ pub struct Fields<'a, V> {
     pub p: &'a [f64],
     /// Sound speeds.
     pub c: &'a [f64],
+    /// The periodic box, if any (separations are minimum images).
+    pub periodic: Option<&'a Periodic<V>>,
     /// Masses.
     pub mass: &'a [f64],
     /// Smoothing lengths.
@@ -94,7 +106,7 @@ pub fn fluid_rates<V: Vector, K: Kernel, D: Diffusion<V>>(
         let mut d = 0.0;
         for &j in nl.neighbours(i) {
             let j = j as usize;
-            let rij = xi - f.pos[j];
+            let rij = separation(f.periodic, xi, f.pos[j]);
             let r2 = rij.norm2();
             let h = 0.5 * (hi + f.h[j]);
             if r2 >= (K::SUPPORT * h) * (K::SUPPORT * h) || r2 == 0.0 {

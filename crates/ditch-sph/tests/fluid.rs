@@ -109,7 +109,7 @@ fn renormalised_gradient_is_exact_for_a_linear_field() {
     let p = &f.parts;
     let vol: Vec<f64> = (0..n).map(|i| p.mass[i] / p.rho_n[i]).collect();
     let mut out = vec![DVec3::ZERO; n];
-    renormalised_gradient::<DVec3, Wendland>(&p.pos, &p.rho_n, &vol, &p.h, f.neighbours(), &mut out);
+    renormalised_gradient::<DVec3, Wendland>(&p.pos, &p.rho_n, &vol, &p.h, f.neighbours(), None, &mut out);
     let p = &f.parts;
     let mut checked = 0;
     for i in 0..p.n_fluid {
@@ -173,4 +173,44 @@ fn column_on_a_mirrored_floor_stays_at_rest() {
     assert!(vmax < 0.05 * (9.81 * depth).sqrt(), "max |v| = {vmax}");
     let floor = f.sample(DVec2::new(0.1, 0.0), 0.5).unwrap().p;
     assert!((floor / (1000.0 * 9.81 * depth) - 1.0).abs() < 0.05, "floor pressure {floor}");
+}
+
+/// A lattice at rest filling a periodic box (2D, both axes; 3D, x and y with a mirrored
+/// floor and ceiling) has no edge: every particle feels zero acceleration and no density
+/// rate, as deep inside an infinite lattice; without the periodic box the edges would move.
+#[test]
+fn a_periodic_lattice_has_no_edges() {
+    use ditch_neighbours::Periodic;
+    let (n, dx) = (12, 0.01);
+    let l = n as f64 * dx;
+    // compressed, so that an open edge would be pushed out
+    let pressed = |mut p: Particles<DVec2>| {
+        p.rho.iter_mut().chain(p.rho_n.iter_mut()).for_each(|r| *r = 1010.0);
+        p
+    };
+    let mut f = fluid::<DVec2>(pressed(block(n, dx, &[0.0], 0.0)), Correction::Rusanov { xi: 0.5 }, vec![]);
+    f.set_periodic(Some(Periodic::new(DVec2::ZERO, DVec2::splat(l), [true, true, false])));
+    f.predict();
+    f.refresh_neighbours(false);
+    f.compute_rates();
+    let amax = f.parts.acc[..f.n_fluid()].iter().map(|a| a.length()).fold(0.0, f64::max);
+    let dmax = f.parts.drho[..f.n_fluid()].iter().map(|d| d.abs()).fold(0.0, f64::max);
+    assert!(amax < 1e-9 && dmax < 1e-9, "{amax} {dmax}");
+    let corner = f.sample(DVec2::new(0.0005, 0.0005), 0.0).unwrap().colour;
+    let centre = f.sample(DVec2::splat(0.5 * l + 0.0005), 0.0).unwrap().colour;
+    assert!((corner - centre).abs() < 1e-9, "the gauge sees across the corner: {corner} {centre}");
+
+    let planes = vec![MirrorPlane { axis: 2, position: 0.0, side: 1.0 }, MirrorPlane { axis: 2, position: l, side: -1.0 }];
+    let mut f = fluid::<DVec3>(block(n, dx, &[0.0], 0.0), Correction::Rusanov { xi: 0.5 }, planes);
+    f.set_periodic(Some(Periodic::new(DVec3::ZERO, DVec3::splat(l), [true, true, false])));
+    f.predict();
+    f.refresh_neighbours(false);
+    f.compute_rates();
+    let amax = f.parts.acc[..f.n_fluid()].iter().map(|a| a.length()).fold(0.0, f64::max);
+    assert!(amax < 1e-6, "{amax}");
+
+    let mut open = fluid::<DVec2>(pressed(block(n, dx, &[0.0], 0.0)), Correction::Rusanov { xi: 0.5 }, vec![]);
+    open.predict();
+    open.compute_rates();
+    assert!(open.parts.acc.iter().map(|a| a.length()).fold(0.0, f64::max) > 1.0);
 }
