@@ -14,7 +14,8 @@
 //! * Rigid body: the nodes move as one body, `x_i = X + R r_i`; the body takes the sum
 //!   of the nodal forces and their moments about X, Newton-Euler in global axes
 //!   `I w' = M - w x I w`, `I = R I_0 R^T`, orientation updated by the exponential map
-//!   of `dt w(n+1/2)` (Rodrigues); nodal velocities `(x_i(n+1) - x_i(n)) / dt`.
+//!   of `dt w(n+1/2)` (Rodrigues); nodal velocities `(x_i(n+1) - x_i(n)) / dt`. The
+//!   update is shared with the 2D rigid bodies of [`crate::Frame2d`] (`integrator.rs`).
 
 use ditch_math::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
@@ -51,7 +52,10 @@ pub struct LinkSpec {
 }
 
 /// A rigid body: a node set with mass, centre and inertia tensor. Omitted values are
-/// computed from the lumped nodal masses (and rotary inertias) of the set.
+/// computed from the lumped nodal masses (and rotary inertias) of the set. Its contact
+/// facets are added with [`crate::ModelBuilder::add_rigid_face`] (or made by
+/// [`crate::mesh::RigidBoxMesh`]). The nodes' masses then report their shares of the
+/// body's mass.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RigidBodySpec {
@@ -66,22 +70,6 @@ pub struct RigidBodySpec {
     /// Inertia tensor about the centre, global axes at t = 0 (kg m^2), row-major.
     #[serde(default)]
     pub inertia: Option<[[f64; 3]; 3]>,
-}
-
-/// State of a rigid body.
-#[derive(Clone, Debug)]
-pub(crate) struct Rigid {
-    pub nodes: Vec<u32>,
-    pub mass: f64,
-    pub centre: DVec3,
-    pub inertia0: DMat3,
-    pub rot: DMat3,
-    pub offsets: Vec<DVec3>,
-    pub v: DVec3,
-    pub w: DVec3,
-    pub fixed: u8,
-    pub pres: u8,
-    pub vpres: [f64; 6],
 }
 
 /// Rotation matrix of the rotation vector `phi` (Rodrigues' formula).

@@ -64,7 +64,7 @@ pub enum FeError {
         time: f64,
     },
     /// The stable time step fell below the floor.
-    #[error("stable time step {dt:e} s of element {element} is below the floor {floor:e} s")]
+    #[error("element {element}: stable step {dt:e} s below the floor {floor:e} s at step {step} (t = {time:e} s)")]
     TimeStepBelowFloor {
         /// Controlling element.
         element: usize,
@@ -72,6 +72,10 @@ pub enum FeError {
         dt: f64,
         /// The floor (s).
         floor: f64,
+        /// Step number at which it was detected.
+        step: u64,
+        /// Time (s).
+        time: f64,
     },
     /// Bad node or DOF index in a constraint or load.
     #[error("node {node}: {why}")]

@@ -25,11 +25,18 @@
 //! Masses are lumped, `rho A L0 / 2`; the rotary inertia is scaled to
 //! `rho L0 / 2 max(I, A L0^2 / 8)` so that the stable step is the bar rule `L / c`
 //! (as for the Belytschko-Schwer beam, Hallquist 2006, Sec. 5).
+//!
+//! Rigid bodies: node sets moving as one body (mass, rotational inertia about the
+//! centre, angle), as the rigid bodies of [`crate::Model`]
+//! ([`Frame2dBuilder::add_rigid_body`]); [`Frame2dBuilder::add_rigid_polyline`] makes
+//! a rigid outline whose segments are contact facets, with the mass and inertia of a
+//! uniform area (closed) or line (open).
 
 use ditch_math::{DVec2, Segment};
 use serde::{Deserialize, Serialize};
 
 use crate::error::FeError;
+use crate::integrator::{self, Clock, Explicit, Loads, NONE, Nodes, Plane, RigidBody, StepCoef, Sums};
 use crate::material::{ElasticConst, Material, MaterialModel};
 use crate::model::Energies;
 use crate::shell::{MAX_IP, gauss};
@@ -59,6 +66,25 @@ pub struct BeamSection2d {
     pub kind: BeamKind,
 }
 
+/// A 2D rigid body: a node set with mass, centre and rotational inertia. Omitted
+/// values are computed from the lumped nodal masses (and rotary inertias) of the set;
+/// the nodes' masses then report their shares of the body's mass.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBody2dSpec {
+    /// The nodes of the body.
+    pub nodes: Vec<usize>,
+    /// Mass (kg; per unit width in a plate-strip scene).
+    #[serde(default)]
+    pub mass: Option<f64>,
+    /// Centre of mass (x, z) (m).
+    #[serde(default)]
+    pub centre: Option<[f64; 2]>,
+    /// Rotational inertia about the centre (kg m^2).
+    #[serde(default)]
+    pub inertia: Option<f64>,
+}
+
 /// DOF bits of a 2D node.
 pub mod dof2 {
     /// Translation along x.
@@ -76,6 +102,7 @@ struct SecConst {
     mat: usize,
     k: ElasticConst,
     kind: BeamKind,
+    thickness: f64,
     nip: usize,
     z: [f64; MAX_IP],
     wz: [f64; MAX_IP],
@@ -94,6 +121,8 @@ pub struct Frame2dBuilder {
     sections: Vec<BeamSection2d>,
     beams: Vec<([usize; 2], usize)>,
     point_masses: Vec<(usize, f64, f64)>,
+    rigids: Vec<RigidBody2dSpec>,
+    rigid_segments: Vec<(usize, [usize; 2])>,
 }
 
 impl Frame2dBuilder {
@@ -123,6 +152,55 @@ impl Frame2dBuilder {
     /// Concentrated mass and rotary inertia at a node.
     pub fn add_point_mass(&mut self, node: usize, mass: f64, inertia: f64) {
         self.point_masses.push((node, mass, inertia));
+    }
+    /// Add a rigid body; returns its index.
+    pub fn add_rigid_body(&mut self, r: RigidBody2dSpec) -> usize {
+        self.rigids.push(r);
+        self.rigids.len() - 1
+    }
+    /// Add a contact facet to rigid body `body`: the segment from node `nodes[0]` to
+    /// `nodes[1]` of the body, normal [`Segment::normal`] (to the left of a -> b: a
+    /// clockwise outline has it pointing out of the solid). It is no element;
+    /// [`Frame2d::segments`] lists it after the beams, with half thickness 0 (a
+    /// one-sided outer face). Returns its index among rigid segments.
+    pub fn add_rigid_segment(&mut self, body: usize, nodes: [usize; 2]) -> usize {
+        self.rigid_segments.push((body, nodes));
+        self.rigid_segments.len() - 1
+    }
+    /// A rigid part outlined by `points` (closed: the last point joins the first),
+    /// with total mass `mass`: new nodes at the points, a rigid body of them and its
+    /// contact segments from each point to the next. Normals follow
+    /// [`Segment::normal`]: an outline drawn clockwise around a solid has them pointing
+    /// outwards (counter-clockwise: inwards, e.g. the inside of a tank). Centre and
+    /// inertia are those of the mass spread uniformly over the enclosed area (closed)
+    /// or along the line (open); `inertia` overrides the inertia about the centre.
+    /// Returns the body index and the node ids.
+    pub fn add_rigid_polyline(
+        &mut self,
+        points: &[DVec2],
+        closed: bool,
+        mass: f64,
+        inertia: Option<f64>,
+    ) -> Result<(usize, Vec<usize>), FeError> {
+        let first = self.nodes.len();
+        let bad = |why: String| FeError::BadNode { node: first, why: format!("rigid polyline: {why}") };
+        if !(mass > 0.0 && mass.is_finite()) {
+            return Err(bad(format!("mass {mass} must be > 0")));
+        }
+        let (c, j) = polyline_mass_properties(points, closed)
+            .ok_or_else(|| bad(format!("{} points enclose no area / have no length", points.len())))?;
+        let ids: Vec<usize> = points.iter().map(|&p| self.add_node(p)).collect();
+        let body = self.add_rigid_body(RigidBody2dSpec {
+            nodes: ids.clone(),
+            mass: Some(mass),
+            centre: Some(c.to_array()),
+            inertia: Some(inertia.unwrap_or(mass * j)),
+        });
+        let n = ids.len();
+        for i in 0..if closed { n } else { n - 1 } {
+            self.add_rigid_segment(body, [ids[i], ids[(i + 1) % n]]);
+        }
+        Ok((body, ids))
     }
     /// A straight line of `n` beams from `a` to `b`; returns the node ids.
     pub fn add_line(&mut self, a: DVec2, b: DVec2, n: usize, section: usize) -> Vec<usize> {
@@ -179,6 +257,7 @@ impl Frame2dBuilder {
                 mat: materials.len(),
                 k: m.constants(),
                 kind: s.kind,
+                thickness: s.thickness,
                 nip: s.integration_points,
                 z,
                 wz,
@@ -236,7 +315,52 @@ impl Frame2dBuilder {
             inertia[n] += j;
             used[n] |= m > 0.0;
         }
-        if let Some(n) = (0..nn).find(|&n| !used[n] || !(mass[n] > 0.0)) {
+        let mut rigid_of = vec![NONE; nn];
+        let mut rigid = Vec::with_capacity(self.rigids.len());
+        for (bi, r) in self.rigids.iter().enumerate() {
+            let bad = |node: usize, why: &str| FeError::BadNode { node, why: format!("rigid body {bi}: {why}") };
+            if r.nodes.is_empty() {
+                return Err(bad(usize::MAX, "no nodes"));
+            }
+            for &n in &r.nodes {
+                if n >= nn {
+                    return Err(bad(n, "no such node"));
+                }
+                if rigid_of[n] != NONE {
+                    return Err(bad(n, &format!("node also in rigid body {}", rigid_of[n])));
+                }
+                rigid_of[n] = bi as u32;
+                used[n] = true;
+            }
+            let ms: f64 = r.nodes.iter().map(|&n| mass[n]).sum();
+            let mtot = r.mass.unwrap_or(ms);
+            if !(mtot > 0.0 && mtot.is_finite()) {
+                return Err(bad(r.nodes[0], "no mass"));
+            }
+            let centre = match r.centre {
+                Some(c) => DVec2::from_array(c),
+                None if ms > 0.0 => r.nodes.iter().map(|&n| self.nodes[n] * mass[n]).sum::<DVec2>() / ms,
+                None => r.nodes.iter().map(|&n| self.nodes[n]).sum::<DVec2>() / r.nodes.len() as f64,
+            };
+            let j = r.inertia.unwrap_or_else(|| {
+                r.nodes.iter().map(|&n| mass[n] * (self.nodes[n] - centre).length_squared() + inertia[n]).sum()
+            });
+            if !(j > 0.0 && j.is_finite()) {
+                return Err(bad(r.nodes[0], &format!("rotational inertia {j} (give `inertia`)")));
+            }
+            let nodes: Vec<u32> = r.nodes.iter().map(|&n| n as u32).collect();
+            integrator::rigid_shares(&nodes, mtot, &mut mass);
+            rigid.push(RigidBody::<Plane>::new(nodes, mtot, centre, j, 0.0, &self.nodes));
+        }
+        let mut rigid_segments = Vec::with_capacity(self.rigid_segments.len());
+        for &(bi, s) in &self.rigid_segments {
+            integrator::check_rigid_facet(bi, &s, &rigid_of, rigid.len())?;
+            if s[0] == s[1] || self.nodes[s[0]] == self.nodes[s[1]] {
+                return Err(FeError::BadNode { node: s[0], why: format!("rigid segment {s:?} of zero length") });
+            }
+            rigid_segments.push(s.map(|n| n as u32));
+        }
+        if let Some(n) = (0..nn).find(|&n| !used[n] || (rigid_of[n] == NONE && !(mass[n] > 0.0))) {
             return Err(FeError::UnusedNode { node: n });
         }
         let mut fixed = vec![0u8; nn];
@@ -275,18 +399,11 @@ impl Frame2dBuilder {
             eps: vec![0.0; ne * MAX_IP],
             forces: vec![[0.0; 3]; ne],
             shear_e: vec![0.0; ne],
-            damping: 0.0,
+            rigid,
+            rigid_of,
+            rigid_segments,
             gravity: DVec2::ZERO,
-            time: 0.0,
-            steps: 0,
-            dt_stable: f64::INFINITY,
-            dt_element: 0,
-            dt_floor: 0.0,
-            energy: Energies::default(),
-            dt_prev: 0.0,
-            pend_ext: 0.0,
-            pend_damp: 0.0,
-            started: false,
+            clock: Clock::default(),
         };
         f.element_pass()?;
         Ok(f)
@@ -325,18 +442,11 @@ pub struct Frame2d {
     eps: Vec<f64>,
     forces: Vec<[f64; 3]>,
     shear_e: Vec<f64>,
-    damping: f64,
+    rigid: Vec<RigidBody<Plane>>,
+    rigid_of: Vec<u32>,
+    rigid_segments: Vec<[u32; 2]>,
     gravity: DVec2,
-    time: f64,
-    steps: u64,
-    dt_stable: f64,
-    dt_element: usize,
-    dt_floor: f64,
-    energy: Energies,
-    dt_prev: f64,
-    pend_ext: f64,
-    pend_damp: f64,
-    started: bool,
+    clock: Clock,
 }
 
 /// Output of one beam evaluation.
@@ -344,6 +454,8 @@ pub(crate) struct BeamOut {
     pub f: [DVec2; 2],
     pub m: [f64; 2],
     pub de: f64,
+    /// Plastic dissipation of the increment (part of `de`).
+    pub dp: f64,
     pub nvm: [f64; 3],
 }
 
@@ -380,27 +492,30 @@ pub(crate) fn beam2d(
     let gam = -0.5 * (t1 + t2);
     let s = sc.s;
     let mat = sc.mat;
-    let (mut nf, mut mf, mut de) = (0.0, 0.0, 0.0);
+    let (mut nf, mut mf, mut de, mut dp) = (0.0, 0.0, 0.0, 0.0);
     for k in 0..s.nip {
         let z = s.z[k];
         let en = e0 - z * kap;
         let dd = en - eps[k];
         eps[k] = en;
         let old = sig[k][0];
-        match s.kind {
+        let diss = match s.kind {
             BeamKind::Beam => {
                 let mut sx = sig[k][0];
-                mat.uniaxial_update(&mut sx, &mut ep[k], dd);
+                let d = mat.uniaxial_update(&mut sx, &mut ep[k], dd);
                 sig[k][0] = sx;
+                d
             }
             BeamKind::PlateStrip => {
                 let mut st = [sig[k][0], sig[k][1], 0.0];
-                mat.plane_stress_update_k(&s.k, &mut st, &mut ep[k], [dd, 0.0, 0.0]);
+                let d = mat.plane_stress_update_k(&s.k, &mut st, &mut ep[k], [dd, 0.0, 0.0]);
                 sig[k] = [st[0], st[1]];
+                d
             }
-        }
+        };
         let sx = sig[k][0];
         de += s.wz[k] * 0.5 * (old + sx) * dd;
+        dp += s.wz[k] * diss;
         nf += s.wz[k] * sx;
         mf += s.wz[k] * z * sx;
     }
@@ -408,7 +523,7 @@ pub(crate) fn beam2d(
     let m1 = mf - 0.5 * v * l0;
     let m2 = -mf - 0.5 * v * l0;
     let f2 = e1 * nf - n * ((m1 + m2) / l);
-    Some(BeamOut { f: [-f2, f2], m: [m1, m2], de: de * l0, nvm: [nf, v, mf] })
+    Some(BeamOut { f: [-f2, f2], m: [m1, m2], de: de * l0, dp: dp * l0, nvm: [nf, v, mf] })
 }
 
 pub(crate) struct SecConstPub<'a> {
@@ -463,28 +578,114 @@ impl Frame2d {
     }
     /// Simulated time.
     pub fn time(&self) -> f64 {
-        self.time
+        self.clock.time
     }
     /// Steps taken.
     pub fn steps(&self) -> u64 {
-        self.steps
+        self.clock.steps
     }
     /// Energies.
     pub fn energies(&self) -> Energies {
-        self.energy
+        self.clock.energy
     }
     /// Nodes of beam e.
     pub fn beam_nodes(&self, e: usize) -> [usize; 2] {
         self.nodes[e].map(|n| n as usize)
     }
-    /// Segments for contact (node pairs; one per beam).
+    /// Segments for contact (node pairs): one per beam (its axis, a mid-surface), then
+    /// the rigid-body segments ([`Frame2dBuilder::add_rigid_segment`], outer faces).
     pub fn segments(&self) -> Vec<[usize; 2]> {
-        (0..self.n_beams()).map(|e| self.beam_nodes(e)).collect()
+        (0..self.n_segments()).map(|i| self.segment_nodes(i)).collect()
     }
-    /// Geometry of beam e as a segment (normal to the left of node 0 -> node 1).
-    pub fn segment(&self, e: usize) -> Segment {
-        let [a, b] = self.beam_nodes(e);
+    /// Number of contact segments: beams plus rigid-body segments.
+    pub fn n_segments(&self) -> usize {
+        self.nodes.len() + self.rigid_segments.len()
+    }
+    /// Nodes of contact segment i (beam i, or rigid segment i - n_beams).
+    pub fn segment_nodes(&self, i: usize) -> [usize; 2] {
+        let ne = self.nodes.len();
+        if i < ne { self.beam_nodes(i) } else { self.rigid_segments[i - ne].map(|n| n as usize) }
+    }
+    /// Geometry of contact segment i (normal to the left of node 0 -> node 1,
+    /// [`Segment::normal`]).
+    pub fn segment(&self, i: usize) -> Segment {
+        let [a, b] = self.segment_nodes(i);
         Segment::new(self.x[a], self.x[b])
+    }
+    /// Half thickness of each segment of [`Frame2d::segments`], same order: half the
+    /// section depth for beams and plate strips (mid-surfaces, two-sided), 0 for
+    /// rigid-body segments (one-sided outer faces).
+    pub fn segments_half_thickness(&self) -> Vec<f64> {
+        let beams = self.sec.iter().map(|&s| 0.5 * self.secs[s as usize].thickness);
+        beams.chain(self.rigid_segments.iter().map(|_| 0.0)).collect()
+    }
+    /// Number of rigid bodies.
+    pub fn n_rigid_bodies(&self) -> usize {
+        self.rigid.len()
+    }
+    /// Nodes of rigid body b.
+    pub fn rigid_body_nodes(&self, b: usize) -> Vec<usize> {
+        self.rigid[b].nodes.iter().map(|&n| n as usize).collect()
+    }
+    /// Mass of rigid body b.
+    pub fn rigid_body_mass(&self, b: usize) -> f64 {
+        self.rigid[b].mass
+    }
+    /// Rotational inertia of rigid body b about its centre.
+    pub fn rigid_body_inertia(&self, b: usize) -> f64 {
+        self.rigid[b].inertia0
+    }
+    /// Centre of mass of rigid body b, x(n+1).
+    pub fn rigid_body_centre(&self, b: usize) -> DVec2 {
+        self.rigid[b].centre
+    }
+    /// Rotation angle of rigid body b from its initial orientation (rad, from +x
+    /// towards +z).
+    pub fn rigid_body_angle(&self, b: usize) -> f64 {
+        self.rigid[b].rot
+    }
+    /// Velocity of the centre of rigid body b (half step).
+    pub fn rigid_body_velocity(&self, b: usize) -> DVec2 {
+        self.rigid[b].v
+    }
+    /// Angular velocity of rigid body b (rad/s, half step).
+    pub fn rigid_body_angular_velocity(&self, b: usize) -> f64 {
+        self.rigid[b].w
+    }
+    /// Force and moment about the centre on rigid body b in the last step: the sum of
+    /// the external nodal forces and moments (contact, loads) and of the element forces
+    /// of attached beams; gravity and constraint reactions excluded.
+    pub fn rigid_body_force(&self, b: usize) -> (DVec2, f64) {
+        self.rigid[b].force
+    }
+    /// Fix DOFs of rigid body b ([`dof2`] mask: translations of the centre, rotation).
+    pub fn fix_rigid_body(&mut self, b: usize, mask: u8) {
+        self.rigid[b].fixed |= mask;
+    }
+    /// Prescribe the velocity of DOF d (0 x, 1 z of the centre, 2 rotation) of rigid
+    /// body b, from the next step on. Panics if d > 2.
+    pub fn prescribe_rigid_velocity(&mut self, b: usize, d: usize, value: f64) {
+        assert!(d < 3, "rigid body {b}: no DOF {d} in 2D");
+        self.rigid[b].pres |= 1 << d;
+        self.rigid[b].vpres[d] = value;
+    }
+    /// Initial velocity of the centre and angular velocity of rigid body b (sets its
+    /// nodes too).
+    pub fn set_rigid_velocity(&mut self, b: usize, v: DVec2, w: f64) {
+        let r = &mut self.rigid[b];
+        r.v = v;
+        r.w = w;
+        for &n in &r.nodes {
+            let n = n as usize;
+            self.v[n] = v + (self.x[n] - r.centre).perp() * w;
+            self.w[n] = w;
+        }
+        if !self.clock.started {
+            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
+        }
+    }
+    fn kinetic_energy_now(&self) -> f64 {
+        integrator::kinetic(&self.mass, &self.inertia, &self.v, &self.w, &self.rigid_of, &self.rigid)
     }
     /// Section forces of beam e at its centre: [N, V, M] (N, N, N m).
     pub fn section_forces(&self, e: usize) -> [f64; 3] {
@@ -501,6 +702,19 @@ impl Frame2d {
     /// Equivalent plastic strain at fibre k of beam e.
     pub fn fibre_plastic_strain(&self, e: usize, k: usize) -> f64 {
         self.ep[e * MAX_IP + k]
+    }
+    /// Section depth (thickness) of beam e [m].
+    pub fn thickness(&self, e: usize) -> f64 {
+        self.secs[self.sec[e] as usize].thickness
+    }
+    /// Fibres (through-thickness points) of beam e.
+    pub fn fibres(&self, e: usize) -> usize {
+        self.secs[self.sec[e] as usize].nip
+    }
+    /// Depth of fibre k of beam e from the beam axis, positive on the side of the
+    /// segment normal [m].
+    pub fn fibre_z(&self, e: usize, k: usize) -> f64 {
+        self.secs[self.sec[e] as usize].z[k]
     }
     /// Zero external forces and moments.
     pub fn clear_forces(&mut self) {
@@ -540,7 +754,7 @@ impl Frame2d {
     /// new values take effect in the next velocity update (the stored v(n-1/2) is
     /// still needed by the stress update).
     fn constrain_now(&mut self, n: usize) {
-        if self.started {
+        if self.clock.started {
             return;
         }
         for d in 0..2 {
@@ -560,20 +774,16 @@ impl Frame2d {
     pub fn set_velocity(&mut self, node: usize, v: DVec2) {
         self.v[node] = v;
         self.constrain_now(node);
-        if !self.started {
-            self.energy.initial_kinetic = (0..self.x.len())
-                .map(|i| 0.5 * (self.mass[i] * self.v[i].length_squared() + self.inertia[i] * self.w[i] * self.w[i]))
-                .sum();
+        if !self.clock.started {
+            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
         }
     }
     /// Set an initial angular velocity.
     pub fn set_angular_velocity(&mut self, node: usize, w: f64) {
         self.w[node] = w;
         self.constrain_now(node);
-        if !self.started {
-            self.energy.initial_kinetic = (0..self.x.len())
-                .map(|i| 0.5 * (self.mass[i] * self.v[i].length_squared() + self.inertia[i] * self.w[i] * self.w[i]))
-                .sum();
+        if !self.clock.started {
+            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
         }
     }
     /// Gravity (m/s^2) in the x-z plane, e.g. (0, -9.81): a body force m g on every
@@ -583,21 +793,21 @@ impl Frame2d {
     }
     /// Mass-proportional damping (1/s).
     pub fn set_damping(&mut self, alpha: f64) {
-        self.damping = alpha;
+        self.clock.damping = alpha;
     }
     /// Floor of the stable step.
     pub fn set_dt_floor(&mut self, floor: f64) {
-        self.dt_floor = floor;
+        self.clock.dt_floor = floor;
     }
     /// Smallest element stable step L / c.
     pub fn stable_dt(&self) -> f64 {
-        self.dt_stable
+        self.clock.dt_stable
     }
 
     fn element_pass(&mut self) -> Result<(), FeError> {
         self.f_int.iter_mut().for_each(|f| *f = DVec2::ZERO);
         self.m_int.iter_mut().for_each(|f| *f = 0.0);
-        let mut de = 0.0;
+        let (mut de, mut dp) = (0.0, 0.0);
         let mut dtm = f64::INFINITY;
         let mut dte = 0;
         for e in 0..self.nodes.len() {
@@ -616,7 +826,11 @@ impl Frame2d {
                 &mut self.ep[r.clone()],
                 &mut self.eps[r],
             )
-            .ok_or(FeError::ElementInverted { element: e, step: self.steps, time: self.time })?;
+            .ok_or(FeError::ElementInverted {
+                element: e,
+                step: self.clock.steps,
+                time: self.clock.time,
+            })?;
             self.f_int[a] += out.f[0];
             self.f_int[b] += out.f[1];
             self.m_int[a] += out.m[0];
@@ -625,6 +839,7 @@ impl Frame2d {
             // shear energy is total (elastic): add its change
             let v_new = 0.5 * out.nvm[1] * out.nvm[1] / s.shear_stiff * self.l0[e];
             de += out.de + v_new - self.shear_e[e];
+            dp += out.dp;
             self.shear_e[e] = v_new;
             let dt = (self.x[b] - self.x[a]).length() / s.c;
             if dt < dtm {
@@ -632,89 +847,15 @@ impl Frame2d {
                 dte = e;
             }
         }
-        self.energy.internal += de;
-        self.dt_stable = dtm;
-        self.dt_element = dte;
+        self.clock.energy.internal += de;
+        self.clock.energy.plastic += dp;
+        self.clock.dt_stable = dtm;
+        self.clock.dt_element = dte;
         Ok(())
     }
     /// One explicit step (central differences, as [`crate::Model::step`]).
     pub fn step(&mut self, dt: f64) -> Result<(), FeError> {
-        if self.started {
-            if let Err(e) = self.element_pass() {
-                // back to the last configuration in which every element was valid
-                // (stresses of the elements before the failing one hold one more increment)
-                if self.x_prev.len() == self.x.len() {
-                    self.x.clone_from(&self.x_prev);
-                }
-                return Err(e);
-            }
-        }
-        if self.dt_stable < self.dt_floor {
-            return Err(FeError::TimeStepBelowFloor {
-                element: self.dt_element,
-                dt: self.dt_stable,
-                floor: self.dt_floor,
-            });
-        }
-        self.started = true;
-        let a = self.damping;
-        let c1 = 1.0 - 0.5 * a * dt;
-        let c2 = 1.0 / (1.0 + 0.5 * a * dt);
-        let dtp = self.dt_prev;
-        let (mut ke, mut wo_, mut wn_, mut dmp) = (0.0, 0.0, 0.0, 0.0);
-        for i in 0..self.x.len() {
-            let m = self.mass[i];
-            let j = self.inertia[i];
-            let fg = self.gravity * m;
-            let ft = self.f_ext[i] + fg - self.f_int[i];
-            let mt = self.m_ext[i] - self.m_int[i];
-            let vo = self.v[i];
-            let wo = self.w[i];
-            let vf = (vo * c1 + ft * (dt / m)) * c2;
-            let wf = (wo * c1 + mt * (dt / j)) * c2;
-            let (mut vn, mut wn) = (vf, wf);
-            let (fx, pr) = (self.fixed[i], self.pres[i]);
-            if fx | pr != 0 {
-                for d in 0..2 {
-                    if fx & (1 << d) != 0 {
-                        vn[d] = 0.0;
-                    } else if pr & (1 << d) != 0 {
-                        vn[d] = self.vpres[i][d];
-                    }
-                }
-                if fx & 4 != 0 {
-                    wn = 0.0;
-                } else if pr & 4 != 0 {
-                    wn = self.vpres[i][2];
-                }
-            }
-            let rf = (vn - vf) * (m / (dt * c2));
-            let rm = (wn - wf) * (j / (dt * c2));
-            let ff = self.f_ext[i] + fg + rf;
-            let mf = self.m_ext[i] + rm;
-            wo_ += 0.5 * dtp * (ff.dot(vo) + mf * wo);
-            wn_ += 0.5 * dt * (ff.dot(vn) + mf * wn);
-            ke += 0.5 * (m * vo.dot(vn) + j * wo * wn);
-            if a != 0.0 {
-                let va = (vo + vn) * 0.5;
-                let wa = 0.5 * (wo + wn);
-                dmp += a * dt * (m * va.length_squared() + j * wa * wa);
-            }
-            self.v[i] = vn;
-            self.w[i] = wn;
-            self.x_prev[i] = self.x[i];
-            self.x[i] += vn * dt;
-            self.th[i] += wn * dt;
-        }
-        self.energy.kinetic = ke;
-        self.energy.external_work += self.pend_ext + wo_;
-        self.pend_ext = wn_;
-        self.energy.damping += self.pend_damp + 0.5 * dmp;
-        self.pend_damp = 0.5 * dmp;
-        self.dt_prev = dt;
-        self.time += dt;
-        self.steps += 1;
-        Ok(())
+        integrator::step(self, dt)
     }
 
     /// Only the element pass at the current configuration (total co-rotational
@@ -773,5 +914,87 @@ impl Frame2d {
             self.step(dt)?;
         }
         Ok(())
+    }
+}
+
+impl Explicit for Frame2d {
+    fn clock(&mut self) -> &mut Clock {
+        &mut self.clock
+    }
+    fn element_pass(&mut self) -> Result<(), FeError> {
+        Frame2d::element_pass(self)
+    }
+    fn restore_positions(&mut self) {
+        self.x.clone_from(&self.x_prev);
+    }
+    fn advance(&mut self, c: &StepCoef) -> Sums {
+        let mut sums = Sums::default();
+        let mut nd = Nodes::<Plane> { x: &mut self.x, x_prev: &mut self.x_prev, v: &mut self.v, w: &mut self.w };
+        let f_ext = &self.f_ext;
+        let ld = Loads::<Plane, _> {
+            ext: |i: usize| f_ext[i],
+            m_ext: &self.m_ext,
+            f_int: &self.f_int,
+            m_int: &self.m_int,
+            gravity: self.gravity,
+        };
+        integrator::advance_bodies(c, &mut self.rigid, &mut nd, &ld, &mut sums);
+        let cons = (&self.fixed[..], &self.pres[..], &self.vpres[..]);
+        integrator::advance_nodes(c, &mut nd, &ld, &self.mass, &self.inertia, cons, &self.rigid_of, &mut sums);
+        for (th, w) in self.th.iter_mut().zip(&self.w) {
+            *th += w * c.dt;
+        }
+        sums
+    }
+}
+
+/// Centre and rotational inertia per unit mass about it of a polyline: closed, of its
+/// enclosed area (polygon moments by Green's theorem, as in Steger 1996, "On the
+/// calculation of arbitrary moments of polygons", TU Munich report FGBV-96-05):
+/// `A = 1/2 sum c_i`, `A C = 1/6 sum (p_i + p_i+1) c_i`,
+/// `J_O = 1/12 sum c_i (p_i.p_i + p_i.p_i+1 + p_i+1.p_i+1)`, `c_i = p_i x p_i+1`);
+/// open, of the line (a segment of length l about its middle: l^2 / 12). `None` if it
+/// encloses no area (closed) or has no length (open).
+fn polyline_mass_properties(p: &[DVec2], closed: bool) -> Option<(DVec2, f64)> {
+    let n = p.len();
+    if n < if closed { 3 } else { 2 } {
+        return None;
+    }
+    let o = p[0];
+    let q = |i: usize| p[i % n] - o;
+    let scale = p.iter().map(|&x| (x - o).length_squared()).fold(0.0, f64::max);
+    if closed {
+        let (mut a2, mut c6, mut j12) = (0.0, DVec2::ZERO, 0.0);
+        for i in 0..n {
+            let (u, w) = (q(i), q(i + 1));
+            let c = u.perp_dot(w);
+            a2 += c;
+            c6 += (u + w) * c;
+            j12 += c * (u.dot(u) + u.dot(w) + w.dot(w));
+        }
+        if !(a2.abs() > 1e-12 * scale) {
+            return None;
+        }
+        let area = 0.5 * a2;
+        let c = c6 / (6.0 * area);
+        Some((o + c, j12 / 12.0 / area - c.length_squared()))
+    } else {
+        let (mut len, mut cm) = (0.0, DVec2::ZERO);
+        for i in 0..n - 1 {
+            let l = (q(i + 1) - q(i)).length();
+            len += l;
+            cm += (q(i) + q(i + 1)) * (0.5 * l);
+        }
+        if !(len > 0.0) {
+            return None;
+        }
+        let c = cm / len;
+        let j: f64 = (0..n - 1)
+            .map(|i| {
+                let l = (q(i + 1) - q(i)).length();
+                l * ((0.5 * (q(i) + q(i + 1)) - c).length_squared() + l * l / 12.0)
+            })
+            .sum();
+        Some((o + c, j / len))
     }
 }

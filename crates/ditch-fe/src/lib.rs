@@ -17,13 +17,15 @@
 //! * [`Frame2d`] (2D, the x-z plane, nodes with x, z, rotation): co-rotational
 //!   Timoshenko beams with through-thickness fibres, as beams or as plate strips per
 //!   unit width; this is the 2D structure of the 2D ditching cases ([`frame2d`]
-//!   documents the choice).
+//!   documents the choice). Rigid bodies as in 3D, and rigid outlines (polylines,
+//!   [`mesh::RigidRectangleMesh`]) whose segments are contact facets.
 //! * [`Material`]: linear elastic, J2 plasticity with isotropic hardening
 //!   (linear, piecewise-linear, power law) and plane-stress / uniaxial return maps,
 //!   elastic fluid; presets `al2024_t3`, `al2024_t3_elastic`, `steel`, `water`.
 //! * [`mod@reference`]: assembled linear stiffness with faer's sparse Cholesky (static
 //!   checks) and a dense generalised eigen solve (modal checks) on the same mesh.
-//! * [`mesh`]: structured plate and box generators; [`gmsh`]: Gmsh 4 ASCII import;
+//! * [`mesh`]: structured plate and box generators, rigid boxes (3D) and rectangles
+//!   (2D) with contact facets; [`gmsh`]: Gmsh 4 ASCII import;
 //!   [`cases`]: the fe_ verification cases (RON parameters) used by `cargo xtask validate`.
 //!
 //! Not for: implicit nonlinear analysis, composites, contact search (ditch-contact),
@@ -32,8 +34,13 @@
 //! Units SI, f64. The step is central differences
 //! `v(n+1/2) = v(n-1/2) + dt a(n)`, `x(n+1) = x(n) + dt v(n+1/2)`; the element pass
 //! of step n+1 updates the stresses with v(n+1/2) on the mid-step geometry and
-//! computes the internal forces at x(n+1). Serial loops with a fixed order: results
-//! do not depend on the thread count.
+//! computes the internal forces at x(n+1); one integrator serves both dimensions.
+//! Serial loops with a fixed order: results do not depend on the thread count.
+//!
+//! Contact facets ([`Structure::surface`], [`Structure::surface_half_thickness`]):
+//! shells, 2D beams and plate strips are mid-surfaces with their half thickness
+//! (two-sided); hex faces and rigid-body facets are one-sided outer faces (half
+//! thickness 0, normal out of the solid).
 //!
 //! ```
 //! use ditch_fe::{mesh::PlateMesh, dof, Structure};
@@ -65,9 +72,11 @@ pub mod beam3d;
 pub mod cases;
 pub mod discrete;
 pub mod error;
+pub mod fields;
 pub mod frame2d;
 pub mod gmsh;
 pub mod hex;
+mod integrator;
 pub mod material;
 pub mod mesh;
 pub mod model;
@@ -78,7 +87,8 @@ pub mod structure;
 pub use beam3d::BeamSection3d;
 pub use discrete::{LinkSpec, RigidBodySpec, SpringSpec};
 pub use error::FeError;
-pub use frame2d::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder, dof2};
+pub use fields::{CellNodes, FieldFrame};
+pub use frame2d::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder, RigidBody2dSpec, dof2};
 pub use material::{Hardening, Material, MaterialModel};
 pub use model::{Energies, Model, ModelBuilder, ShellSection, dof};
 pub use shell::Hourglass;

@@ -263,8 +263,13 @@ impl Material {
     /// `(s11+s22) = (s11+s22)_tr / (1 + E dg / (3 (1 - nu)))`,
     /// `(s22-s11) = (s22-s11)_tr / (1 + 2 G dg)`, `s12 = s12_tr / (1 + 2 G dg)`, and
     /// `eps_p += dg sqrt(2/3) sqrt(sigma^T P sigma)`.
+    ///
+    /// Returns the plastic dissipation of the increment per unit volume,
+    /// `(sigma_old + sigma_new) / 2 . d eps_p` with `d eps_p = C^-1 (sigma_trial - sigma_new)`:
+    /// the stress work of the increment (trapezoidal) less the change of the elastic
+    /// energy `sigma . C^-1 sigma / 2`; 0 for an elastic increment.
     #[inline]
-    pub fn plane_stress_update(&self, sig: &mut [f64; 3], ep: &mut f64, de: [f64; 3]) {
+    pub fn plane_stress_update(&self, sig: &mut [f64; 3], ep: &mut f64, de: [f64; 3]) -> f64 {
         self.plane_stress_update_k(&self.constants(), sig, ep, de)
     }
 
@@ -273,12 +278,19 @@ impl Material {
         let e = self.young;
         let nu = self.poisson;
         let c11 = e / (1.0 - nu * nu);
-        ElasticConst { c11, c12: nu * c11, g: 0.5 * e / (1.0 + nu), ce: e / (3.0 * (1.0 - nu)) }
+        ElasticConst {
+            c11,
+            c12: nu * c11,
+            g: 0.5 * e / (1.0 + nu),
+            ce: e / (3.0 * (1.0 - nu)),
+            b_sum: (1.0 - nu) / (4.0 * e),
+            b_dif: (1.0 + nu) / (4.0 * e),
+        }
     }
 
     /// [`Material::plane_stress_update`] with precomputed constants.
     #[inline]
-    pub fn plane_stress_update_k(&self, k: &ElasticConst, sig: &mut [f64; 3], ep: &mut f64, de: [f64; 3]) {
+    pub fn plane_stress_update_k(&self, k: &ElasticConst, sig: &mut [f64; 3], ep: &mut f64, de: [f64; 3]) -> f64 {
         let mut guess = 0.0;
         self.plane_stress_update_g(k, sig, ep, de, &mut guess)
     }
@@ -294,107 +306,42 @@ impl Material {
         ep: &mut f64,
         de: [f64; 3],
         guess: &mut f64,
-    ) {
-        let (c11, c12, g, ce) = (k.c11, k.c12, k.g, k.ce);
-        let t = [sig[0] + c11 * de[0] + c12 * de[1], sig[1] + c12 * de[0] + c11 * de[1], sig[2] + g * de[2]];
-        let hard = match &self.model {
-            MaterialModel::J2 { hardening } => hardening,
+    ) -> f64 {
+        let t = [sig[0] + k.c11 * de[0] + k.c12 * de[1], sig[1] + k.c12 * de[0] + k.c11 * de[1], sig[2] + k.g * de[2]];
+        match &self.model {
+            // the curve as a closure: the linear law inlines into the iteration
+            MaterialModel::J2 { hardening: Hardening::Linear { yield_stress, modulus } } => {
+                let (y, h) = (*yield_stress, *modulus);
+                plane_stress_return(k, t, sig, ep, guess, |e| (y + h * e, h))
+            }
+            MaterialModel::J2 { hardening } => plane_stress_return(k, t, sig, ep, guess, |e| hardening.eval(e)),
             _ => {
                 *sig = t;
-                return;
+                0.0
             }
-        };
-        let seq2 = t[0] * t[0] - t[0] * t[1] + t[1] * t[1] + 3.0 * t[2] * t[2];
-        let (sy, _) = hard.eval(*ep);
-        if seq2 <= sy * sy {
-            *sig = t;
-            return;
         }
-        let a1 = (t[0] + t[1]) * (t[0] + t[1]);
-        let a23 = 0.5 * (t[1] - t[0]) * (t[1] - t[0]) + 2.0 * t[2] * t[2];
-        let ep0 = *ep;
-        let s23 = (2.0f64 / 3.0).sqrt();
-        // residual f(dg) and its derivative
-        let eval = |dg: f64| -> (f64, f64, f64) {
-            let r1 = 1.0 / (1.0 + ce * dg);
-            let r2 = 1.0 / (1.0 + 2.0 * g * dg);
-            let p1 = a1 * r1 * r1 / 6.0;
-            let p2 = a23 * r2 * r2;
-            let phi2 = p1 + p2;
-            let dphi2 = -2.0 * ce * p1 * r1 - 4.0 * g * p2 * r2;
-            let phi = phi2.sqrt();
-            let epn = ep0 + s23 * dg * phi;
-            let (syn, h) = hard.eval(epn);
-            // residual in stress form, phi - sqrt(2/3) sigma_y: same root as
-            // 0.5 phi^2 - sigma_y^2 / 3, closer to linear in dg
-            let dphi = 0.5 * dphi2 / phi;
-            let f = phi - s23 * syn;
-            let df = dphi - (2.0 / 3.0) * h * (phi + dg * dphi);
-            (f, df, epn)
-        };
-        // initial guess from the radial return of the 3D problem:
-        // d eps_p ~ (q_tr - sigma_y) / (3 G + H), dg = 1.5 d eps_p / sigma_y
-        let (_, h0) = hard.eval(ep0);
-        let dep0 = (seq2.sqrt() - sy) / (3.0 * g + h0.max(0.0));
-        let mut dg = if *guess > 0.0 { *guess } else { 1.5 * dep0 / hard.eval(ep0 + dep0).0 };
-        // safeguarded Newton on [lo, hi], f(lo) > 0 > f(hi) (Simo & Hughes 1998 Sec. 3.4:
-        // f is decreasing in dg; convex for linear hardening)
-        let (mut lo, mut hi) = (0.0, f64::INFINITY);
-        let mut epn = ep0;
-        for _ in 0..100 {
-            let (f, df, en) = eval(dg);
-            epn = en;
-            if f > 0.0 {
-                lo = dg;
-            } else {
-                hi = dg;
-            }
-            let mut next = if df < 0.0 { dg - f / df } else { f64::NAN };
-            if !(next > lo && next < hi) {
-                next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * dg.max(1e-300) };
-            }
-            if f.abs() <= 1e-16 * sy {
-                break;
-            }
-            if (next - dg).abs() <= 1e-6 * dg && next > lo && next < hi {
-                // quadratic convergence: the error of `next` is about the square of this
-                // correction (below 1e-12 relative); accept it without another residual
-                dg = next;
-                let r1 = 1.0 / (1.0 + ce * dg);
-                let r2 = 1.0 / (1.0 + 2.0 * g * dg);
-                epn = ep0 + s23 * dg * (a1 * r1 * r1 / 6.0 + a23 * r2 * r2).sqrt();
-                break;
-            }
-            dg = next;
-        }
-        let d1 = 1.0 + ce * dg;
-        let d2 = 1.0 + 2.0 * g * dg;
-        *guess = dg;
-        let sum = (t[0] + t[1]) / d1;
-        let dif = (t[1] - t[0]) / d2;
-        *sig = [0.5 * (sum - dif), 0.5 * (sum + dif), t[2] / d2];
-        *ep = epn;
     }
 
     /// Uniaxial fibre update: `sig += E de`, with the radial return of Simo & Hughes
     /// (1998) Sec. 1.4 for J2 (`|sig| - sigma_y(ep) <= 0` enforced by a scalar Newton
-    /// iteration on the plastic increment).
+    /// iteration on the plastic increment). Returns the plastic dissipation density
+    /// `(sigma_old + sigma_new) / 2 d eps_p`, 0 for an elastic increment.
     #[inline]
-    pub fn uniaxial_update(&self, sig: &mut f64, ep: &mut f64, de: f64) {
+    pub fn uniaxial_update(&self, sig: &mut f64, ep: &mut f64, de: f64) -> f64 {
         let e = self.young;
         let t = *sig + e * de;
         let hard = match &self.model {
             MaterialModel::J2 { hardening } => hardening,
             _ => {
                 *sig = t;
-                return;
+                return 0.0;
             }
         };
         let (sy, _) = hard.eval(*ep);
         let at = t.abs();
         if at <= sy {
             *sig = t;
-            return;
+            return 0.0;
         }
         // solve at - e d - sy(ep + d) = 0 on [0, (at - sy)/e]
         let (mut lo, mut hi) = (0.0, (at - sy) / e);
@@ -419,9 +366,107 @@ impl Material {
             }
             d = next;
         }
+        let old = *sig;
         *sig = t.signum() * (at - e * d);
         *ep += d;
+        // d eps_p = (t - sig) / E = sign(t) d
+        0.5 * (old + *sig) * t.signum() * d
     }
+}
+
+/// The plane-stress J2 return of [`Material::plane_stress_update_g`] from the trial
+/// stress `t` (see the module docs), for the hardening `curve(eps_p) = (sigma_y, H)`;
+/// returns the plastic dissipation density.
+#[inline(always)]
+fn plane_stress_return(
+    k: &ElasticConst,
+    t: [f64; 3],
+    sig: &mut [f64; 3],
+    ep: &mut f64,
+    guess: &mut f64,
+    curve: impl Fn(f64) -> (f64, f64),
+) -> f64 {
+    let (g, ce) = (k.g, k.ce);
+    let seq2 = t[0] * t[0] - t[0] * t[1] + t[1] * t[1] + 3.0 * t[2] * t[2];
+    let (sy, h0) = curve(*ep);
+    if seq2 <= sy * sy {
+        *sig = t;
+        return 0.0;
+    }
+    let a16 = (t[0] + t[1]) * (t[0] + t[1]) / 6.0;
+    let a23 = 0.5 * (t[1] - t[0]) * (t[1] - t[0]) + 2.0 * t[2] * t[2];
+    let ep0 = *ep;
+    let s23 = (2.0f64 / 3.0).sqrt();
+    // residual f(dg), its derivative, phi, d phi / d dg and the projection factors
+    // r1 = 1 / (1 + ce dg), r2 = 1 / (1 + 2 G dg)
+    let eval = |dg: f64| {
+        let r = [1.0 / (1.0 + ce * dg), 1.0 / (1.0 + 2.0 * g * dg)];
+        let p1 = a16 * r[0] * r[0];
+        let p2 = a23 * r[1] * r[1];
+        let dphi2 = -2.0 * ce * p1 * r[0] - 4.0 * g * p2 * r[1];
+        let phi2 = p1 + p2;
+        // 1 / phi2 beside the root rather than a division by phi after it
+        let (phi, inv_phi2) = (phi2.sqrt(), 1.0 / phi2);
+        let (syn, h) = curve(ep0 + s23 * dg * phi);
+        // residual in stress form, phi - sqrt(2/3) sigma_y: same root as
+        // 0.5 phi^2 - sigma_y^2 / 3, closer to linear in dg
+        let dphi = 0.5 * dphi2 * phi * inv_phi2;
+        let f = phi - s23 * syn;
+        let df = dphi - (2.0 / 3.0) * h * (phi + dg * dphi);
+        (f, df, phi, dphi, r)
+    };
+    // start: the last multiplier of this point, else the radial return of the 3D
+    // problem, d eps_p ~ (q_tr - sigma_y) / (3 G + H), dg = 1.5 d eps_p / sigma_y
+    let mut dg = if *guess > 0.0 {
+        *guess
+    } else {
+        let dep0 = (seq2.sqrt() - sy) / (3.0 * g + h0.max(0.0));
+        1.5 * dep0 / curve(ep0 + dep0).0
+    };
+    // safeguarded Newton on [lo, hi], f(lo) > 0 > f(hi) (Simo & Hughes 1998 Sec. 3.4:
+    // f is decreasing in dg; convex for linear hardening); ends with phi and r at dg
+    let (mut lo, mut hi) = (0.0, f64::INFINITY);
+    let mut last = None;
+    for _ in 0..100 {
+        let (f, df, phi, dphi, r) = eval(dg);
+        if f > 0.0 {
+            lo = dg;
+        } else {
+            hi = dg;
+        }
+        let mut next = if df < 0.0 { dg - f / df } else { f64::NAN };
+        if !(next > lo && next < hi) {
+            next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * dg.max(1e-300) };
+        }
+        if f.abs() <= 1e-16 * sy {
+            last = Some((phi, r));
+            break;
+        }
+        let d = next - dg;
+        if d.abs() <= 1e-6 * dg && next > lo && next < hi {
+            // quadratic convergence: the error of `next` is about the square of this
+            // correction (below 1e-12 relative); accept it without another residual,
+            // phi and r to first order in d (their error is of the same order)
+            dg = next;
+            let [r1, r2] = r;
+            last = Some((phi + dphi * d, [r1 - ce * r1 * r1 * d, r2 - 2.0 * g * r2 * r2 * d]));
+            break;
+        }
+        dg = next;
+    }
+    let (phi, [r1, r2]) = last.unwrap_or_else(|| {
+        let (_, _, phi, _, r) = eval(dg);
+        (phi, r)
+    });
+    *guess = dg;
+    let epn = ep0 + s23 * dg * phi;
+    let sum = (t[0] + t[1]) * r1;
+    let dif = (t[1] - t[0]) * r2;
+    let new = [0.5 * (sum - dif), 0.5 * (sum + dif), t[2] * r2];
+    let old = *sig;
+    *sig = new;
+    *ep = epn;
+    k.energy_product([old[0] + new[0], old[1] + new[1], old[2] + new[2]], [t[0] - new[0], t[1] - new[1], t[2] - new[2]])
 }
 
 /// Plane-stress elastic constants of a material.
@@ -435,6 +480,25 @@ pub struct ElasticConst {
     pub g: f64,
     /// E / (3 (1 - nu)): eigenvalue product of the pressure mode in the return map.
     pub ce: f64,
+    /// (1 - nu) / (4 E): [`ElasticConst::energy_product`] on `(s_xx + s_yy)`.
+    pub b_sum: f64,
+    /// (1 + nu) / (4 E): the same on `(s_yy - s_xx)` and `2 s_xy`.
+    pub b_dif: f64,
+}
+
+impl ElasticConst {
+    /// `x . C^-1 y / 2` for plane stresses x, y `[s_xx, s_yy, s_xy]`, in the eigenbasis of
+    /// C: `(1 - nu)/(4 E) S_x S_y + (1 + nu)/(4 E) (D_x D_y + 4 T_x T_y)` with
+    /// `S = s_xx + s_yy`, `D = s_yy - s_xx`, `T = s_xy`.
+    #[inline]
+    pub fn energy_product(&self, x: [f64; 3], y: [f64; 3]) -> f64 {
+        self.b_sum * (x[0] + x[1]) * (y[0] + y[1]) + self.b_dif * ((x[1] - x[0]) * (y[1] - y[0]) + 4.0 * x[2] * y[2])
+    }
+    /// Elastic energy density `sigma . C^-1 sigma / 2` of a plane stress.
+    #[inline]
+    pub fn energy_density(&self, s: [f64; 3]) -> f64 {
+        self.energy_product(s, s)
+    }
 }
 
 /// Von Mises equivalent of a plane stress `[s_xx, s_yy, s_xy]`.

@@ -1,9 +1,15 @@
-//! Structured mesh generators.
+//! Structured mesh generators: shell plates, hex boxes, rigid boxes (3D) and rigid
+//! rectangles (2D) whose surfaces are contact facets.
 
-use ditch_math::DVec3;
+use std::collections::HashMap;
+
+use ditch_math::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
+use crate::discrete::RigidBodySpec;
 use crate::error::FeError;
+use crate::frame2d::Frame2dBuilder;
+use crate::hex::FACES;
 use crate::model::{ModelBuilder, ShellSection};
 use crate::shell::Hourglass;
 
@@ -68,19 +74,38 @@ impl PlateMesh {
     }
     /// Add the nodes and shells to `b` with the given section; returns the first node id.
     pub fn add_to(&self, b: &mut ModelBuilder, section: usize) -> Result<usize, FeError> {
+        self.add_placed(b, section, false, |_, _, p| p)
+    }
+    /// Add the plate to `b` with node (i, j) at `place(i, j, position(i, j))` (a tilted,
+    /// curved or perturbed plate) and, if `triangles`, two 3-node shells per cell
+    /// (`[(i, j), (i+1, j), (i+1, j+1)]`, `[(i, j), (i+1, j+1), (i, j+1)]`) instead of one
+    /// quad; returns the first node id. Node and element ids as in [`PlateMesh::add_to`]
+    /// (triangles: cell (i, j) holds shells `2 (j nx + i)` and the next).
+    pub fn add_placed(
+        &self,
+        b: &mut ModelBuilder,
+        section: usize,
+        triangles: bool,
+        place: impl Fn(usize, usize, DVec3) -> DVec3,
+    ) -> Result<usize, FeError> {
         if self.nx == 0 || self.ny == 0 || !(self.lx > 0.0 && self.ly > 0.0) {
             return Err(FeError::Mesh(format!("plate mesh {}x{} of {} x {} m", self.nx, self.ny, self.lx, self.ly)));
         }
         let first = b.n_nodes();
         for j in 0..=self.ny {
             for i in 0..=self.nx {
-                b.add_node(self.position(i, j));
+                b.add_node(place(i, j, self.position(i, j)));
             }
         }
         for j in 0..self.ny {
             for i in 0..self.nx {
                 let n = |i, j| first + self.node(i, j);
-                b.add_shell([n(i, j), n(i + 1, j), n(i + 1, j + 1), n(i, j + 1)], section);
+                if triangles {
+                    b.add_triangle([n(i, j), n(i + 1, j), n(i + 1, j + 1)], section);
+                    b.add_triangle([n(i, j), n(i + 1, j + 1), n(i, j + 1)], section);
+                } else {
+                    b.add_shell([n(i, j), n(i + 1, j), n(i + 1, j + 1), n(i, j + 1)], section);
+                }
             }
         }
         Ok(first)
@@ -128,6 +153,16 @@ impl BoxMesh {
     }
     /// Add nodes and hexes with the given solid section; returns the first node id.
     pub fn add_to(&self, b: &mut ModelBuilder, section: usize) -> Result<usize, FeError> {
+        self.add_placed(b, section, |_, p| p)
+    }
+    /// [`BoxMesh::add_to`] with node (i, j, k) at `place([i, j, k], p)` instead of its
+    /// lattice position p (a distorted box).
+    pub fn add_placed(
+        &self,
+        b: &mut ModelBuilder,
+        section: usize,
+        place: impl Fn([usize; 3], DVec3) -> DVec3,
+    ) -> Result<usize, FeError> {
         if self.nx == 0 || self.ny == 0 || self.nz == 0 || self.size.iter().any(|s| !(*s > 0.0)) {
             return Err(FeError::Mesh(format!("box mesh {}x{}x{} of {:?} m", self.nx, self.ny, self.nz, self.size)));
         }
@@ -137,7 +172,7 @@ impl BoxMesh {
             for j in 0..=self.ny {
                 for i in 0..=self.nx {
                     let f = DVec3::new(i as f64 / self.nx as f64, j as f64 / self.ny as f64, k as f64 / self.nz as f64);
-                    b.add_node(o + f * DVec3::from_array(self.size));
+                    b.add_node(place([i, j, k], o + f * DVec3::from_array(self.size)));
                 }
             }
         }
@@ -162,6 +197,146 @@ impl BoxMesh {
             }
         }
         Ok(first)
+    }
+}
+
+/// A rigid closed box in 3D: the surface of `nx` x `ny` x `nz` quads per side
+/// direction (no elements), one rigid body of total mass `mass`, its faces contact
+/// facets with outward normals ([`ModelBuilder::add_rigid_face`]). Corner at
+/// `origin`; centre and inertia of a uniform solid box unless `inertia` is given.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBoxMesh {
+    /// Quads along x.
+    pub nx: usize,
+    /// Quads along y.
+    pub ny: usize,
+    /// Quads along z.
+    pub nz: usize,
+    /// Sides (m).
+    pub size: [f64; 3],
+    /// Corner (m).
+    #[serde(default)]
+    pub origin: [f64; 3],
+    /// Total mass (kg).
+    pub mass: f64,
+    /// Inertia tensor about the centre (kg m^2, row-major); default: uniform solid box.
+    #[serde(default)]
+    pub inertia: Option<[[f64; 3]; 3]>,
+}
+
+impl Default for RigidBoxMesh {
+    fn default() -> Self {
+        Self { nx: 4, ny: 4, nz: 4, size: [1.0; 3], origin: [0.0; 3], mass: 1.0, inertia: None }
+    }
+}
+
+impl RigidBoxMesh {
+    /// Add the surface nodes, the rigid body and its faces to `b`; returns the body
+    /// index and the node ids.
+    pub fn add_to(&self, b: &mut ModelBuilder) -> Result<(usize, Vec<usize>), FeError> {
+        let n = [self.nx, self.ny, self.nz];
+        if n.contains(&0) || self.size.iter().any(|s| !(*s > 0.0)) || !(self.mass > 0.0) {
+            return Err(FeError::Mesh(format!("rigid box {n:?} of {:?} m, mass {} kg", self.size, self.mass)));
+        }
+        let (o, l) = (DVec3::from_array(self.origin), DVec3::from_array(self.size));
+        // lattice points on the surface, in lattice order
+        let mut id: HashMap<[usize; 3], usize> = HashMap::new();
+        let mut nodes = Vec::new();
+        for k in 0..=n[2] {
+            for j in 0..=n[1] {
+                for i in 0..=n[0] {
+                    let p = [i, j, k];
+                    if (0..3).any(|d| p[d] == 0 || p[d] == n[d]) {
+                        let f = DVec3::new(i as f64 / n[0] as f64, j as f64 / n[1] as f64, k as f64 / n[2] as f64);
+                        let node = b.add_node(o + f * l);
+                        id.insert(p, node);
+                        nodes.push(node);
+                    }
+                }
+            }
+        }
+        let i0 = self.inertia.unwrap_or_else(|| {
+            let s = l * l * (self.mass / 12.0);
+            [[s.y + s.z, 0.0, 0.0], [0.0, s.x + s.z, 0.0], [0.0, 0.0, s.x + s.y]]
+        });
+        let body = b.add_rigid_body(RigidBodySpec {
+            nodes: nodes.clone(),
+            mass: Some(self.mass),
+            centre: Some((o + 0.5 * l).to_array()),
+            inertia: Some(i0),
+        });
+        // the boundary faces of the lattice's cells, as hex faces (outward normals);
+        // face f of a cell lies on the side (axis, low or high) of SIDES[f]
+        const SIDES: [(usize, bool); 6] = [(2, false), (2, true), (1, false), (0, true), (1, true), (0, false)];
+        let corner = |c: usize| [(c & 1) ^ ((c >> 1) & 1), (c >> 1) & 1, c >> 2];
+        for k in 0..n[2] {
+            for j in 0..n[1] {
+                for i in 0..n[0] {
+                    let cell = [i, j, k];
+                    for (f, &(axis, high)) in FACES.iter().zip(&SIDES) {
+                        if cell[axis] != if high { n[axis] - 1 } else { 0 } {
+                            continue;
+                        }
+                        let q = f.map(|c| {
+                            let d = corner(c);
+                            id[&[i + d[0], j + d[1], k + d[2]]]
+                        });
+                        b.add_rigid_face(body, q);
+                    }
+                }
+            }
+        }
+        Ok((body, nodes))
+    }
+}
+
+/// A rigid rectangle in 2D (x-z plane): a closed clockwise outline of `nx` segments
+/// along x and `nz` along z per side, one rigid body of total mass `mass`, its
+/// segments contact facets with outward normals
+/// ([`Frame2dBuilder::add_rigid_polyline`]). Corner at `origin`; centre and inertia of
+/// a uniform solid rectangle unless `inertia` is given.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidRectangleMesh {
+    /// Segments along x.
+    pub nx: usize,
+    /// Segments along z.
+    pub nz: usize,
+    /// Sides (x, z) (m).
+    pub size: [f64; 2],
+    /// Lower-left corner (x, z) (m).
+    #[serde(default)]
+    pub origin: [f64; 2],
+    /// Total mass (kg, per unit width in a plate-strip scene).
+    pub mass: f64,
+    /// Rotational inertia about the centre (kg m^2); default: uniform solid rectangle.
+    #[serde(default)]
+    pub inertia: Option<f64>,
+}
+
+impl Default for RigidRectangleMesh {
+    fn default() -> Self {
+        Self { nx: 4, nz: 4, size: [1.0; 2], origin: [0.0; 2], mass: 1.0, inertia: None }
+    }
+}
+
+impl RigidRectangleMesh {
+    /// Add the outline nodes, the rigid body and its segments to `b`; returns the body
+    /// index and the node ids (clockwise from the upper-left corner).
+    pub fn add_to(&self, b: &mut Frame2dBuilder) -> Result<(usize, Vec<usize>), FeError> {
+        if self.nx == 0 || self.nz == 0 || self.size.iter().any(|s| !(*s > 0.0)) {
+            return Err(FeError::Mesh(format!("rigid rectangle {}x{} of {:?} m", self.nx, self.nz, self.size)));
+        }
+        let (o, l) = (DVec2::from_array(self.origin), DVec2::from_array(self.size));
+        let corners = [o + DVec2::new(0.0, l.y), o + l, o + DVec2::new(l.x, 0.0), o];
+        let counts = [self.nx, self.nz, self.nx, self.nz];
+        let mut points = Vec::with_capacity(2 * (self.nx + self.nz));
+        for s in 0..4 {
+            let (a, c) = (corners[s], corners[(s + 1) % 4]);
+            points.extend((0..counts[s]).map(|i| a + (c - a) * (i as f64 / counts[s] as f64)));
+        }
+        b.add_rigid_polyline(&points, true, self.mass, self.inertia)
     }
 }
 

@@ -4,9 +4,10 @@ use ditch_math::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
 use crate::beam3d::{self, Beam3Const, BeamSection3d};
-use crate::discrete::{self, LinkSpec, Rigid, RigidBodySpec, SpringSpec};
+use crate::discrete::{self, LinkSpec, RigidBodySpec, SpringSpec};
 use crate::error::FeError;
 use crate::hex::{self, HexConst};
+use crate::integrator::{self, Clock, Explicit, Loads, NONE, Nodes, RigidBody, Space3, StepCoef, Sums};
 use crate::material::Material;
 use crate::shell::{self, Hourglass, MAX_IP, ShellConst, ShellStateMut};
 
@@ -47,13 +48,24 @@ pub struct ShellSection {
     pub hourglass: Hourglass,
 }
 
-/// Energies of a model (J). Balance: `kinetic + internal + hourglass + damping - external = initial kinetic`.
+/// Energies of a model (J), 2D or 3D. Balance:
+/// `kinetic + internal + hourglass + damping - external_work = initial_kinetic`.
+///
+/// `internal` is the work of the stresses (elastic strain energy plus plastic
+/// dissipation); `plastic` is the dissipated part of it, so the stored elastic energy
+/// is [`Energies::elastic`] `= internal - plastic`. The work of a contact on the
+/// structure therefore goes into `kinetic + elastic + plastic + hourglass + damping`
+/// (with no other loads, gravity or constraints): do not add `plastic` to `internal`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct Energies {
     /// Kinetic energy (translational and rotational) at the last step's time.
     pub kinetic: f64,
-    /// Internal (strain) energy, hourglass excluded.
+    /// Internal energy: work of the stresses, plastic dissipation included, hourglass excluded.
     pub internal: f64,
+    /// Plastic dissipation, the part of `internal` that the plastic flow dissipated
+    /// (per point: stress work of the increment minus the change of the elastic
+    /// energy `sigma . C^-1 sigma / 2`, on increments that yield).
+    pub plastic: f64,
     /// Hourglass energy.
     pub hourglass: f64,
     /// Work of the external forces, pressures and constraint reactions.
@@ -65,9 +77,14 @@ pub struct Energies {
 }
 
 impl Energies {
-    /// `kinetic + internal + hourglass + damping - external_work - initial_kinetic`.
+    /// `kinetic + internal + hourglass + damping - external_work - initial_kinetic`
+    /// (zero to round-off and the O(dt^2) of the integration).
     pub fn balance(&self) -> f64 {
         self.kinetic + self.internal + self.hourglass + self.damping - self.external_work - self.initial_kinetic
+    }
+    /// Stored elastic strain energy, `internal - plastic`.
+    pub fn elastic(&self) -> f64 {
+        self.internal - self.plastic
     }
 }
 
@@ -84,12 +101,11 @@ pub struct ModelBuilder {
     springs: Vec<SpringSpec>,
     links: Vec<LinkSpec>,
     rigids: Vec<RigidBodySpec>,
+    rigid_faces: Vec<(usize, [usize; 4])>,
     mass_scaling: Option<f64>,
     beam_sections: Vec<BeamSection3d>,
     beams: Vec<([usize; 2], usize, DVec3)>,
 }
-
-const NONE: u32 = u32::MAX;
 
 /// State of a 6-DOF link.
 #[derive(Clone, Debug)]
@@ -139,6 +155,15 @@ impl ModelBuilder {
     pub fn add_rigid_body(&mut self, r: RigidBodySpec) -> usize {
         self.rigids.push(r);
         self.rigids.len() - 1
+    }
+    /// Add a contact facet to rigid body `body`: a quad of its nodes (a triangle
+    /// repeats its last node), counter-clockwise seen from outside, so that its normal
+    /// `(x3 - x1) x (x4 - x2)` points out of the body (as hex faces). It is no element:
+    /// [`Model::outer_faces`] lists it after the shells and hex faces, with half
+    /// thickness 0 (a one-sided outer face). Returns its index among rigid facets.
+    pub fn add_rigid_face(&mut self, body: usize, nodes: [usize; 4]) -> usize {
+        self.rigid_faces.push((body, nodes));
+        self.rigid_faces.len() - 1
     }
     /// An empty builder.
     pub fn new() -> Self {
@@ -409,19 +434,16 @@ impl ModelBuilder {
                     why: format!("rigid body {bi}: singular inertia tensor (give `inertia`)"),
                 });
             }
-            rigid.push(Rigid {
-                nodes: r.nodes.iter().map(|&n| n as u32).collect(),
-                mass: mtot,
-                centre,
-                inertia0,
-                rot: DMat3::IDENTITY,
-                offsets: r.nodes.iter().map(|&n| self.nodes[n] - centre).collect(),
-                v: DVec3::ZERO,
-                w: DVec3::ZERO,
-                fixed: 0,
-                pres: 0,
-                vpres: [0.0; 6],
-            });
+            let nodes = r.nodes.iter().map(|&n| n as u32).collect();
+            rigid.push(RigidBody::<Space3>::new(nodes, mtot, centre, inertia0, DMat3::IDENTITY, &self.nodes));
+        }
+        let mut rigid_faces = Vec::with_capacity(self.rigid_faces.len());
+        for &(bi, f) in &self.rigid_faces {
+            integrator::check_rigid_facet(bi, &f, &rigid_of, rigid.len())?;
+            if f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || f[3] == f[0] || (f[3] == f[1] && f[3] != f[2]) {
+                return Err(FeError::BadNode { node: f[0], why: format!("rigid face {f:?}: repeated nodes") });
+            }
+            rigid_faces.push(f.map(|n| n as u32));
         }
         // discrete elements
         let n_el0 = ns + nh;
@@ -542,6 +564,9 @@ impl ModelBuilder {
             beam_sec.push(*si as u16);
             beam_e2.push(p.normalize());
         }
+        for body in &rigid {
+            integrator::rigid_shares(&body.nodes, body.mass, &mut mass);
+        }
         if let Some(n) = (0..nn).find(|&n| !used[n] || (rigid_of[n] == NONE && !(mass[n] > 0.0))) {
             return Err(FeError::UnusedNode { node: n });
         }
@@ -551,9 +576,6 @@ impl ModelBuilder {
             if inertia[n] == 0.0 {
                 fixed[n] |= dof::ROT;
                 inertia[n] = 1.0;
-            }
-            if mass[n] == 0.0 {
-                mass[n] = 1.0; // massless rigid-body node: moved by its body only
             }
         }
         let z3 = vec![DVec3::ZERO; nn];
@@ -606,18 +628,9 @@ impl ModelBuilder {
             links,
             rigid,
             rigid_of,
-            damping: 0.0,
+            rigid_faces,
             gravity: DVec3::ZERO,
-            dt_prev: 0.0,
-            time: 0.0,
-            steps: 0,
-            dt_stable: f64::INFINITY,
-            dt_element: 0,
-            dt_floor: 0.0,
-            energy: Energies::default(),
-            pend_ext: 0.0,
-            pend_damp: 0.0,
-            started: false,
+            clock: Clock::default(),
         };
         model.element_pass()?;
         Ok(model)
@@ -685,20 +698,11 @@ pub struct Model {
     spring_l0: Vec<f64>,
     spring_e: Vec<f64>,
     links: Vec<Link>,
-    rigid: Vec<Rigid>,
+    rigid: Vec<RigidBody<Space3>>,
     rigid_of: Vec<u32>,
-    damping: f64,
+    rigid_faces: Vec<[u32; 4]>,
     gravity: DVec3,
-    dt_prev: f64,
-    time: f64,
-    steps: u64,
-    dt_stable: f64,
-    dt_element: usize,
-    dt_floor: f64,
-    energy: Energies,
-    pend_ext: f64,
-    pend_damp: f64,
-    started: bool,
+    clock: Clock,
 }
 
 #[inline]
@@ -765,15 +769,15 @@ impl Model {
     }
     /// Simulated time.
     pub fn time(&self) -> f64 {
-        self.time
+        self.clock.time
     }
     /// Steps taken.
     pub fn steps(&self) -> u64 {
-        self.steps
+        self.clock.steps
     }
     /// Energies.
     pub fn energies(&self) -> Energies {
-        self.energy
+        self.clock.energy
     }
     /// Zero the external nodal forces and moments (call before adding the step's loads).
     pub fn clear_forces(&mut self) {
@@ -827,7 +831,7 @@ impl Model {
     /// new values take effect in the next velocity update (the stored v(n-1/2) is
     /// still needed by the stress update).
     fn apply_constraints_now(&mut self, n: usize) {
-        if self.started {
+        if self.clock.started {
             return;
         }
         for d in 0..3 {
@@ -849,29 +853,20 @@ impl Model {
     pub fn set_velocity(&mut self, node: usize, v: DVec3) {
         self.v[node] = v;
         self.apply_constraints_now(node);
-        if !self.started {
-            self.energy.initial_kinetic = self.kinetic_energy_now();
+        if !self.clock.started {
+            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
         }
     }
     /// Set the (initial) angular velocity of a node.
     pub fn set_angular_velocity(&mut self, node: usize, w: DVec3) {
         self.w[node] = w;
         self.apply_constraints_now(node);
-        if !self.started {
-            self.energy.initial_kinetic = self.kinetic_energy_now();
+        if !self.clock.started {
+            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
         }
     }
     fn kinetic_energy_now(&self) -> f64 {
-        let nodes: f64 = (0..self.x.len())
-            .filter(|&i| self.rigid_of[i] == NONE)
-            .map(|i| 0.5 * (self.mass[i] * self.v[i].length_squared() + self.inertia[i] * self.w[i].length_squared()))
-            .sum();
-        let bodies: f64 = self
-            .rigid
-            .iter()
-            .map(|r| 0.5 * (r.mass * r.v.length_squared() + r.w.dot(r.rot * r.inertia0 * r.rot.transpose() * r.w)))
-            .sum();
-        nodes + bodies
+        integrator::kinetic(&self.mass, &self.inertia, &self.v, &self.w, &self.rigid_of, &self.rigid)
     }
     /// Uniform pressure on a shell (positive pushes against its normal `r31 x r42`).
     pub fn set_pressure(&mut self, shell: usize, p: f64) {
@@ -922,6 +917,16 @@ impl Model {
     pub fn rigid_body_mass(&self, b: usize) -> f64 {
         self.rigid[b].mass
     }
+    /// Nodes of rigid body b.
+    pub fn rigid_body_nodes(&self, b: usize) -> Vec<usize> {
+        self.rigid[b].nodes.iter().map(|&n| n as usize).collect()
+    }
+    /// Force and moment about the centre on rigid body b in the last step: the sum of
+    /// the external nodal forces and moments (contact, loads) and of the element forces
+    /// of attached elements; gravity and constraint reactions excluded.
+    pub fn rigid_body_force(&self, b: usize) -> (DVec3, DVec3) {
+        self.rigid[b].force
+    }
     /// Fix DOFs of rigid body b (global axes, [`dof`] mask: translations of the centre, rotations).
     pub fn fix_rigid_body(&mut self, b: usize, mask: u8) {
         self.rigid[b].fixed |= mask;
@@ -941,8 +946,8 @@ impl Model {
             self.v[n] = v + w.cross(self.x[n] - r.centre);
             self.w[n] = w;
         }
-        if !self.started {
-            self.energy.initial_kinetic = self.kinetic_energy_now();
+        if !self.clock.started {
+            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
         }
     }
     /// Uniform acceleration of gravity (m/s^2), e.g. (0, 0, -9.81): a body force m g on
@@ -952,19 +957,19 @@ impl Model {
     }
     /// Mass-proportional damping coefficient alpha (1/s): force -alpha m v (dynamic relaxation).
     pub fn set_damping(&mut self, alpha: f64) {
-        self.damping = alpha;
+        self.clock.damping = alpha;
     }
     /// A stable step below `floor` makes [`Model::step`] fail with [`FeError::TimeStepBelowFloor`].
     pub fn set_dt_floor(&mut self, floor: f64) {
-        self.dt_floor = floor;
+        self.clock.dt_floor = floor;
     }
     /// Smallest element stable step of the current configuration (no safety factor).
     pub fn stable_dt(&self) -> f64 {
-        self.dt_stable
+        self.clock.dt_stable
     }
     /// Element controlling [`Model::stable_dt`].
     pub fn stable_dt_element(&self) -> usize {
-        self.dt_element
+        self.clock.dt_element
     }
     /// Nodes of shell e.
     pub fn shell_nodes(&self, e: usize) -> [usize; 4] {
@@ -1019,11 +1024,22 @@ impl Model {
     pub fn hex_stress(&self, h: usize) -> [f64; 6] {
         self.hex_sig[h]
     }
-    /// Outer faces for contact: every shell (its 4 nodes, normal `r31 x r42`) and every
-    /// hex face not shared by two hexes (nodes ordered with an outward normal).
+    /// Outer faces for contact: every shell (its 4 nodes, normal `r31 x r42`; a
+    /// mid-surface), every hex face not shared by two hexes and every rigid-body face
+    /// ([`ModelBuilder::add_rigid_face`]), the last two with nodes ordered so that the
+    /// normal points out of the solid; in this order. Half thicknesses:
+    /// [`Model::outer_faces_half_thickness`].
     pub fn outer_faces(&self) -> Vec<[usize; 4]> {
         let mut out: Vec<[usize; 4]> = (0..self.n_shells()).map(|e| self.shell_nodes(e)).collect();
         out.extend(hex::boundary_faces(&self.hex_nodes));
+        out.extend(self.rigid_faces.iter().map(|f| f.map(|n| n as usize)));
+        out
+    }
+    /// Half thickness of each face of [`Model::outer_faces`], same order: half the
+    /// shell thickness for shells, 0 for hex and rigid-body faces.
+    pub fn outer_faces_half_thickness(&self) -> Vec<f64> {
+        let mut out: Vec<f64> = (0..self.n_shells()).map(|e| 0.5 * self.shell_thickness(e)).collect();
+        out.resize(self.outer_faces().len(), 0.0);
         out
     }
     /// Materials in use.
@@ -1034,11 +1050,12 @@ impl Model {
     /// Internal forces of every element at the current configuration; updates the
     /// element state with the strain increments of the last step (`dt_prev`).
     fn element_pass(&mut self) -> Result<(), FeError> {
-        let dt = self.dt_prev;
+        let dt = self.clock.dt_prev;
         self.f_int.iter_mut().for_each(|f| *f = DVec3::ZERO);
         self.m_int.iter_mut().for_each(|f| *f = DVec3::ZERO);
         self.f_load.iter_mut().for_each(|f| *f = DVec3::ZERO);
         let mut de_int = 0.0;
+        let mut de_pl = 0.0;
         let mut de_hg = 0.0;
         let mut dt_min = f64::INFINITY;
         let mut dt_el = 0;
@@ -1062,8 +1079,8 @@ impl Model {
             };
             let out = shell::bt_shell(&x, &v, &w, dt, sc, mat, st).ok_or(FeError::ElementInverted {
                 element: e,
-                step: self.steps,
-                time: self.time,
+                step: self.clock.steps,
+                time: self.clock.time,
             })?;
             for i in 0..4 {
                 let n = nd[i] as usize;
@@ -1078,6 +1095,7 @@ impl Model {
                 }
             }
             de_int += out.de_int;
+            de_pl += out.de_pl;
             de_hg += out.de_hg;
             let out_dt = out.dt * self.shell_dt_scale[e];
             if out_dt < dt_min {
@@ -1093,7 +1111,7 @@ impl Model {
             let v = nd.map(|n| self.v[n as usize]);
             let hc = &self.hex_const[s];
             let out = hex::hex8(&x, &v, dt, hc, &mut self.hex_sig[h], &mut self.hex_hg[h])
-                .ok_or(FeError::ElementInverted { element: ns + h, step: self.steps, time: self.time })?;
+                .ok_or(FeError::ElementInverted { element: ns + h, step: self.clock.steps, time: self.clock.time })?;
             for i in 0..8 {
                 self.f_int[nd[i] as usize] += out.f[i];
             }
@@ -1163,7 +1181,11 @@ impl Model {
                 bc,
                 &mut self.beam_res[b],
             )
-            .ok_or(FeError::ElementInverted { element: id, step: self.steps, time: self.time })?;
+            .ok_or(FeError::ElementInverted {
+                element: id,
+                step: self.clock.steps,
+                time: self.clock.time,
+            })?;
             self.f_int[a] += out.f[0];
             self.f_int[c] += out.f[1];
             self.m_int[a] += out.m[0];
@@ -1175,10 +1197,11 @@ impl Model {
             }
             id += 1;
         }
-        self.energy.internal += de_int;
-        self.energy.hourglass += de_hg;
-        self.dt_stable = dt_min;
-        self.dt_element = dt_el;
+        self.clock.energy.internal += de_int;
+        self.clock.energy.plastic += de_pl;
+        self.clock.energy.hourglass += de_hg;
+        self.clock.dt_stable = dt_min;
+        self.clock.dt_element = dt_el;
         Ok(())
     }
 
@@ -1189,142 +1212,7 @@ impl Model {
     /// fixed and prescribed DOFs applied to v(n+1/2). Mass-proportional damping, when
     /// set, is applied at the midpoint: `(1 + a dt/2) v+ = (1 - a dt/2) v- + dt F/m`.
     pub fn step(&mut self, dt: f64) -> Result<(), FeError> {
-        if self.started {
-            if let Err(e) = self.element_pass() {
-                // back to the last configuration in which every element was valid
-                // (stresses of the elements before the failing one hold one more increment)
-                if self.x_prev.len() == self.x.len() {
-                    self.x.clone_from(&self.x_prev);
-                }
-                return Err(e);
-            }
-        }
-        if self.dt_stable < self.dt_floor {
-            return Err(FeError::TimeStepBelowFloor {
-                element: self.dt_element,
-                dt: self.dt_stable,
-                floor: self.dt_floor,
-            });
-        }
-        self.started = true;
-        let a = self.damping;
-        let c1 = 1.0 - 0.5 * a * dt;
-        let c2 = 1.0 / (1.0 + 0.5 * a * dt);
-        let dtp = self.dt_prev;
-        let (mut ke, mut wext_old, mut wext_new, mut dmp) = (0.0, 0.0, 0.0, 0.0);
-        for body in self.rigid.iter_mut() {
-            let (mut fe, mut fi, mut me, mut mi) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
-            for &n in &body.nodes {
-                let n = n as usize;
-                let r = self.x[n] - body.centre;
-                let f_e = self.f_ext[n] + self.f_load[n];
-                fe += f_e;
-                fi += self.f_int[n];
-                me += r.cross(f_e) + self.m_ext[n];
-                mi += r.cross(self.f_int[n]) + self.m_int[n];
-            }
-            fe += self.gravity * body.mass;
-            let ig = body.rot * body.inertia0 * body.rot.transpose();
-            let igi = ig.inverse();
-            let (vo, wo) = (body.v, body.w);
-            let vf = (vo * c1 + (fe - fi) * (dt / body.mass)) * c2;
-            let wf = (wo * c1 + igi * (me - mi - wo.cross(ig * wo)) * dt) * c2;
-            let (mut vn, mut wn) = (vf, wf);
-            for d in 0..3 {
-                if bit(body.fixed, d) {
-                    vn[d] = 0.0;
-                } else if bit(body.pres, d) {
-                    vn[d] = body.vpres[d];
-                }
-                if bit(body.fixed, d + 3) {
-                    wn[d] = 0.0;
-                } else if bit(body.pres, d + 3) {
-                    wn[d] = body.vpres[d + 3];
-                }
-            }
-            let rf = (vn - vf) * (body.mass / (dt * c2));
-            let rm = ig * (wn - wf) * (1.0 / (dt * c2));
-            let ff = fe + rf;
-            let mf = me + rm;
-            wext_old += 0.5 * dtp * (ff.dot(vo) + mf.dot(wo));
-            wext_new += 0.5 * dt * (ff.dot(vn) + mf.dot(wn));
-            ke += 0.5 * (body.mass * vo.dot(vn) + wo.dot(ig * wn));
-            if a != 0.0 {
-                let va = (vo + vn) * 0.5;
-                let wa = (wo + wn) * 0.5;
-                dmp += a * dt * (body.mass * va.length_squared() + wa.dot(ig * wa));
-            }
-            body.v = vn;
-            body.w = wn;
-            body.centre += vn * dt;
-            body.rot = discrete::exp_so3(wn * dt) * body.rot;
-            for (k, &n) in body.nodes.iter().enumerate() {
-                let n = n as usize;
-                let xn = body.centre + body.rot * body.offsets[k];
-                self.v[n] = (xn - self.x[n]) / dt;
-                self.w[n] = wn;
-                self.x_prev[n] = self.x[n];
-                self.x[n] = xn;
-            }
-        }
-        for i in 0..self.x.len() {
-            if self.rigid_of[i] != NONE {
-                continue;
-            }
-            let m = self.mass[i];
-            let j = self.inertia[i];
-            let fe = self.f_ext[i] + self.f_load[i] + self.gravity * m;
-            let me = self.m_ext[i];
-            let ft = fe - self.f_int[i];
-            let mt = me - self.m_int[i];
-            let vo = self.v[i];
-            let wo = self.w[i];
-            let vf = (vo * c1 + ft * (dt / m)) * c2;
-            let wf = (wo * c1 + mt * (dt / j)) * c2;
-            let mut vn = vf;
-            let mut wn = wf;
-            let (fx, pr) = (self.fixed[i], self.pres[i]);
-            if fx | pr != 0 {
-                for d in 0..3 {
-                    if bit(fx, d) {
-                        vn[d] = 0.0;
-                    } else if bit(pr, d) {
-                        vn[d] = self.vpres[i][d];
-                    }
-                    if bit(fx, d + 3) {
-                        wn[d] = 0.0;
-                    } else if bit(pr, d + 3) {
-                        wn[d] = self.vpres[i][d + 3];
-                    }
-                }
-            }
-            // reactions of the constraints: (vn - vf) m (1 + a dt / 2) / dt
-            let rf = (vn - vf) * (m / (dt * c2));
-            let rm = (wn - wf) * (j / (dt * c2));
-            let ff = fe + rf;
-            let mf = me + rm;
-            wext_old += 0.5 * dtp * (ff.dot(vo) + mf.dot(wo));
-            wext_new += 0.5 * dt * (ff.dot(vn) + mf.dot(wn));
-            ke += 0.5 * (m * vo.dot(vn) + j * wo.dot(wn));
-            if a != 0.0 {
-                let va = (vo + vn) * 0.5;
-                let wa = (wo + wn) * 0.5;
-                dmp += a * dt * (m * va.length_squared() + j * wa.length_squared());
-            }
-            self.v[i] = vn;
-            self.w[i] = wn;
-            self.x_prev[i] = self.x[i];
-            self.x[i] += vn * dt;
-        }
-        self.energy.kinetic = ke;
-        self.energy.external_work += self.pend_ext + wext_old;
-        self.pend_ext = wext_new;
-        self.energy.damping += self.pend_damp + 0.5 * dmp;
-        self.pend_damp = 0.5 * dmp;
-        self.dt_prev = dt;
-        self.time += dt;
-        self.steps += 1;
-        Ok(())
+        integrator::step(self, dt)
     }
 
     /// Only the element pass: stress update with the stored velocities over `dt` and
@@ -1332,7 +1220,7 @@ impl Model {
     /// benchmarks and for drivers that need the forces without advancing; calling it
     /// between steps counts the increment twice in the stress and energies.
     pub fn update_internal_forces(&mut self, dt: f64) -> Result<(), FeError> {
-        self.dt_prev = dt;
+        self.clock.dt_prev = dt;
         self.element_pass()
     }
 
@@ -1498,5 +1386,33 @@ impl Model {
     /// External forces currently applied.
     pub(crate) fn external_forces(&self) -> (&[DVec3], &[DVec3]) {
         (&self.f_ext, &self.m_ext)
+    }
+}
+
+impl Explicit for Model {
+    fn clock(&mut self) -> &mut Clock {
+        &mut self.clock
+    }
+    fn element_pass(&mut self) -> Result<(), FeError> {
+        Model::element_pass(self)
+    }
+    fn restore_positions(&mut self) {
+        self.x.clone_from(&self.x_prev);
+    }
+    fn advance(&mut self, c: &StepCoef) -> Sums {
+        let mut sums = Sums::default();
+        let mut nd = Nodes::<Space3> { x: &mut self.x, x_prev: &mut self.x_prev, v: &mut self.v, w: &mut self.w };
+        let (f_ext, f_load) = (&self.f_ext, &self.f_load);
+        let ld = Loads::<Space3, _> {
+            ext: |i: usize| f_ext[i] + f_load[i],
+            m_ext: &self.m_ext,
+            f_int: &self.f_int,
+            m_int: &self.m_int,
+            gravity: self.gravity,
+        };
+        integrator::advance_bodies(c, &mut self.rigid, &mut nd, &ld, &mut sums);
+        let cons = (&self.fixed[..], &self.pres[..], &self.vpres[..]);
+        integrator::advance_nodes(c, &mut nd, &ld, &self.mass, &self.inertia, cons, &self.rigid_of, &mut sums);
+        sums
     }
 }

@@ -127,7 +127,7 @@ pub(crate) struct QuadGeom {
 
 /// Frame, local coordinates, area and B of a quad; `None` if degenerate, non-convex
 /// or folded (a corner Jacobian <= 0).
-#[inline]
+#[inline(always)]
 pub(crate) fn quad_geom(x: &[DVec3; 4]) -> Option<QuadGeom> {
     let r31 = x[2] - x[0];
     let r42 = x[3] - x[1];
@@ -210,6 +210,7 @@ pub(crate) struct ShellOut {
     pub f: [DVec3; 4],
     pub m: [DVec3; 4],
     pub de_int: f64,
+    pub de_pl: f64,
     pub de_hg: f64,
     pub dt: f64,
     pub area: f64,
@@ -316,16 +317,18 @@ pub(crate) fn bt_core(
         for (acc, r) in st.strain.iter_mut().zip([dxx, dyy, gxy, kxx, kyy, kxy]) {
             *acc += dt * r;
         }
-        // through-thickness stress update
-        let mut de_int = 0.0;
+        // through-thickness stress update and plastic dissipation
+        let (mut de_int, mut de_pl) = (0.0, 0.0);
         for k in 0..sc.nip {
             let z = sc.z[k];
             let de = [dt * (dxx + z * kxx), dt * (dyy + z * kyy), dt * (gxy + z * kxy)];
             let old = st.sig[k];
-            mat.plane_stress_update_g(&sc.k, &mut st.sig[k], &mut st.ep[k], de, &mut st.dg[k]);
+            let dp = mat.plane_stress_update_g(&sc.k, &mut st.sig[k], &mut st.ep[k], de, &mut st.dg[k]);
             let s = st.sig[k];
             de_int += sc.wz[k] * 0.5 * ((old[0] + s[0]) * de[0] + (old[1] + s[1]) * de[1] + (old[2] + s[2]) * de[2]);
+            de_pl += sc.wz[k] * dp;
         }
+        out.de_pl = de_pl * gm.area;
         let told = *st.tau;
         st.tau[0] += ks * g * dt * gxz;
         st.tau[1] += ks * g * dt * gyz;

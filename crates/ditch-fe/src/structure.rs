@@ -4,6 +4,7 @@
 use ditch_math::{DVec2, DVec3, Segment, Vector};
 
 use crate::error::FeError;
+use crate::fields::FieldFrame;
 use crate::frame2d::Frame2d;
 use crate::model::{Energies, Model};
 
@@ -37,6 +38,26 @@ pub trait Structure {
     /// Outer surface for contact: node ids of each facet (2 for a segment in 2D; 4 for a
     /// quad in 3D, a triangle repeats its last node).
     fn surface(&self) -> Vec<Vec<usize>>;
+    /// Half thickness of each facet of [`Structure::surface`], same order.
+    ///
+    /// `h > 0`: the facet is a mid-surface (a shell, a 2D beam or plate strip: half the
+    /// shell thickness or section depth); its material lies on both sides, so a contact
+    /// treats it as two-sided, at distance h from the facet. `h = 0`: a one-sided outer
+    /// face (a hex face, a rigid-body facet) whose normal points out of the solid: for a
+    /// segment [`Segment::normal`] (to the left of a -> b), for a quad
+    /// `(x3 - x1) x (x4 - x2)` (counter-clockwise seen from outside).
+    fn surface_half_thickness(&self) -> Vec<f64>;
+    /// Uniform acceleration of gravity (m/s^2): a body force m g on every node and
+    /// rigid body, counted in the external work.
+    fn set_gravity(&mut self, g: Self::V);
+    /// Displacement of node i from its initial position.
+    fn node_displacement(&self, i: usize) -> Self::V;
+    /// Mesh and results for output ([`FieldFrame`]).
+    fn fields(&self) -> FieldFrame;
+    /// What strain gauges bonded on the outer and inner surfaces of element `cell` (a cell
+    /// of [`Structure::fields`]) read along its first axis (the beam axis in 2D, the
+    /// element frame's x in 3D); 0 for cells without surfaces (hexes, rigid facets).
+    fn gauge_strains(&self, cell: usize) -> [f64; 2];
 }
 
 impl Structure for Model {
@@ -73,6 +94,26 @@ impl Structure for Model {
     }
     fn surface(&self) -> Vec<Vec<usize>> {
         self.outer_faces().into_iter().map(|f| f.to_vec()).collect()
+    }
+    fn surface_half_thickness(&self) -> Vec<f64> {
+        self.outer_faces_half_thickness()
+    }
+    fn set_gravity(&mut self, g: DVec3) {
+        Model::set_gravity(self, g)
+    }
+    fn node_displacement(&self, i: usize) -> DVec3 {
+        self.displacement(i)
+    }
+    fn fields(&self) -> FieldFrame {
+        Model::fields(self)
+    }
+    fn gauge_strains(&self, cell: usize) -> [f64; 2] {
+        if cell < self.n_shells() {
+            let t = 0.5 * self.shell_thickness(cell);
+            [self.shell_strain(cell, t)[0], self.shell_strain(cell, -t)[0]]
+        } else {
+            [0.0; 2]
+        }
     }
 }
 
@@ -111,11 +152,31 @@ impl Structure for Frame2d {
     fn surface(&self) -> Vec<Vec<usize>> {
         self.segments().into_iter().map(|s| s.to_vec()).collect()
     }
+    fn surface_half_thickness(&self) -> Vec<f64> {
+        self.segments_half_thickness()
+    }
+    fn set_gravity(&mut self, g: DVec2) {
+        Frame2d::set_gravity(self, g)
+    }
+    fn node_displacement(&self, i: usize) -> DVec2 {
+        self.displacement(i)
+    }
+    fn fields(&self) -> FieldFrame {
+        Frame2d::fields(self)
+    }
+    fn gauge_strains(&self, cell: usize) -> [f64; 2] {
+        if cell < self.n_beams() {
+            self.surface_strains(cell)
+        } else {
+            [0.0; 2]
+        }
+    }
 }
 
-/// The segments of a 2D structure as geometry (for a contact that wants plain shapes).
+/// The contact segments of a 2D structure (beams, then rigid-body segments) as
+/// geometry (for a contact that wants plain shapes).
 pub fn segments_geometry(f: &Frame2d) -> Vec<Segment> {
-    (0..f.n_beams()).map(|e| f.segment(e)).collect()
+    (0..f.n_segments()).map(|i| f.segment(i)).collect()
 }
 
 #[cfg(test)]

@@ -139,20 +139,8 @@ fn rigid_rotation_90_degrees_gives_no_strain() {
         hourglass: Hourglass::Stiffness(0.1),
     });
     let tilt = DMat3::from_rotation_x(0.3);
-    for j in 0..=mesh.ny {
-        for i in 0..=mesh.nx {
-            let mut p = mesh.position(i, j);
-            if i == 1 && j == 1 {
-                p += DVec3::new(0.017, -0.011, 0.0);
-            }
-            b.add_node(tilt * p);
-        }
-    }
-    for j in 0..mesh.ny {
-        for i in 0..mesh.nx {
-            b.add_shell([mesh.node(i, j), mesh.node(i + 1, j), mesh.node(i + 1, j + 1), mesh.node(i, j + 1)], s);
-        }
-    }
+    let shift = |i, j| if (i, j) == (1, 1) { DVec3::new(0.017, -0.011, 0.0) } else { DVec3::ZERO };
+    mesh.add_placed(&mut b, s, false, |i, j, p| tilt * (p + shift(i, j))).unwrap();
     let mut m = b.build().unwrap();
     let x0: Vec<DVec3> = m.positions().to_vec();
     let axis = DVec3::new(0.2, 1.0, 0.4).normalize();
@@ -444,40 +432,9 @@ fn box_model(material: Material, perturb: bool) -> (Model, BoxMesh) {
     let name = material.name.clone();
     b.add_material(material);
     let s = b.add_solid_section(&name, Hourglass::Stiffness(0.05));
-    bm.add_to(&mut b, s).unwrap();
-    if perturb {
-        // move the centre node: irregular hexes
-        let c = bm.node(1, 1, 1);
-        let mut b2 = ModelBuilder::new();
-        for n in 0..b.n_nodes() {
-            let p = b.node(n) + if n == c { DVec3::new(0.013, -0.021, 0.017) } else { DVec3::ZERO };
-            b2.add_node(p);
-        }
-        let mut m = b2;
-        m.add_material(Material::elastic("solid", 7850.0, 210e9, 0.3));
-        let s = m.add_solid_section("solid", Hourglass::Stiffness(0.05));
-        for k in 0..2 {
-            for j in 0..2 {
-                for i in 0..2 {
-                    let n = |a: usize, bb: usize, cc: usize| bm.node(i + a, j + bb, k + cc);
-                    m.add_hex(
-                        [
-                            n(0, 0, 0),
-                            n(1, 0, 0),
-                            n(1, 1, 0),
-                            n(0, 1, 0),
-                            n(0, 0, 1),
-                            n(1, 0, 1),
-                            n(1, 1, 1),
-                            n(0, 1, 1),
-                        ],
-                        s,
-                    );
-                }
-            }
-        }
-        return (m.build().unwrap(), bm);
-    }
+    // perturbed: the centre node moved, irregular hexes
+    let shift = DVec3::new(0.013, -0.021, 0.017);
+    bm.add_placed(&mut b, s, |ijk, p| if perturb && ijk == [1, 1, 1] { p + shift } else { p }).unwrap();
     (b.build().unwrap(), bm)
 }
 
@@ -768,18 +725,7 @@ fn tri_clamped(nel: usize) -> f64 {
         material: "plate".into(),
         hourglass: Hourglass::Stiffness(0.05),
     });
-    for j in 0..=nel {
-        for i in 0..=nel {
-            b.add_node(mesh.position(i, j));
-        }
-    }
-    for j in 0..nel {
-        for i in 0..nel {
-            let n = |a: usize, c: usize| mesh.node(i + a, j + c);
-            b.add_triangle([n(0, 0), n(1, 0), n(1, 1)], s);
-            b.add_triangle([n(0, 0), n(1, 1), n(0, 1)], s);
-        }
-    }
+    mesh.add_placed(&mut b, s, true, |_, _, p| p).unwrap();
     let mut m = b.build().unwrap();
     for n in 0..m.n_nodes() {
         m.fix(n, dof::RZ);
@@ -1050,4 +996,80 @@ fn clamped_plate_first_yield_explicit_ramp() {
         lin / z
     );
     assert!((q_first / q_theory / (lin / z) - 1.0).abs() < 0.05);
+}
+
+#[test]
+fn plastic_dissipation_is_the_stress_work_less_the_elastic_energy() {
+    // 2D bar, perfectly plastic, stretched to 2.5 x the yield strain and unloaded
+    let sy = 250e6;
+    let mut b = Frame2dBuilder::new();
+    b.add_material(Material::j2("pp", 7850.0, 210e9, 0.3, Hardening::Linear { yield_stress: sy, modulus: 0.0 }));
+    let s = b.add_section(BeamSection2d {
+        thickness: 0.01,
+        width: 0.01,
+        integration_points: 3,
+        material: "pp".into(),
+        kind: BeamKind::Beam,
+    });
+    let ids = b.add_line(DVec2::ZERO, DVec2::new(1.0, 0.0), 1, s);
+    let mut f = b.build().unwrap();
+    f.fix(ids[0], dof2::ALL);
+    f.fix(ids[1], dof2::Z | dof2::R);
+    let (area, young, dt) = (1e-4, 210e9, 1e-3);
+    let stored = |f: &ditch_fe::Frame2d| f.fibre_stress(0, 0).powi(2) * area / (2.0 * young);
+    for (rate, steps) in [(1e-3, 3000), (-1e-3, 1000)] {
+        f.prescribe_velocity(ids[1], 0, rate).unwrap();
+        for _ in 0..steps {
+            f.step(dt).unwrap();
+        }
+        let e = f.energies();
+        let ep = f.fibre_plastic_strain(0, 0);
+        println!(
+            "bar: internal {:.6e} J, plastic {:.6e} (s_y ep A L = {:.6e}), elastic {:.6e} (s^2 A L / 2E = {:.6e})",
+            e.internal,
+            e.plastic,
+            sy * ep * area,
+            e.elastic(),
+            stored(&f)
+        );
+        assert!(ep > 1e-3);
+        assert!((e.plastic / (sy * ep * area) - 1.0).abs() < 1e-6);
+        assert!((e.elastic() - stored(&f)).abs() < 1e-9 * e.internal);
+    }
+    // shell membrane under an isochoric strain path (area kept): elastic energy t A psi(sigma)
+    let mesh = PlateMesh { nx: 1, ny: 1, lx: 0.1, ly: 0.1, ..Default::default() };
+    let mut m = mesh.builder(0.002, 3, "al2024_t3").unwrap().build().unwrap();
+    let l = DMat3::from_cols(DVec3::new(1.0, 0.2, 0.0), DVec3::new(0.2, -1.0, 0.0), DVec3::ZERO);
+    for n in 0..m.n_nodes() {
+        m.fix(n, dof::Z | dof::ROT);
+    }
+    for _ in 0..1000 {
+        for n in 0..m.n_nodes() {
+            let v = l * m.position(n);
+            m.prescribe_velocity(n, 0, v.x).unwrap();
+            m.prescribe_velocity(n, 1, v.y).unwrap();
+        }
+        m.step(1e-5).unwrap();
+    }
+    m.step(1e-5).unwrap();
+    let e = m.energies();
+    let psi = Material::preset("al2024_t3").unwrap().constants().energy_density(m.shell_stress(0, 0));
+    let want = psi * 0.002 * 0.01;
+    println!(
+        "shell: internal {:.6e} J, plastic {:.6e}, elastic {:.6e} vs t A psi {want:.6e}",
+        e.internal,
+        e.plastic,
+        e.elastic()
+    );
+    assert!(m.shell_plastic_strain(0, 0) > 0.001 && e.plastic > 0.5 * e.internal);
+    assert!((e.elastic() / want - 1.0).abs() < 1e-3);
+    // elastic material: no dissipation
+    let mesh = PlateMesh { nx: 4, ny: 4, ..Default::default() };
+    let mut m = mesh.builder(0.002, 3, "al2024_t3_elastic").unwrap().build().unwrap();
+    for n in mesh.edge_nodes() {
+        m.fix(n, dof::ALL);
+    }
+    m.add_force(mesh.node(2, 2), DVec3::new(0.0, 0.0, -10.0));
+    m.run_steps(200, 0.9).unwrap();
+    assert!(m.energies().internal > 0.0 && m.energies().plastic == 0.0);
 }
