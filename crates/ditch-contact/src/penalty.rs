@@ -4,6 +4,8 @@ use ditch_math::{Face, Vector};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::grid::FaceGrid;
+
 /// Contact numerics.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -115,138 +117,18 @@ pub struct Contact<V> {
     pub params: ContactParams,
     c_ref: f64,
     hits: Vec<Option<Hit<V>>>,
-    // bucket grid over the faces' inflated bounding boxes
-    origin: V,
-    cell: f64,
-    dims: [usize; 3],
-    start: Vec<u32>,
-    items: Vec<u32>,
-    // scratch of the bucket build, reused so that a step allocates nothing once warm
-    boxes: Vec<(V, V)>,
-    ranges: Vec<[(usize, usize); 3]>,
-    fill: Vec<u32>,
+    grid: FaceGrid<V>,
 }
 
 impl<V: Vector> Contact<V> {
     /// A contact with reference sound speed `c_ref` [m/s] for the stiffness rule.
     pub fn new(params: ContactParams, c_ref: f64) -> Self {
-        Self {
-            params,
-            c_ref,
-            hits: Vec::new(),
-            origin: V::ZERO,
-            cell: 1.0,
-            dims: [1; 3],
-            start: Vec::new(),
-            items: Vec::new(),
-            boxes: Vec::new(),
-            ranges: Vec::new(),
-            fill: Vec::new(),
-        }
+        Self { params, c_ref, hits: Vec::new(), grid: FaceGrid::new() }
     }
 
     /// Largest stable step of the penalty springs [s] (half the undamped limit 2/omega).
     pub fn stable_dt(&self) -> f64 {
         self.params.thickness / (self.params.kappa.sqrt() * self.c_ref)
-    }
-
-    fn cell_of(&self, x: V) -> Option<usize> {
-        let mut idx = 0;
-        let mut stride = 1;
-        for a in 0..V::DIM {
-            let c = ((x[a] - self.origin[a]) / self.cell).floor();
-            if c < 0.0 || c >= self.dims[a] as f64 {
-                return None;
-            }
-            idx += c as usize * stride;
-            stride *= self.dims[a];
-        }
-        Some(idx)
-    }
-
-    /// Bucket the faces: every cell their box, grown by the contact reach, overlaps.
-    fn build_buckets(&mut self, s: &MasterSurface<V>, t: f64) {
-        let reach_of = |k: usize| t + s.face_half_thickness(k);
-        let reach = (0..s.faces.len()).map(reach_of).fold(t, f64::max);
-        let mut boxes = std::mem::take(&mut self.boxes);
-        boxes.clear();
-        boxes.extend((0..s.faces.len()).map(|k| {
-            let f = s.face(k);
-            let (mut lo, mut hi) = (f.vertex(0), f.vertex(0));
-            for v in 1..<V::Face as Face<V>>::NV {
-                lo = lo.min_c(f.vertex(v));
-                hi = hi.max_c(f.vertex(v));
-            }
-            let mut e = V::ZERO;
-            for a in 0..V::DIM {
-                e[a] = reach_of(k);
-            }
-            (lo - e, hi + e)
-        }));
-        let (mut lo, mut hi) = boxes.first().copied().unwrap_or((V::ZERO, V::ZERO));
-        for &(a, b) in &boxes {
-            lo = lo.min_c(a);
-            hi = hi.max_c(b);
-        }
-        // Cells about the size of a face's reach box, but no more than ~1e6 of them.
-        let mut cell = (2.0 * reach).max(1e-12);
-        let ext = hi - lo;
-        loop {
-            let n: f64 = (0..V::DIM).map(|a| (ext[a] / cell).ceil().max(1.0)).product();
-            if n <= 1e6 {
-                break;
-            }
-            cell *= 2.0;
-        }
-        self.origin = lo;
-        self.cell = cell;
-        self.dims = [1; 3];
-        for a in 0..V::DIM {
-            self.dims[a] = (ext[a] / cell).ceil().max(1.0) as usize;
-        }
-        let ncell: usize = self.dims.iter().product();
-        self.start.clear();
-        self.start.resize(ncell + 1, 0);
-        self.items.clear();
-        // count, then fill (two passes over the same cell ranges)
-        let mut ranges = std::mem::take(&mut self.ranges);
-        ranges.clear();
-        for &(a, b) in &boxes {
-            let mut r = [(0usize, 0usize); 3];
-            for d in 0..V::DIM {
-                let i0 = ((a[d] - lo[d]) / cell).floor().max(0.0) as usize;
-                let i1 = (((b[d] - lo[d]) / cell).floor() as usize).min(self.dims[d] - 1);
-                r[d] = (i0, i1);
-            }
-            ranges.push(r);
-        }
-        let for_cells = |r: &[(usize, usize); 3], dims: &[usize; 3], f: &mut dyn FnMut(usize)| {
-            let (z0, z1) = if V::DIM == 3 { r[2] } else { (0, 0) };
-            for z in z0..=z1 {
-                for y in r[1].0..=r[1].1 {
-                    for x in r[0].0..=r[0].1 {
-                        f(x + dims[0] * (y + dims[1] * z));
-                    }
-                }
-            }
-        };
-        for r in &ranges {
-            for_cells(r, &self.dims, &mut |c| self.start[c + 1] += 1);
-        }
-        for c in 0..ncell {
-            self.start[c + 1] += self.start[c];
-        }
-        self.items.resize(self.start[ncell] as usize, 0);
-        let mut fill = std::mem::take(&mut self.fill);
-        fill.clear();
-        fill.extend_from_slice(&self.start);
-        for (k, r) in ranges.iter().enumerate() {
-            for_cells(r, &self.dims, &mut |c| {
-                self.items[fill[c] as usize] = k as u32;
-                fill[c] += 1;
-            });
-        }
-        (self.boxes, self.ranges, self.fill) = (boxes, ranges, fill);
     }
 
     /// Contact forces between `slaves` and `surface`: adds the force on each slave
@@ -262,7 +144,7 @@ impl<V: Vector> Contact<V> {
         if surface.faces.is_empty() {
             return;
         }
-        self.build_buckets(surface, t);
+        self.grid.build(surface, t, |k| t + surface.face_half_thickness(k));
         let (kappa, zeta, mu) = (self.params.kappa, self.params.damping, self.params.friction);
         let v_eps2 = (FRICTION_REGULARISATION * self.c_ref).powi(2);
         let mut hits = std::mem::take(&mut self.hits);
@@ -272,10 +154,9 @@ impl<V: Vector> Contact<V> {
         hits.par_iter_mut().enumerate().for_each(|(i, hit)| {
             *hit = None;
             let x = slaves.pos[i];
-            let Some(cell) = this.cell_of(x) else { return };
             // nearest face surface: distance to the face minus its half thickness
             let (mut best, mut best_gap) = (None, f64::INFINITY);
-            for &k in &this.items[this.start[cell] as usize..this.start[cell + 1] as usize] {
+            for &k in this.grid.candidates(x) {
                 let face = surf.face(k as usize);
                 let (c, w) = face.closest(x);
                 let ht = surf.face_half_thickness(k as usize);

@@ -1,8 +1,10 @@
 //! Penalty contact: action equals reaction, the nearest face only, O(n) bucket search
-//! agrees with a brute-force check.
+//! agrees with a brute-force check. Tied contact: action equals reaction, normal pull-back
+//! in tension and compression, rigid motion free of force, the stable step, determinism,
+//! and a chain of point masses dragged by a moving face through compression and tension.
 
-use ditch_contact::{Contact, ContactParams, MasterSurface, Slaves};
-use ditch_math::{DVec2, DVec3};
+use ditch_contact::{Contact, ContactParams, MasterSurface, Slaves, Tangential, TiedContact, TiedParams};
+use ditch_math::{DMat3, DVec2, DVec3};
 use proptest::prelude::*;
 
 fn params() -> ContactParams {
@@ -102,4 +104,315 @@ fn friction_opposes_sliding() {
     Contact::new(p, 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut s, &mut f);
     assert!(f[0].x < 0.0 && f[0].x.abs() <= 0.3 * f[0].y && f[0].x.abs() > 0.29 * f[0].y, "{f:?}");
     assert!((s.total_force() + f[0]).length() < 1e-12);
+}
+
+fn tied_params(tangential: Tangential) -> TiedParams {
+    TiedParams { thickness: 0.01, kappa: 1.0, damping: 0.1, tangential }
+}
+
+/// The unit square at z = 0 as 2 x n x n triangles, normals +z.
+fn square(n: usize) -> MasterSurface<DVec3> {
+    let mut nodes = Vec::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            nodes.push(DVec3::new(i as f64 / n as f64, j as f64 / n as f64, 0.0));
+        }
+    }
+    let mut faces = Vec::new();
+    let id = |i: usize, j: usize| (i + (n + 1) * j) as u32;
+    for j in 0..n {
+        for i in 0..n {
+            faces.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            faces.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    MasterSurface::new(nodes, faces)
+}
+
+/// A floor from (-1, 0) to (1, 0) in two segments, normals up (+z of the x-z plane).
+fn floor_2d() -> MasterSurface<DVec2> {
+    MasterSurface::new(vec![DVec2::new(-1.0, 0.0), DVec2::ZERO, DVec2::new(1.0, 0.0)], vec![[0, 1, 0], [1, 2, 0]])
+}
+
+fn tangential() -> impl Strategy<Value = Tangential> {
+    prop_oneof![Just(Tangential::Free), Just(Tangential::Tied)]
+}
+
+proptest! {
+    /// Tied forces on slaves and nodes sum to zero to round-off, in 3D and in 2D, whatever
+    /// the slaves and nodes did after the tie.
+    #[test]
+    fn tied_action_equals_reaction(
+        pts in prop::collection::vec((-0.1..1.1f64, -0.1..1.1f64, -0.02..0.02f64), 1..100),
+        moves in prop::collection::vec((-0.01..0.01f64, -0.01..0.01f64, -0.01..0.01f64), 200),
+        tangential in tangential(),
+    ) {
+        let mv = |k: usize| DVec3::new(moves[k % 200].0, moves[k % 200].1, moves[k % 200].2);
+        // 3D
+        let mut s = square(3);
+        let pos: Vec<DVec3> = pts.iter().map(|&(x, y, z)| DVec3::new(x, y, z)).collect();
+        let ids: Vec<u32> = (0..pos.len() as u32).rev().collect();
+        let mass = vec![0.1; pos.len()];
+        let mut vel = vec![DVec3::ZERO; pos.len()];
+        let mut t = TiedContact::new(tied_params(tangential), 50.0);
+        t.tie(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids, &s, 0.02);
+        for (a, x) in s.nodes.iter_mut().enumerate() {
+            *x += mv(a);
+            s.node_vel[a] = mv(a + 50) * 100.0;
+        }
+        let pos: Vec<DVec3> = pos.iter().enumerate().map(|(i, &x)| x + mv(i + 100)).collect();
+        for (i, v) in vel.iter_mut().enumerate() {
+            *v = mv(i + 150) * 100.0;
+        }
+        let mut f = vec![DVec3::ZERO; pos.len()];
+        t.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids, &mut s, &mut f);
+        let total: DVec3 = f.iter().copied().sum();
+        let scale: f64 = f.iter().map(|fi| fi.length()).sum();
+        prop_assert!((total + s.total_force()).length() <= 1e-13 * (1.0 + scale));
+        // 2D
+        let mut s = floor_2d();
+        let pos: Vec<DVec2> = pts.iter().map(|&(x, _, z)| DVec2::new(2.0 * x - 1.0, z)).collect();
+        let vel = vec![DVec2::new(1.0, -0.5); pos.len()];
+        let mut t = TiedContact::new(tied_params(tangential), 50.0);
+        t.tie(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids, &s, 0.02);
+        s.nodes[1] += DVec2::new(0.01, 0.005);
+        s.node_vel[2] = DVec2::new(0.0, 2.0);
+        let pos: Vec<DVec2> = pos.iter().enumerate().map(|(i, &x)| x + DVec2::new(mv(i).x, mv(i).z)).collect();
+        let mut f = vec![DVec2::ZERO; pos.len()];
+        t.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids, &mut s, &mut f);
+        let total: DVec2 = f.iter().copied().sum();
+        let scale: f64 = f.iter().map(|fi| fi.length()).sum();
+        prop_assert!((total + s.total_force()).length() <= 1e-13 * (1.0 + scale));
+    }
+}
+
+/// A slave displaced from its tie point is pulled back: along the normal alone when free to
+/// slide, along the whole displacement when tied; k = kappa m (c/t)^2; the face feels the
+/// opposite, shared by the weights.
+#[test]
+fn a_displaced_slave_is_pulled_back() {
+    let (vel, mass, ids) = ([DVec2::ZERO], [0.1], [0]);
+    let k = 0.1 * (50.0f64 / 0.01).powi(2);
+    for (tangential, expect) in
+        [(Tangential::Free, DVec2::new(0.0, -0.002 * k)), (Tangential::Tied, DVec2::new(-0.003, -0.002) * k)]
+    {
+        let mut s = floor_2d();
+        let mut t = TiedContact::new(tied_params(tangential), 50.0);
+        t.tie(Slaves { pos: &[DVec2::new(0.5, 0.005)], vel: &vel, mass: &mass }, &ids, &s, 0.01);
+        let mut f = [DVec2::ZERO];
+        t.apply(Slaves { pos: &[DVec2::new(0.503, 0.007)], vel: &vel, mass: &mass }, &ids, &mut s, &mut f);
+        assert!((f[0] - expect).length() < 1e-9 * k, "{tangential:?}: {f:?} against {expect:?}");
+        // the tie point slides with the slave when free, stays at x = 0.5 when tied
+        let w = if tangential == Tangential::Free { [0.497, 0.503] } else { [0.5, 0.5] };
+        assert!((t.ties()[0].w[0] - w[0]).abs() < 1e-12, "{:?}", t.ties()[0]);
+        assert!((s.node_force[1] + f[0] * w[0]).length() < 1e-9 * k, "{:?}", s.node_force);
+        assert!((s.node_force[2] + f[0] * w[1]).length() < 1e-9 * k, "{:?}", s.node_force);
+    }
+}
+
+/// The tie transmits tension as well as compression: a slave pulled away from the face is
+/// pulled back toward it, one pushed toward it is pushed away, by the same spring.
+#[test]
+fn tension_and_compression_are_transmitted() {
+    let (vel, mass, ids) = ([DVec2::ZERO], [0.1], [0]);
+    let mut s = floor_2d();
+    let mut t = TiedContact::new(tied_params(Tangential::Free), 50.0);
+    t.tie(Slaves { pos: &[DVec2::new(-0.3, 0.005)], vel: &vel, mass: &mass }, &ids, &s, 0.01);
+    let mut force_at = |z: f64| {
+        let mut f = [DVec2::ZERO];
+        t.apply(Slaves { pos: &[DVec2::new(-0.3, z)], vel: &vel, mass: &mass }, &ids, &mut s, &mut f);
+        (f[0].y, s.total_force().y)
+    };
+    let (pull, face_pull) = force_at(0.009);
+    let (push, face_push) = force_at(0.001);
+    assert!(pull < 0.0 && face_pull > 0.0, "tension: slave pulled down, face up");
+    assert!(push > 0.0 && face_push < 0.0, "compression: slave pushed up, face down");
+    assert!((pull + push).abs() < 1e-9 * push, "linear spring: {pull} {push}");
+    // far beyond the tie distance, still held
+    assert!(force_at(0.05).0 < 10.0 * pull);
+}
+
+/// Slaves and faces in one rigid motion (a rotation and a translation of positions, the
+/// matching rigid velocity field) feel no force, free or tied.
+#[test]
+fn rigid_motion_feels_no_force() {
+    let s0 = square(4);
+    let pos0: Vec<DVec3> = (0..50)
+        .map(|i| DVec3::new(0.1 + 0.016 * i as f64, 0.9 - 0.015 * i as f64, 0.002 + 0.0001 * i as f64))
+        .collect();
+    let ids: Vec<u32> = (0..50).collect();
+    let mass = vec![0.1; 50];
+    let rot = DMat3::from_axis_angle(DVec3::new(1.0, 2.0, 3.0).normalize(), 0.4);
+    let (shift, omega, v0) = (DVec3::new(0.3, -0.2, 1.0), DVec3::new(2.0, -1.0, 0.5), DVec3::new(1.0, 3.0, -2.0));
+    let rigid = |x: DVec3| (rot * x + shift, v0 + omega.cross(rot * x + shift));
+    for tangential in [Tangential::Free, Tangential::Tied] {
+        let mut s = s0.clone();
+        let mut t = TiedContact::new(tied_params(tangential), 50.0);
+        let vel = vec![DVec3::ZERO; 50];
+        assert_eq!(t.tie(Slaves { pos: &pos0, vel: &vel, mass: &mass }, &ids, &s, 0.01), 50);
+        for (x, v) in s.nodes.iter_mut().zip(s.node_vel.iter_mut()) {
+            (*x, *v) = rigid(*x);
+        }
+        let (pos, vel): (Vec<DVec3>, Vec<DVec3>) = pos0.iter().map(|&x| rigid(x)).unzip();
+        let mut f = vec![DVec3::ZERO; 50];
+        t.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids, &mut s, &mut f);
+        // against k t, the force at a gap of one tie thickness
+        let kt = 0.1 * 50.0f64.powi(2) / 0.01;
+        let worst = f.iter().map(|fi| fi.length()).fold(0.0, f64::max);
+        assert!(worst < 1e-9 * kt, "{tangential:?}: {worst} N against k t = {kt} N");
+    }
+}
+
+/// Leap-frog on one slave tied to a fixed face: bounded at the rule's step
+/// t / (sqrt(kappa) c), unbounded just beyond the undamped limit 2/omega; the node rule
+/// sqrt(M/K) holds a two-node face of the slave's mass, free to move, as well.
+#[test]
+fn the_stable_step_rule() {
+    let run = |dt_factor: f64, damping: f64, node_mass: Option<f64>| {
+        let p = TiedParams { damping, ..tied_params(Tangential::Free) };
+        let mut s = MasterSurface::new(vec![DVec2::new(-0.5, 0.0), DVec2::new(0.5, 0.0)], vec![[0, 1, 0]]);
+        let (mass, ids) = ([0.1], [0]);
+        let mut t = TiedContact::new(p, 50.0);
+        let (mut x, mut v) = ([DVec2::new(0.0, 0.005)], [DVec2::ZERO]);
+        t.tie(Slaves { pos: &x, vel: &v, mass: &mass }, &ids, &s, 0.01);
+        x[0].y += 0.001;
+        let mut dt = t.stable_dt() * dt_factor;
+        if let Some(m) = node_mass {
+            dt = dt.min(t.stable_dt_nodes(&[m, m]) * dt_factor);
+        }
+        let mut worst: f64 = 0.0;
+        for _ in 0..20_000 {
+            let mut f = [DVec2::ZERO];
+            t.apply(Slaves { pos: &x, vel: &v, mass: &mass }, &ids, &mut s, &mut f);
+            v[0] += f[0] * (dt / mass[0]);
+            x[0] += v[0] * dt;
+            if let Some(m) = node_mass {
+                for a in 0..2 {
+                    let va = s.node_vel[a] + s.node_force[a] * (dt / m);
+                    s.node_vel[a] = va;
+                    s.nodes[a] += va * dt;
+                }
+            }
+            let gap = x[0].y - 0.5 * (s.nodes[0].y + s.nodes[1].y) - 0.005;
+            worst = worst.max(gap.abs());
+        }
+        (worst, t.stable_dt())
+    };
+    let (worst, dt) = run(1.0, 0.1, None);
+    assert!((dt - 0.01 / 50.0).abs() < 1e-18);
+    assert!(worst <= 0.001 * (1.0 + 1e-12), "stable: {worst}");
+    // omega = c / t: the undamped limit is 2 t / c, twice the rule
+    assert!(run(2.0 * 1.01, 0.0, None).0 > 1.0, "unstable beyond 2/omega");
+    // a free face of the slave's mass: M_a = m/2 carries K_a = k/2, so the node rule equals the
+    // slave's, and the pair (omega^2 = 2k/m) stays stable at it
+    let (worst, _) = run(1.0, 0.1, Some(0.05));
+    assert!(worst <= 0.0011, "stable with a free face: {worst}");
+    assert!(run(1.01 * 2.0f64.sqrt(), 0.0, Some(0.05)).0 > 1.0, "the pair is unstable beyond 2/omega");
+}
+
+/// The same ties and forces on 1 and 2 threads, bit for bit (more slaves than the serial
+/// threshold, so the parallel path runs).
+#[test]
+fn tied_is_deterministic_on_1_and_2_threads() {
+    let n = 40;
+    let run = || {
+        let mut s = square(n);
+        let m = 60;
+        let pos: Vec<DVec3> = (0..m * m)
+            .map(|k| {
+                let (i, j) = (k % m, k / m);
+                DVec3::new(
+                    (i as f64 + 0.37) / m as f64,
+                    (j as f64 + 0.61) / m as f64,
+                    0.004 * ((k * 7919 % 13) as f64 / 13.0 - 0.3),
+                )
+            })
+            .collect();
+        let ids: Vec<u32> = (0..pos.len() as u32).map(|k| (k * 31) % pos.len() as u32).collect();
+        let mass = vec![0.1; pos.len()];
+        let vel: Vec<DVec3> = (0..pos.len()).map(|k| DVec3::new(0.0, 0.0, (k % 5) as f64 - 2.0)).collect();
+        let mut out = Vec::new();
+        for tangential in [Tangential::Free, Tangential::Tied] {
+            let mut t = TiedContact::new(tied_params(tangential), 50.0);
+            t.tie(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids, &s, 0.01);
+            for (a, x) in s.nodes.iter_mut().enumerate() {
+                x.z += 0.001 * ((a * 13 % 7) as f64 - 3.0);
+                x.x += 0.003 * ((a * 5 % 3) as f64 - 1.0);
+            }
+            let mut f = vec![DVec3::ZERO; pos.len()];
+            t.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids, &mut s, &mut f);
+            out.push((t.ties().to_vec(), f, s.node_force.clone()));
+        }
+        out
+    };
+    let pool = |k| rayon::ThreadPoolBuilder::new().num_threads(k).build().unwrap();
+    let one = pool(1).install(run);
+    let two = pool(2).install(run);
+    assert!(one[0].0.len() > 1024, "{} ties", one[0].0.len());
+    assert!(one == two, "results differ between 1 and 2 threads");
+}
+
+/// A chain of point masses (particles, with springs between neighbours for the water's
+/// stiffness, sound speed c) stands on a massive face that moves up and back down,
+/// z_f = A (1 - cos W t), slowly against the chain's lowest mode. Tied at its foot, the
+/// chain follows the face up (compression) and back down (tension, the face decelerating
+/// the chain on the way up and pulling it on the way down); on a penalty contact instead
+/// it leaves the face at the first deceleration and flies off.
+#[test]
+fn a_moving_face_drags_a_tied_chain_through_compression_and_tension() {
+    let (n, dx, c, m) = (20, 0.01, 50.0, 0.1);
+    let k_w = m * c * c / (dx * dx);
+    let (amp, period) = (0.001, 0.1);
+    let w = 2.0 * std::f64::consts::PI / period;
+    let face = |t: f64| (amp * (1.0 - (w * t).cos()), amp * w * (w * t).sin());
+    // tied or penalty contact, at the same stiffness k = m (c/t)^2, t = dx/2
+    let run = |tied: bool| {
+        let mut s = MasterSurface::new(vec![DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0)], vec![[0, 1, 0]]);
+        let mut x: Vec<DVec2> = (0..n).map(|j| DVec2::new(0.0, (j as f64 + 0.5) * dx)).collect();
+        let mut v = vec![DVec2::ZERO; n];
+        let (mass, ids): (Vec<f64>, Vec<u32>) = ((0..n).map(|_| m).collect(), (0..n as u32).collect());
+        let mut tc = TiedContact::new(TiedParams { thickness: 0.5 * dx, ..TiedParams::default() }, c);
+        let mut pc = Contact::new(ContactParams { thickness: 0.5 * dx, ..ContactParams::default() }, c);
+        assert_eq!(tc.tie(Slaves { pos: &x, vel: &v, mass: &mass }, &ids, &s, dx), 1, "the foot alone");
+        let dt = 0.5 * tc.stable_dt();
+        let (mut t, mut f_min, mut f_max, mut err_max) = (0.0, 0.0f64, 0.0f64, 0.0f64);
+        let mut f = vec![DVec2::ZERO; n];
+        while t < period {
+            let (zf, vf) = face(t);
+            for a in 0..2 {
+                (s.nodes[a].y, s.node_vel[a].y) = (zf, vf);
+            }
+            f.iter_mut().for_each(|fi| *fi = DVec2::ZERO);
+            let sl = Slaves { pos: &x, vel: &v, mass: &mass };
+            if tied {
+                tc.apply(sl, &ids, &mut s, &mut f);
+            } else {
+                pc.apply(sl, &mut s, &mut f);
+            }
+            (f_min, f_max) = (f_min.min(f[0].y), f_max.max(f[0].y));
+            for j in 0..n - 1 {
+                let fs = k_w * (x[j + 1].y - x[j].y - dx);
+                f[j].y += fs;
+                f[j + 1].y -= fs;
+            }
+            for j in 0..n {
+                v[j] += f[j] * (dt / m);
+                x[j] += v[j] * dt;
+            }
+            t += dt;
+            let mean = x.iter().enumerate().map(|(j, xj)| xj.y - (j as f64 + 0.5) * dx).sum::<f64>() / n as f64;
+            err_max = err_max.max((mean - face(t).0).abs());
+        }
+        let mean = x.iter().enumerate().map(|(j, xj)| xj.y - (j as f64 + 0.5) * dx).sum::<f64>() / n as f64;
+        (mean, f_min, f_max, err_max)
+    };
+    // the force the face needs to move the chain's mass with it: n m A W^2
+    let f_ref = n as f64 * m * amp * w * w;
+    let (mean, f_min, f_max, err) = run(true);
+    assert!(err < 0.1 * amp, "the chain follows the face within {err} m (A = {amp} m)");
+    assert!(mean.abs() < 0.1 * amp, "and is back at the start: {mean} m");
+    assert!(f_max > 0.9 * f_ref && f_min < -0.9 * f_ref, "push {f_max} N, pull {f_min} N against {f_ref} N");
+    let (mean, f_min, _, _) = run(false);
+    assert!(f_min >= 0.0, "penalty contact only pushes");
+    assert!(mean > 2.0 * amp, "and the chain flies off: {mean} m");
 }
