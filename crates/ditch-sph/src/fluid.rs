@@ -8,8 +8,9 @@ use rayon::prelude::*;
 
 use crate::correction::{DeltaSph, MolteniColagrossi, Rusanov, renormalised_gradient, shepard_density};
 use crate::ghost::{Ghosts, MirrorPlane, mirror};
-use crate::params::{Correction, FluidParams, Shepard};
+use crate::params::{Correction, FluidParams, Regularization, Shepard};
 use crate::rates::{Fields, NoDiffusion, Viscosity, fluid_rates};
+use crate::shifting::Shifter;
 
 /// Why a fluid run stopped.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -71,6 +72,7 @@ pub struct Fluid<V: Vector, K: Kernel, E: EquationOfState> {
     hmax: f64,
     dt_prev: f64,
     last_shepard: f64,
+    shifter: Shifter<V>,
     _k: std::marker::PhantomData<K>,
 }
 
@@ -97,6 +99,7 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
             rebuilds: 0,
             dt_prev: 0.0,
             last_shepard: 0.0,
+            shifter: Shifter::default(),
             _k: std::marker::PhantomData,
         };
         f.predict();
@@ -143,7 +146,8 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         let p = &mut self.parts;
         let (vel, acc, rho, drho) = (&p.vel[..n], &p.acc[..n], &p.rho[..n], &p.drho[..n]);
         p.vel_n[..n].par_iter_mut().enumerate().for_each(|(i, v)| *v = vel[i] + acc[i] * half);
-        p.rho_n[..n].par_iter_mut().enumerate().for_each(|(i, r)| *r = rho[i] + drho[i] * half);
+        let rho_cut = self.eos.density(self.eos.pressure(0.0));
+        p.rho_n[..n].par_iter_mut().enumerate().for_each(|(i, r)| *r = (rho[i] + drho[i] * half).max(rho_cut));
         let rho_n = &p.rho_n[..n];
         p.p[..n].par_iter_mut().zip(p.c[..n].par_iter_mut()).enumerate().for_each(|(i, (pp, cc))| {
             *pp = eos.pressure(rho_n[i]);
@@ -214,8 +218,16 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         let p = &mut self.parts;
         let nl = self.search.list();
         let per = self.periodic.as_ref();
-        let fields =
-            Fields { pos: &p.pos, vel: &p.vel_n, rho: &p.rho_n, p: &p.p, c: &p.c, periodic: per, mass: &p.mass, h: &p.h };
+        let fields = Fields {
+            pos: &p.pos,
+            vel: &p.vel_n,
+            rho: &p.rho_n,
+            p: &p.p,
+            c: &p.c,
+            periodic: per,
+            mass: &p.mass,
+            h: &p.h,
+        };
         let visc = Viscosity { alpha: self.params.alpha, beta: self.params.beta, eta2: self.params.eta2 };
         let (acc, drho) = (&mut p.acc[..n], &mut p.drho[..n]);
         let c0 = self.eos.c0();
@@ -268,6 +280,25 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         true
     }
 
+    /// Particle regularization if its schedule says so at step `step`: call after
+    /// [`Fluid::advance`]. Brings ghosts and neighbours up to date with the new
+    /// positions, then shifts the particles and corrects their state (see
+    /// [`crate::shifting`]). Returns whether it ran.
+    pub fn regularize(&mut self, step: u64) -> bool {
+        let Regularization::Cgs { alpha, every, surface } = self.params.regularization else {
+            return false;
+        };
+        if every == 0 || step == 0 || step % every != 0 {
+            return false;
+        }
+        self.refresh_neighbours(false);
+        let (p, nl, per) = (&mut self.parts, self.search.list(), self.periodic.as_ref());
+        if self.shifter.apply::<K, E>(p, nl, per, &self.planes, &self.eos, alpha, surface) > 0 {
+            self.update_ghost_fields();
+        }
+        true
+    }
+
     /// Largest stable step: CFL h / (c + |v|) and the force criterion
     /// cfl_force sqrt(h / |a|), minimised over the fluid particles.
     pub fn stable_dt(&self) -> f64 {
@@ -295,7 +326,11 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
             *v += acc[i] * kick;
             *x += *v * dt;
         });
-        p.rho[..n].par_iter_mut().enumerate().for_each(|(i, r)| *r += drho[i] * kick);
+        // Below the cut-off density the pressure no longer changes (the EOS is floored at
+        // p_min, a simple cavitation model): there the water opens a void between
+        // particles instead of stretching them, so continuity may not take rho lower.
+        let rho_cut = self.eos.density(self.eos.pressure(0.0));
+        p.rho[..n].par_iter_mut().enumerate().for_each(|(i, r)| *r = (*r + drho[i] * kick).max(rho_cut));
         self.dt_prev = dt;
     }
 

@@ -4,6 +4,8 @@
 //! - [`rates`]: continuity (eq. 1) and momentum (eq. 2) with artificial viscosity (eqs. 3-4).
 //! - [`correction`]: density corrections chosen per case: Molteni-Colagrossi, delta-SPH,
 //!   the Rusanov flux of eq. 7, and the Shepard filter.
+//! - [`shifting`]: particle regularization during the run, the colour-gradient
+//!   shifting of eq. 10 with Taylor-corrected, conservative state ([`Fluid::regularize`]).
 //! - [`ghost`]: free-slip symmetry planes and planar walls by mirrored ghosts.
 //! - [`Fluid`]: particles + neighbours + ghosts with the leap-frog update, the stable
 //!   time step and the blow-up check; [`Fluid::sample`] for gauges.
@@ -43,8 +45,9 @@ mod gauge;
 pub mod ghost;
 mod params;
 pub mod rates;
+pub mod shifting;
 
 pub use fluid::{Fluid, FluidError};
 pub use gauge::Sample;
 pub use ghost::MirrorPlane;
-pub use params::{Correction, FluidParams, Shepard};
+pub use params::{Correction, FluidParams, Regularization, Shepard};

@@ -38,6 +38,37 @@ pub enum Shepard {
     Steps(usize),
 }
 
+/// Particle regularization during the run, applied after the leap-frog update by
+/// [`crate::Fluid::regularize`] (Groenenboom & Siemann 2015, section 3.2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Regularization {
+    /// None (the default): a run pays nothing.
+    #[default]
+    Off,
+    /// Colour-gradient shifting, eq. 10 (after Lind et al. 2012), with the Taylor
+    /// correction of density, velocity and mass and exact totals of mass and momentum;
+    /// particles near walls, symmetry planes and the free surface are exempt. See
+    /// [`crate::shifting`].
+    Cgs {
+        /// alpha of eq. 10: the shift per application is -alpha h^2 grad C. Stable
+        /// below about 0.6 (h = 1.2 dx) to 0.73 (h = 1.3 dx); 0.1-0.4 typical.
+        alpha: f64,
+        /// Apply every this many steps (at steps k * every, k >= 1).
+        every: u64,
+        /// Colour C = sum_j V_j W_ij below which a particle counts as free surface
+        /// (default 0.8: a flat surface has 0.69-0.83 for h = 2-1.2 dx, the interior 1).
+        /// A deficient neighbourhood (det of the renormalisation matrix below 0.5) counts
+        /// as surface too.
+        #[serde(default = "default_surface")]
+        surface: f64,
+    },
+}
+
+fn default_surface() -> f64 {
+    0.8
+}
+
 /// Fluid numerics with documented defaults.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -62,6 +93,8 @@ pub struct FluidParams {
     pub sort_every: usize,
     /// Allowed density range over rho0; leaving it stops the run (default [0.5, 2]).
     pub rho_range: (f64, f64),
+    /// Particle regularization during the run (default off).
+    pub regularization: Regularization,
 }
 
 impl Default for FluidParams {
@@ -77,6 +110,7 @@ impl Default for FluidParams {
             skin: 0.4,
             sort_every: 8,
             rho_range: (0.5, 2.0),
+            regularization: Regularization::Off,
         }
     }
 }
