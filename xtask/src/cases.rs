@@ -19,22 +19,33 @@ pub const NAMES: &[&str] = &[
     "plate_slam_2d",
     "wedge_entry_2d",
     "wedge_entry_2d_30deg",
+    "wedge_entry_2d_fe",
 ];
 
 /// Run case `name` and measure it.
 pub fn run(name: &str, mode: Mode, root: &Path) -> Result<CaseRow, String> {
     let case = Case::load(&root.join("cases").join(format!("{name}.ron"))).map_err(|e| e.to_string())?;
+    if crate::fsi_cases::NAMES.contains(&name) {
+        return crate::fsi_cases::run(name, case, mode);
+    }
+    if crate::ditching::NAMES.contains(&name) {
+        return crate::ditching::run(name, case, mode);
+    }
+    if name == "ditching_2d_elastic" {
+        let rigid = Case::load(&root.join("cases/ditching_2d_6deg.ron")).map_err(|e| e.to_string())?;
+        return crate::ditching::run_elastic(name, case, mode, rigid);
+    }
     match name {
         "hydrostatic_2d" | "hydrostatic_3d" => hydrostatic(name, case, mode),
         "dam_break_2d" => dam_break(name, case, mode, root),
         "dam_break_lobovsky_2d" => lobovsky(name, case, mode),
         "plate_slam_2d" => plate_slam(name, case, mode),
-        "wedge_entry_2d" | "wedge_entry_2d_30deg" => wedge(name, case, mode),
+        "wedge_entry_2d" | "wedge_entry_2d_30deg" | "wedge_entry_2d_fe" => wedge(name, case, mode),
         _ => Err(format!("no analysis for {name}")),
     }
 }
 
-fn go(case: &Case, t_end: Option<f64>, snapshots: Vec<f64>) -> Result<RunOutcome, String> {
+pub(crate) fn go(case: &Case, t_end: Option<f64>, snapshots: Vec<f64>) -> Result<RunOutcome, String> {
     let o = run_case(case, RunOptions { t_end, snapshots, ..Default::default() })?;
     match &o.error {
         Some(e) => Err(format!("run stopped: {e}")),
@@ -43,16 +54,16 @@ fn go(case: &Case, t_end: Option<f64>, snapshots: Vec<f64>) -> Result<RunOutcome
 }
 
 /// The report row of a case measured from one run.
-fn row(name: &str, case: &Case, o: &RunOutcome, metrics: Vec<Metric>) -> CaseRow {
+pub(crate) fn row(name: &str, case: &Case, o: &RunOutcome, metrics: Vec<Metric>) -> CaseRow {
     CaseRow::new(name, case.dim, o.particles, o.steps as usize, o.wall_s, metrics)
 }
 
-fn col(o: &RunOutcome, name: &str) -> Result<Vec<f64>, String> {
+pub(crate) fn col(o: &RunOutcome, name: &str) -> Result<Vec<f64>, String> {
     o.column(name).ok_or_else(|| format!("no history column {name}"))
 }
 
 /// Mean of `y` over rows with t in [t0, t1].
-fn mean_over(t: &[f64], y: &[f64], t0: f64, t1: f64) -> f64 {
+pub(crate) fn mean_over(t: &[f64], y: &[f64], t0: f64, t1: f64) -> f64 {
     let v: Vec<f64> = t.iter().zip(y).filter(|(t, _)| **t >= t0 && **t <= t1).map(|(_, y)| *y).collect();
     v.iter().sum::<f64>() / v.len().max(1) as f64
 }
@@ -260,7 +271,12 @@ fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
     if mode == Mode::Full {
         case.dx *= 0.5;
     }
-    let beta = match &case.bodies[0].shape {
+    let shape = match (case.bodies.first(), case.structures.first().map(|s| &s.model)) {
+        (Some(b), _) => &b.shape,
+        (None, Some(ditch_io::structure::ModelSpec::Rigid { shape, .. })) => shape,
+        _ => return Err("the wedge case needs a wedge body or rigid structure".into()),
+    };
+    let beta = match shape {
         ditch_io::case::Shape::Wedge { deadrise_deg, .. } => *deadrise_deg,
         _ => return Err("the wedge case needs a Wedge body".into()),
     };

@@ -5,7 +5,9 @@
 //! miss, except a miss recorded in `validation/known_gaps.ron` that has not got worse.
 
 mod cases;
+mod ditching;
 mod fe_cases;
+mod fsi_cases;
 mod gaps;
 mod report;
 
@@ -41,7 +43,7 @@ fn main() -> ExitCode {
     };
     let mut rows: Vec<CaseRow> = Vec::new();
     let mut failed = false;
-    for name in cases::NAMES.iter().chain(fe_cases::NAMES) {
+    for name in cases::NAMES.iter().chain(fsi_cases::NAMES).chain(ditching::ALL).chain(fe_cases::NAMES) {
         if only.as_deref().is_some_and(|o| o != *name) || !root.join("validation").join(name).is_dir() {
             continue;
         }
@@ -86,6 +88,10 @@ fn main() -> ExitCode {
         }
     }
     let out = root.join("target/validation");
+    if let Err(e) = ditching::plot_speed_vs_error(&out.join("speed_vs_error.png")) {
+        eprintln!("error: speed_vs_error.png: {e}");
+        failed = true;
+    }
     let report = serde_json::json!({
         "mode": if mode == Mode::Full { "full" } else { "quick" },
         "git": git_sha(&root),

@@ -12,7 +12,9 @@ use serde::{Deserialize, Serialize};
 /// dq/dt = -s (q - q0) / tau, integrated exactly over each step
 /// (q += (1 - exp(-s dt / tau)) (q0 - q)), so the result does not depend on the step.
 /// Coordinates along a translating axis are relative to the domain's t = 0 position and
-/// move with it.
+/// move with it. Spray (particles above the highest initial particle) is relaxed in
+/// velocity and density only: returned to where it started, it would land on the water
+/// that fills that place now.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DampingZone {

@@ -53,6 +53,7 @@ pub struct Domain<V> {
     /// Damping zones.
     pub zones: Vec<DampingZone>,
     shift: f64,
+    surface: f64,
     x0: Vec<V>,
     v0: Vec<V>,
     rho0: Vec<f64>,
@@ -68,7 +69,8 @@ impl<V: Vector> Domain<V> {
             let id = parts.id[i] as usize;
             (x0[id], v0[id], rho0[id]) = (parts.pos[i], parts.vel[i], parts.rho[i]);
         }
-        Self { periodic, zones, shift: 0.0, x0, v0, rho0, wrapped: 0 }
+        let surface = x0.iter().map(|x| x.vertical()).fold(f64::NEG_INFINITY, f64::max);
+        Self { periodic, zones, shift: 0.0, surface, x0, v0, rho0, wrapped: 0 }
     }
 
     /// Move the translating faces (and zones on that axis) by `d` [m].
@@ -110,7 +112,7 @@ impl<V: Vector> Domain<V> {
         let boxed = self.periodic_box();
         let (periodic, zones) = (&self.periodic, &self.zones);
         let shifts: Vec<f64> = (0..3).map(|a| self.shift_of(a)).collect();
-        let (x0, v0, rho0) = (&self.x0, &self.v0, &self.rho0);
+        let (x0, v0, rho0, surface) = (&self.x0, &self.v0, &self.rho0, self.surface);
         let p = parts;
         let wrapped: u64 = (&mut p.pos[..n], &mut p.vel[..n], &mut p.vel_n[..n])
             .into_par_iter()
@@ -129,7 +131,9 @@ impl<V: Vector> Domain<V> {
                     if b > 0.0 {
                         *v += (v0[id] - *v) * b;
                         *vn += (v0[id] - *vn) * b;
-                        if z.restore == Restore::Velocity {
+                        // spray above the initial free surface keeps its place: pulled to where
+                        // it started, it would land on the particles that fill that place now
+                        if z.restore == Restore::Velocity || x.vertical() > surface {
                             continue;
                         }
                         for c in 0..V::DIM {

@@ -26,4 +26,3 @@ impl PeriodicAxis {
         self.hi - self.lo
     }
 }
-

@@ -42,10 +42,11 @@ proptest! {
 }
 
 /// The undisturbed state is a fixed point of the damping (to round-off), and a disturbed
-/// particle held in the zone converges to it.
+/// particle held in the zone converges to it; spray above the initial free surface
+/// (z = 0.6 here) keeps its position.
 #[test]
 fn damping_restores_the_initial_state() {
-    let mut p = cloud(&[(0.9, 0.0, 0.3), (0.5, 0.0, 0.3)]);
+    let mut p = cloud(&[(0.9, 0.0, 0.3), (0.5, 0.0, 0.3), (0.1, 0.0, 0.6), (0.95, 0.0, 0.1)]);
     let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3, restore: Restore::All };
     let axes = vec![PeriodicAxis { axis: 0, lo: 0.0, hi: 1.0, translating: false }];
     let mut d = Domain::new(axes, vec![zone], &p);
@@ -58,12 +59,16 @@ fn damping_restores_the_initial_state() {
     p.vel[0] = DVec3::new(-3.0, 0.0, 2.0);
     p.rho[0] = 1100.0;
     p.pos[1].z = 0.5; // outside the zone: untouched
+    p.pos[3].z = 0.7; // spray in the zone
+    p.vel[3] = DVec3::new(80.0, 0.0, 5.0);
     for _ in 0..1000 {
         d.apply(&mut p, 1e-4);
     }
     assert!((p.pos[0].z - 0.3).abs() < 1e-6 && (p.vel[0] - DVec3::X).length() < 1e-5);
     assert!((p.rho[0] - 1000.0).abs() < 1e-3);
     assert_eq!(p.pos[1].z, 0.5);
+    assert_eq!(p.pos[3].z, 0.7);
+    assert!((p.vel[3] - DVec3::X).length() < 1e-4);
 }
 
 /// A velocity-only zone (a wave absorber) damps the velocity and leaves position and density.

@@ -55,6 +55,15 @@ impl<V: Vector> RigidBody<V> {
         if area > 0.0 { -f.dot(n) / area } else { 0.0 }
     }
 
+    /// Wetted surface: the total length (2D) or area (3D) of the faces all of whose
+    /// nodes carry a contact force.
+    pub fn wetted(&self) -> f64 {
+        let s = &self.surface;
+        let nv = <V::Face as Face<V>>::NV;
+        let wet = |n: &u32| s.node_force[*n as usize] != V::ZERO;
+        (0..s.faces.len()).filter(|&k| s.faces[k][..nv].iter().all(wet)).map(|k| s.face(k).measure()).sum()
+    }
+
     /// Move by `dt` at the prescribed velocity.
     pub fn advance(&mut self, dt: f64) {
         let d = self.velocity * dt;

@@ -1,11 +1,14 @@
-//! The scene and its time loop: a fluid, rigid walls and bodies acting on it
-//! through penalty contact, gauges, all on one explicit clock.
+//! The scene and its time loop: a fluid, rigid walls and bodies, and finite-element
+//! parts ([`FePart`], any `ditch_fe::Structure`) acting on it through penalty contact,
+//! gauges, all on one explicit clock.
 //!
 //! A step: predict the full-step fluid state, refresh neighbours, apply the
 //! density filter when due, compute fluid rates, add contact forces on both
-//! sides, take dt = min(fluid CFL and force limits, contact limit, dt_max),
-//! advance the leap-frog and the bodies, then check the state. A scene pays
-//! only for the parts it has: no body, no contact search.
+//! sides, take dt = min(fluid CFL and force limits, contact limit, the
+//! structures' element limits, dt_max), advance the leap-frog, the bodies and
+//! the structures, then check the state. A scene pays only for the parts it
+//! has: no body, no contact search; no FE part, no structure. Structures are
+//! not subcycled: they step with the scene's dt.
 //!
 //! Not for: reading case files or writing output (ditch-io); observers see the
 //! scene after each step through [`Observer`].
@@ -32,7 +35,9 @@
 //! ```
 
 mod body;
+mod part;
 mod scene;
 
 pub use body::RigidBody;
-pub use scene::{Gauge, Observer, RunError, Scene, SceneError};
+pub use part::{FePart, Probe};
+pub use scene::{Follow, Gauge, Observer, RunError, Scene, SceneError};

@@ -1,11 +1,13 @@
 //! The scene: fluid, bodies, contact and gauges on one clock.
 
 use ditch_contact::{Contact, ContactParams, Slaves};
+use ditch_domain::Domain;
 use ditch_kernels::{Kernel, Tait};
 use ditch_math::Vector;
 use ditch_sph::{Fluid, FluidError};
 
 use crate::body::RigidBody;
+use crate::part::FePart;
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -13,6 +15,18 @@ pub enum SceneError {
     /// The fluid went wrong (which particle, where, what).
     #[error(transparent)]
     Fluid(#[from] FluidError),
+    /// A structure went wrong (an element inverted, its step fell below its floor).
+    #[error("part `{part}` at step {step}, t = {t:.6} s: {error}")]
+    Structure {
+        /// Part name.
+        part: String,
+        /// Step number.
+        step: u64,
+        /// Time.
+        t: f64,
+        /// The structure's diagnosis.
+        error: ditch_fe::FeError,
+    },
     /// The stable step fell below the floor.
     #[error("time step {dt:.3e} s fell below the floor {floor:.3e} s at step {step}, t = {t:.6} s (limited by {by})")]
     TimeStep {
@@ -41,8 +55,24 @@ pub struct Gauge<V> {
     pub point: V,
     /// Body the gauge rides on.
     pub body: Option<usize>,
+    /// Or the FE part and node it rides on (it moves with the node).
+    pub part: Option<(usize, usize)>,
     /// Face size of a contact-pressure body gauge [m] (diameter in 3D); 0 interpolates.
     pub window: f64,
+}
+
+/// A reference whose displacement the translating periodic faces follow.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Follow {
+    /// A rigid body.
+    Body(usize),
+    /// A node of an FE part.
+    Node {
+        /// Part index.
+        part: usize,
+        /// Node id.
+        node: usize,
+    },
 }
 
 /// Sees the scene after every step (output, histories, validation probes).
@@ -57,8 +87,14 @@ pub struct Scene<V: Vector, K: Kernel> {
     pub fluid: Fluid<V, K, Tait>,
     /// Walls and bodies made of faces.
     pub bodies: Vec<RigidBody<V>>,
+    /// Finite-element parts, in contact with the fluid through their outer faces.
+    pub parts: Vec<FePart<V>>,
     /// Pressure gauges.
     pub gauges: Vec<Gauge<V>>,
+    /// Periodic axes and damping zones of the fluid domain.
+    pub domain: Option<Domain<V>>,
+    /// What the translating periodic faces follow.
+    pub follow: Option<Follow>,
     /// Time [s].
     pub t: f64,
     /// Steps taken.
@@ -71,6 +107,8 @@ pub struct Scene<V: Vector, K: Kernel> {
     pub dt_floor: f64,
     contact: Contact<V>,
     slave_force: Vec<V>,
+    // the contact force of each FE part on the fluid (for its work and impulse)
+    part_force: Vec<Vec<V>>,
 }
 
 impl<V: Vector, K: Kernel> Scene<V, K> {
@@ -83,7 +121,10 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         Self {
             fluid,
             bodies,
+            parts: Vec::new(),
             gauges: Vec::new(),
+            domain: None,
+            follow: None,
             t: 0.0,
             step: 0,
             dt: 0.0,
@@ -91,7 +132,14 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             dt_floor: 0.0,
             contact: Contact::new(contact, c0),
             slave_force: Vec::new(),
+            part_force: Vec::new(),
         }
+    }
+
+    /// Add an FE part; it feels the scene's gravity from now on.
+    pub fn add_part(&mut self, mut part: FePart<V>) {
+        part.structure.set_gravity(self.fluid.gravity);
+        self.parts.push(part);
     }
 
     /// The contact numerics in use.
@@ -108,15 +156,29 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         f.compute_rates();
         let mut dt = f.stable_dt();
         let mut by = "fluid CFL/force";
-        if !self.bodies.is_empty() {
+        if !self.bodies.is_empty() || !self.parts.is_empty() {
             let n = f.parts.n_fluid;
             self.slave_force.clear();
             self.slave_force.resize(n, V::ZERO);
+            self.part_force.resize_with(self.parts.len(), Vec::new);
             let p = &f.parts;
             let slaves = Slaves { pos: &p.pos[..n], vel: &p.vel_n[..n], mass: &p.mass[..n] };
             for b in &mut self.bodies {
                 self.contact.apply(slaves, &mut b.surface, &mut self.slave_force);
                 b.force = b.surface.total_force();
+            }
+            for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
+                pf.clear();
+                pf.resize(n, V::ZERO);
+                self.contact.apply(slaves, &mut part.surface, pf);
+                part.load();
+                for (s, &fi) in self.slave_force.iter_mut().zip(pf.iter()) {
+                    *s += fi;
+                }
+                let dp = part.stable_dt();
+                if dp < dt {
+                    (dt, by) = (dp, "structure");
+                }
             }
             let p = &mut f.parts;
             for i in 0..n {
@@ -134,10 +196,34 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         if dt.is_nan() || dt < self.dt_floor || dt <= 0.0 {
             return Err(SceneError::TimeStep { dt, floor: self.dt_floor, step: self.step, t: self.t, by });
         }
+        // the contact's work on the fluid, central differences as on the structures
+        let power = |pf: &[V], vel: &[V]| pf.iter().zip(vel).fold(0.0, |w, (fi, vi)| w + fi.dot(*vi));
+        for (part, pf) in self.parts.iter_mut().zip(&self.part_force) {
+            part.fluid_work += 0.5 * dt * power(pf, &f.parts.vel);
+        }
         f.advance(dt);
         for b in &mut self.bodies {
             b.advance(dt);
         }
+        let (step, t) = (self.step, self.t);
+        for (part, pf) in self.parts.iter_mut().zip(&self.part_force) {
+            part.advance(dt).map_err(|error| SceneError::Structure { part: part.name.clone(), step, t, error })?;
+            part.fluid_work += 0.5 * dt * power(pf, &f.parts.vel);
+            part.fluid_impulse += pf.iter().fold(V::ZERO, |a, &fi| a + fi) * dt;
+        }
+        if let Some(d) = &mut self.domain {
+            if let Some(follow) = self.follow {
+                let axis = d.periodic.iter().find(|a| a.translating).map_or(0, |a| a.axis);
+                let u = match follow {
+                    Follow::Body(b) => self.bodies[b].displacement,
+                    Follow::Node { part, node } => self.parts[part].structure.node_displacement(node),
+                };
+                d.translate(u[axis] - d.shift());
+            }
+            d.apply(&mut f.parts, dt);
+        }
+        // last: it may re-sort the particles, which the contact bookkeeping above indexes
+        f.regularize(self.step + 1);
         self.t += dt;
         self.step += 1;
         self.dt = dt;
@@ -157,9 +243,10 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
     /// Current position of gauge `k`.
     pub fn gauge_point(&self, k: usize) -> V {
         let g = &self.gauges[k];
-        match g.body {
-            Some(b) => g.point + self.bodies[b].displacement,
-            None => g.point,
+        match (g.body, g.part) {
+            (Some(b), _) => g.point + self.bodies[b].displacement,
+            (None, Some((p, n))) => g.point + self.parts[p].structure.node_displacement(n),
+            (None, None) => g.point,
         }
     }
 

@@ -1,7 +1,8 @@
 //! Scene-level invariants: identical bits on 1 and 2 threads with contact, and
 //! the blow-up and time-step-floor diagnoses.
 
-use ditch_driver::{RigidBody, Scene, SceneError};
+use ditch_driver::{FePart, RigidBody, Scene, SceneError};
+use ditch_fe::{BeamKind, BeamSection2d, Frame2dBuilder};
 use ditch_kernels::{Tait, Wendland};
 use ditch_math::DVec2;
 use ditch_particles::Particles;
@@ -51,6 +52,7 @@ fn a_blow_up_names_the_particle_and_the_step() {
             assert!(msg.starts_with("particle ") && msg.contains(" at step "), "{msg}");
         }
         SceneError::TimeStep { .. } => {}
+        SceneError::Structure { .. } => panic!("no structure in this scene"),
     }
 }
 
@@ -77,4 +79,71 @@ fn contact_pressure_is_force_over_tributary_length() {
     let p = plate.contact_pressure(DVec2::new(0.1, 0.1), 1.0);
     assert!((p - (-4.0 / n_len)).abs() < 1e-12, "{p}");
     assert_eq!(plate.contact_pressure(DVec2::new(0.5, 0.1), 0.01), 0.0);
+}
+
+/// The pool of `scene` with a free aluminium strip 3 mm thick falling onto it at 2 m/s.
+fn strip_scene() -> Scene<DVec2, Wendland> {
+    let mut s = scene(0.0, 40.0);
+    s.bodies.clear();
+    let mut b = Frame2dBuilder::new();
+    let sec = b.add_section(BeamSection2d {
+        thickness: 0.003,
+        width: 1.0,
+        integration_points: 3,
+        material: "al2024_t3".into(),
+        kind: BeamKind::PlateStrip,
+    });
+    // lower surface one contact thickness (dx / 2) above the top particle centres
+    let z = 0.1 + 0.0015;
+    b.add_line(DVec2::new(0.05, z), DVec2::new(0.15, z), 10, sec);
+    let mut f = b.build().unwrap();
+    (0..f.n_nodes()).for_each(|i| f.set_velocity(i, DVec2::new(0.0, -2.0)));
+    s.add_part(FePart::new("strip", Box::new(f)));
+    s
+}
+
+/// With a deformable strip in contact: identical bits on 1 and 2 threads, and the
+/// momentum the contact gives the strip is what it takes from the water.
+#[test]
+fn fe_part_coupling_is_deterministic_and_exchanges_momentum() {
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+            let mut s = strip_scene();
+            let mut forces = Vec::new();
+            for _ in 0..400 {
+                s.step().unwrap();
+                forces.push(s.parts[0].force.y.to_bits());
+            }
+            let p = &s.parts[0];
+            assert!(p.impulse.y > 0.0, "the water pushes the strip up");
+            assert!((p.impulse + p.fluid_impulse).length() <= 1e-12 * p.impulse.length());
+            let e = p.structure.energies();
+            let de = e.kinetic - e.initial_kinetic + e.internal + e.hourglass - e.external_work;
+            assert!(de.abs() < 1e-4 * e.initial_kinetic, "the strip's energy balance: {de}");
+            forces
+        })
+    };
+    assert_eq!(run(1), run(2));
+}
+
+/// A structure that goes wrong stops the run with the part's name, the step and the
+/// structure's own diagnosis (here: its stable step below the floor it was given).
+#[test]
+fn a_structure_error_names_the_part_and_the_step() {
+    let mut s = strip_scene();
+    let mut b = Frame2dBuilder::new();
+    let sec = b.add_section(BeamSection2d {
+        thickness: 0.001,
+        width: 1.0,
+        integration_points: 3,
+        material: "steel".into(),
+        kind: BeamKind::Beam,
+    });
+    b.add_line(DVec2::new(0.05, 0.3), DVec2::new(0.15, 0.3), 4, sec);
+    let mut f = b.build().unwrap();
+    f.set_dt_floor(1.0);
+    s.add_part(FePart::new("bar", Box::new(f)));
+    let e = s.step().unwrap_err();
+    assert!(matches!(e, SceneError::Structure { ref part, step: 0, .. } if part == "bar"), "{e}");
+    assert!(e.to_string().starts_with("part `bar` at step 0"), "{e}");
 }

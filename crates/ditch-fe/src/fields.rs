@@ -70,16 +70,8 @@ impl Frame2d {
             let (outer, inner) = self.outer_inner_fibres(e);
             let [gauge_outer, gauge_inner] = self.surface_strains(e);
             let ep = (0..self.fibres(e)).map(|k| self.fibre_plastic_strain(e, k)).fold(0.0, f64::max);
-            let row = [
-                nf,
-                vf,
-                mf,
-                self.fibre_stress(e, outer),
-                self.fibre_stress(e, inner),
-                gauge_outer,
-                gauge_inner,
-                ep,
-            ];
+            let row =
+                [nf, vf, mf, self.fibre_stress(e, outer), self.fibre_stress(e, inner), gauge_outer, gauge_inner, ep];
             for (col, v) in f.iter_mut().zip(row) {
                 col.1.push(v);
             }

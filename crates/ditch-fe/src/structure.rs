@@ -165,11 +165,7 @@ impl Structure for Frame2d {
         Frame2d::fields(self)
     }
     fn gauge_strains(&self, cell: usize) -> [f64; 2] {
-        if cell < self.n_beams() {
-            self.surface_strains(cell)
-        } else {
-            [0.0; 2]
-        }
+        if cell < self.n_beams() { self.surface_strains(cell) } else { [0.0; 2] }
     }
 }
 

@@ -1,15 +1,17 @@
 //! From a checked [`Case`] to a runnable [`Scene`].
 
+use ditch_domain::Domain;
 use ditch_driver::{Gauge, RigidBody, Scene};
 use ditch_kernels::{EquationOfState, Kernel};
 use ditch_math::{DVec2, DVec3, Vector};
 use ditch_particles::Particles;
 use ditch_sph::{Fluid, MirrorPlane};
 
-use crate::case::{Case, Shape, WallKind, tank_walls};
+use crate::case::{Case, Follow, Shape, WallKind, tank_walls};
+use crate::structure::StructureGeometry;
 
-/// What a dimension needs to turn case geometry into faces.
-pub trait Geometry: Vector {
+/// What a dimension needs to turn case geometry into faces and FE parts.
+pub trait Geometry: Vector + StructureGeometry {
     /// The named tank walls (see [`crate::case::tank_walls`]) as one contact body, normals
     /// toward the water inside.
     fn tank_body(min: Self, max: Self, face: f64, walls: &[&str]) -> RigidBody<Self>;
@@ -26,14 +28,41 @@ fn subdivide(a: DVec2, b: DVec2, face: f64, out: &mut Vec<DVec2>) {
     }
 }
 
-fn polyline(name: &str, corners: &[DVec2], velocity: DVec2, face: f64) -> RigidBody<DVec2> {
+/// The corners joined by points at most `face` apart.
+pub(crate) fn subdivided(corners: &[DVec2], face: f64) -> Vec<DVec2> {
     let mut pts = Vec::new();
     for w in corners.windows(2) {
         subdivide(w[0], w[1], face, &mut pts);
         pts.pop();
     }
     pts.extend(corners.last());
-    RigidBody::polyline(name, &pts, velocity)
+    pts
+}
+
+/// The corners of a 2D shape, drawn clockwise around the solid (normals out); a closed
+/// outline repeats its first corner at the end.
+pub(crate) fn outline(name: &str, shape: &Shape) -> Result<Vec<DVec2>, String> {
+    Ok(match shape {
+        Shape::Plate { centre, width, thickness, .. } => {
+            let c = DVec2::from_slice(centre);
+            let (l, r) = (c.x - 0.5 * width, c.x + 0.5 * width);
+            let (b, t) = (c.y, c.y + thickness);
+            vec![DVec2::new(l, t), DVec2::new(r, t), DVec2::new(r, b), DVec2::new(l, b), DVec2::new(l, t)]
+        }
+        Shape::Wedge { apex, deadrise_deg, half_width, half } => {
+            let a = DVec2::from_slice(apex);
+            let rise = half_width * deadrise_deg.to_radians().tan();
+            let right = a + DVec2::new(*half_width, rise);
+            let left = a + DVec2::new(-half_width, rise);
+            if *half { vec![right, a] } else { vec![right, a, left, right] }
+        }
+        Shape::Polyline { points } => points.iter().map(|p| DVec2::from_slice(p)).collect(),
+        Shape::Box { min, max } => {
+            let (lo, hi) = (DVec2::from_slice(min), DVec2::from_slice(max));
+            vec![DVec2::new(lo.x, hi.y), hi, DVec2::new(hi.x, lo.y), lo, DVec2::new(lo.x, hi.y)]
+        }
+        Shape::Triangles { .. } => return Err(format!("`{name}`: a triangle list is a 3D shape")),
+    })
 }
 
 impl Geometry for DVec2 {
@@ -52,34 +81,7 @@ impl Geometry for DVec2 {
     }
 
     fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String> {
-        Ok(match shape {
-            Shape::Plate { centre, width, thickness, .. } => {
-                let c = DVec2::from_slice(centre);
-                let (l, r) = (c.x - 0.5 * width, c.x + 0.5 * width);
-                let (b, t) = (c.y, c.y + thickness);
-                let corners =
-                    [DVec2::new(l, t), DVec2::new(r, t), DVec2::new(r, b), DVec2::new(l, b), DVec2::new(l, t)];
-                polyline(name, &corners, velocity, face)
-            }
-            Shape::Wedge { apex, deadrise_deg, half_width, half } => {
-                let a = DVec2::from_slice(apex);
-                let rise = half_width * deadrise_deg.to_radians().tan();
-                let right = a + DVec2::new(*half_width, rise);
-                let left = a + DVec2::new(-half_width, rise);
-                let corners: Vec<DVec2> = if *half { vec![right, a] } else { vec![right, a, left, right] };
-                polyline(name, &corners, velocity, face)
-            }
-            Shape::Polyline { points } => {
-                let c: Vec<DVec2> = points.iter().map(|p| DVec2::from_slice(p)).collect();
-                polyline(name, &c, velocity, face)
-            }
-            Shape::Box { min, max } => {
-                let (lo, hi) = (DVec2::from_slice(min), DVec2::from_slice(max));
-                let c = [DVec2::new(lo.x, hi.y), hi, DVec2::new(hi.x, lo.y), lo, DVec2::new(lo.x, hi.y)];
-                polyline(name, &c, velocity, face)
-            }
-            Shape::Triangles { .. } => return Err(format!("body `{name}`: a triangle list is a 3D shape")),
-        })
+        Ok(RigidBody::polyline(name, &subdivided(&outline(name, shape)?, face), velocity))
     }
 }
 
@@ -104,7 +106,7 @@ fn quad_grid(origin: DVec3, u: DVec3, v: DVec3, face: f64, nodes: &mut Vec<DVec3
 
 /// The named faces (`x_min` ... `z_max`) of the box `lo..hi`, normals out of it
 /// (`outward`) or into it.
-fn box_faces(lo: DVec3, hi: DVec3, face: f64, outward: bool, names: &[&str]) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+pub(crate) fn box_faces(lo: DVec3, hi: DVec3, face: f64, outward: bool, names: &[&str]) -> (Vec<DVec3>, Vec<[u32; 3]>) {
     let d = hi - lo;
     let (ex, ey, ez) = (DVec3::X * d.x, DVec3::Y * d.y, DVec3::Z * d.z);
     // (name, origin, u, v) with u x v pointing out of the box.
@@ -124,7 +126,7 @@ fn box_faces(lo: DVec3, hi: DVec3, face: f64, outward: bool, names: &[&str]) -> 
     (nodes, tris)
 }
 
-const ALL_SIDES: &[&str] = &["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
+pub(crate) const ALL_SIDES: &[&str] = &["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
 
 impl Geometry for DVec3 {
     fn tank_body(min: Self, max: Self, face: f64, walls: &[&str]) -> RigidBody<Self> {
@@ -203,13 +205,45 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
     let fluid = Fluid::<V, K, _>::new(parts, eos, case.fluid.clone(), gravity, planes);
     let mut scene = Scene::new(fluid, bodies, case.contact, dx);
     scene.dt_floor = case.dt_floor;
+    for st in &case.structures {
+        scene.add_part(V::fe_part(st, &case.dir, face(0.0))?);
+    }
+    if let Some(d) = &case.domain {
+        let domain = Domain::new(d.periodic.clone(), d.zones.clone(), &scene.fluid.parts);
+        if let Some(b) = domain.periodic_box() {
+            scene.fluid.set_periodic(Some(b));
+        }
+        scene.domain = Some(domain);
+        scene.follow = match &d.follow {
+            None => None,
+            Some(Follow::Body(name)) => {
+                let b = case.bodies.iter().position(|b| &b.name == name).expect("checked");
+                Some(ditch_driver::Follow::Body(b + bodies_before))
+            }
+            Some(Follow::Node { part, point }) => {
+                let p = case.structures.iter().position(|s| &s.name == part).expect("checked");
+                let s = &scene.parts[p].structure;
+                let x = V::from_slice(point);
+                let d2 = |i: &usize| (s.node_position(*i) - x).norm2();
+                let node = (0..s.n_nodes()).min_by(|a, b| d2(a).total_cmp(&d2(b))).unwrap_or(0);
+                Some(ditch_driver::Follow::Node { part: p, node })
+            }
+        };
+    }
     for gs in &case.gauges {
-        let body = gs.body.as_ref().map(|n| case.bodies.iter().position(|b| &b.name == n).unwrap());
+        let body = gs.body.as_ref().and_then(|n| case.bodies.iter().position(|b| &b.name == n));
+        let part = gs.body.as_ref().and_then(|n| case.structures.iter().position(|s| &s.name == n)).map(|p| {
+            let s = &scene.parts[p].structure;
+            let x = V::from_slice(&gs.point);
+            let d2 = |i: &usize| (s.node_position(*i) - x).norm2();
+            (p, (0..s.n_nodes()).min_by(|a, b| d2(a).total_cmp(&d2(b))).unwrap_or(0))
+        });
         // Case body k is scene body k + 1 when the tank has contact walls.
         scene.gauges.push(Gauge {
             name: gs.name.clone(),
             point: V::from_slice(&gs.point),
             body: body.map(|b| b + bodies_before),
+            part,
             window: gs.window,
         });
     }

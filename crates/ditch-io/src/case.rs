@@ -9,6 +9,9 @@ use ditch_kernels::Tait;
 use ditch_sph::FluidParams;
 use serde::Deserialize;
 
+use crate::structure::{ModelSpec, StructureSpec};
+use ditch_domain::{DampingZone, PeriodicAxis};
+
 /// A whole case.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -45,6 +48,12 @@ pub struct Case {
     /// Rigid bodies made of faces.
     #[serde(default)]
     pub bodies: Vec<Body>,
+    /// Finite-element parts (plate strips, shells, solids), in contact with the water.
+    #[serde(default)]
+    pub structures: Vec<StructureSpec>,
+    /// Periodic axes and damping zones of the fluid domain.
+    #[serde(default)]
+    pub domain: Option<DomainSpec>,
     /// Contact numerics (thickness 0 = dx / 2).
     #[serde(default)]
     pub contact: ContactParams,
@@ -60,6 +69,9 @@ pub struct Case {
     /// Histories to plot against reference data (body forces and gauges are always plotted).
     #[serde(default)]
     pub plots: Vec<PlotSpec>,
+    /// Folder of the case file (mesh and reference paths are relative to it).
+    #[serde(skip)]
+    pub dir: PathBuf,
 }
 
 /// A history column plotted against time, with reference points from a CSV.
@@ -256,6 +268,35 @@ pub struct Body {
     pub face_size: f64,
 }
 
+/// The fluid domain's conditions (see `ditch_domain`).
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    /// Periodic axes, fixed or translating.
+    #[serde(default)]
+    pub periodic: Vec<PeriodicAxis>,
+    /// Damping zones.
+    #[serde(default)]
+    pub zones: Vec<DampingZone>,
+    /// What the translating faces follow: the node of a structure nearest a point.
+    #[serde(default)]
+    pub follow: Option<Follow>,
+}
+
+/// What translating faces follow: a rigid body, or the node of a structure nearest a point.
+#[derive(Clone, Debug, Deserialize)]
+pub enum Follow {
+    /// A rigid body by name.
+    Body(String),
+    /// The node of structure `part` nearest `point`.
+    Node {
+        /// Structure name.
+        part: String,
+        /// Point [m].
+        point: Vec<f64>,
+    },
+}
+
 /// A pressure gauge.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -264,7 +305,7 @@ pub struct GaugeSpec {
     pub name: String,
     /// Point [m].
     pub point: Vec<f64>,
-    /// Name of the body it rides on.
+    /// Name of the body (or structure: it rides on the nearest node) it rides on.
     #[serde(default)]
     pub body: Option<String>,
     /// For a body gauge: read the contact pressure on the body over a face of this
@@ -337,12 +378,13 @@ impl Case {
 
     /// Parse and check case text; `path` is for messages.
     pub fn parse(path: &Path, text: &str) -> Result<Self, CaseError> {
-        let case: Case = ron::from_str(text).map_err(|e| CaseError::Parse {
+        let mut case: Case = ron::from_str(text).map_err(|e| CaseError::Parse {
             path: path.into(),
             line: e.position.line,
             col: e.position.col,
             msg: e.code.to_string(),
         })?;
+        case.dir = path.parent().map_or_else(PathBuf::new, Path::to_path_buf);
         case.check(path, text)?;
         Ok(case)
     }
@@ -484,12 +526,154 @@ impl Case {
                 }
             }
         }
+        let mut names: Vec<&str> = self.bodies.iter().map(|b| b.name.as_str()).collect();
+        for st in &self.structures {
+            let sec = "structures";
+            if names.contains(&st.name.as_str()) {
+                return Err(err_in(sec, "name", format!("{:?}", st.name), "a body or structure of that name exists"));
+            }
+            names.push(&st.name);
+            if let Some(v) = &st.velocity {
+                vec_in(sec, "velocity", v)?;
+            }
+            for s in &st.supports {
+                vec_in(sec, "min", &s.min)?;
+                vec_in(sec, "max", &s.max)?;
+                if let Some(v) = &s.velocity {
+                    vec_in(sec, "velocity", v)?;
+                }
+            }
+            for m in &st.masses {
+                vec_in(sec, "point", &m.point)?;
+                if !(m.mass > 0.0 && m.mass.is_finite()) {
+                    return Err(err_in(sec, "mass", m.mass.to_string(), "must be positive"));
+                }
+            }
+            for p in &st.probes {
+                vec_in(sec, "point", &p.point)?;
+            }
+            if !(st.safety > 0.0 && st.safety <= 1.0) {
+                return Err(err_in(sec, "safety", st.safety.to_string(), "must be in (0, 1]"));
+            }
+            let known = |m: &str| ditch_fe::material::PRESETS.contains(&m) || st.materials.iter().any(|x| x.name == m);
+            let mut materials: Vec<&str> = Vec::new();
+            let mut thickness = Vec::new();
+            match &st.model {
+                ModelSpec::Rigid { mass, .. } => {
+                    if !(*mass > 0.0 && mass.is_finite()) {
+                        return Err(err_in(sec, "mass", mass.to_string(), "a rigid part needs a positive mass"));
+                    }
+                }
+                ModelSpec::Strip { points, elements, thickness: t, width, integration_points, material, .. } => {
+                    if self.dim != 2 {
+                        return Err(err_in(sec, "model", "Strip".into(), "a Strip is a 2D model"));
+                    }
+                    if points.len() < 2 {
+                        return Err(err_in(sec, "points", format!("{} points", points.len()), "needs 2 or more"));
+                    }
+                    for p in points {
+                        vec_in(sec, "points", p)?;
+                    }
+                    if *elements == 0 {
+                        return Err(err_in(sec, "elements", "0".into(), "needs at least one element per segment"));
+                    }
+                    if !(1..=5).contains(integration_points) {
+                        return Err(err_in(sec, "integration_points", integration_points.to_string(), "must be 1..=5"));
+                    }
+                    if !(*width > 0.0) {
+                        return Err(err_in(sec, "width", width.to_string(), "must be positive"));
+                    }
+                    thickness.push(*t);
+                    materials.push(material);
+                }
+                ModelSpec::Plate { nx, ny, lx, ly, section, .. } => {
+                    if self.dim != 3 || *nx == 0 || *ny == 0 || !(*lx > 0.0 && *ly > 0.0) {
+                        return Err(err_in(
+                            sec,
+                            "nx",
+                            format!("{nx} x {ny}, {lx} x {ly} m"),
+                            "a 3D plate of positive size",
+                        ));
+                    }
+                    thickness.push(section.thickness);
+                    materials.push(&section.material);
+                }
+                ModelSpec::Gmsh { shells, solids, .. } => {
+                    if self.dim != 3 {
+                        return Err(err_in(sec, "model", "Gmsh".into(), "a Gmsh mesh is a 3D model"));
+                    }
+                    thickness.extend(shells.iter().map(|(_, s)| s.thickness));
+                    materials.extend(shells.iter().map(|(_, s)| s.material.as_str()));
+                    materials.extend(solids.iter().map(|(_, m)| m.as_str()));
+                }
+            }
+            if let Some(t) = thickness.iter().find(|t| !(**t > 0.0 && t.is_finite())) {
+                return Err(err_in(sec, "thickness", t.to_string(), "must be positive"));
+            }
+            if let Some(m) = materials.iter().find(|m| !known(m)) {
+                return Err(err_in(
+                    sec,
+                    "material",
+                    format!("{m:?}"),
+                    &format!("unknown material (presets {:?} or `materials`)", ditch_fe::material::PRESETS),
+                ));
+            }
+        }
+        if let Some(d) = &self.domain {
+            let sec = "domain";
+            for p in &d.periodic {
+                let what = format!("axis {} {}..{}", p.axis, p.lo, p.hi);
+                if p.axis >= self.dim || !(p.hi > p.lo) {
+                    return Err(err_in(sec, "periodic", what, "axis < dim, lo < hi"));
+                }
+                if self.tank.is_some() && p.axis + 1 < self.dim {
+                    return Err(err_in(sec, "periodic", what, "a tank has walls across this axis"));
+                }
+                if self.symmetry.iter().any(|s| s.axis == p.axis) {
+                    return Err(err_in(sec, "periodic", what, "a symmetry plane lies across this axis"));
+                }
+                if p.hi - p.lo <= 2.0 * 2.0 * self.h_factor * self.dx * 1.5 {
+                    return Err(err_in(sec, "periodic", what, "the period must exceed twice the kernel support"));
+                }
+            }
+            for z in &d.zones {
+                if z.axis >= self.dim || z.start == z.end || !(z.relaxation_time > 0.0) {
+                    return Err(err_in(
+                        sec,
+                        "zones",
+                        format!("axis {} {}..{} tau {}", z.axis, z.start, z.end, z.relaxation_time),
+                        "axis < dim, start != end, relaxation_time > 0",
+                    ));
+                }
+            }
+            if let Some(f) = &d.follow {
+                match f {
+                    Follow::Body(b) if !self.bodies.iter().any(|x| &x.name == b) => {
+                        return Err(err_in(sec, "follow", format!("{b:?}"), "no body of that name"));
+                    }
+                    Follow::Node { part, point } => {
+                        vec_in(sec, "point", point)?;
+                        if !self.structures.iter().any(|s| &s.name == part) {
+                            return Err(err_in(sec, "part", format!("{part:?}"), "no structure of that name"));
+                        }
+                    }
+                    _ => {}
+                }
+                if !d.periodic.iter().any(|p| p.translating) {
+                    return Err(err_in(sec, "follow", format!("{f:?}"), "needs a translating periodic axis"));
+                }
+            }
+        }
         for g in &self.gauges {
             vec_in("gauges", "point", &g.point)?;
-            if let Some(b) = &g.body
-                && !self.bodies.iter().any(|x| &x.name == b)
-            {
-                return Err(err("body", format!("{b:?}"), "no body of that name"));
+            if let Some(b) = &g.body {
+                let on_part = self.structures.iter().any(|s| &s.name == b);
+                if !self.bodies.iter().any(|x| &x.name == b) && !on_part {
+                    return Err(err("body", format!("{b:?}"), "no body or structure of that name"));
+                }
+                if on_part && g.window > 0.0 {
+                    return Err(err("window", g.window.to_string(), "a gauge on a structure interpolates (window 0)"));
+                }
             }
         }
         Ok(())

@@ -61,6 +61,7 @@ pub mod output;
 pub mod plot;
 pub mod pvd;
 pub mod run;
+pub mod structure;
 pub mod vtu;
 
 mod atomic;

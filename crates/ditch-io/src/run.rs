@@ -4,6 +4,7 @@
 use std::time::Instant;
 
 use ditch_driver::{Observer, RunError, Scene};
+use ditch_fe::CellNodes;
 use ditch_kernels::{CubicSpline, Kernel, Wendland};
 use ditch_math::{DVec2, DVec3, Face, Vector};
 
@@ -41,6 +42,8 @@ pub struct Snapshot {
     pub p: Vec<f64>,
     /// Kernel-smoothed pressure at each particle [Pa].
     pub p_smooth: Vec<f64>,
+    /// Volumes m / rho [m^3] (m^2 in 2D).
+    pub volume: Vec<f64>,
 }
 
 /// What a run produced.
@@ -105,11 +108,34 @@ struct Recorder {
 fn columns<V: Vector, K: Kernel>(scene: &Scene<V, K>) -> Vec<(String, String)> {
     let w = V::DIM == 2;
     let (force, mass, energy) = if w { ("N/m", "kg/m", "J/m") } else { ("N", "kg", "J") };
+    let impulse = if w { "N s/m" } else { "N s" };
     let axes: &[&str] = if w { &["x", "z"] } else { &["x", "y", "z"] };
     let mut c = vec![("t".to_string(), "s".to_string()), ("dt".into(), "s".into())];
     for b in &scene.bodies {
         for a in axes {
             c.push((format!("{}_F{a}", b.name), force.into()));
+        }
+        c.push((format!("{}_wetted", b.name), if w { "m" } else { "m^2" }.into()));
+    }
+    for part in &scene.parts {
+        let n = &part.name;
+        for a in axes {
+            c.push((format!("{n}_F{a}"), force.into()));
+        }
+        for a in axes {
+            c.push((format!("{n}_impulse_{a}"), impulse.into()));
+            c.push((format!("{n}_fluid_impulse_{a}"), impulse.into()));
+            c.push((format!("{n}_momentum_{a}"), impulse.into()));
+        }
+        for e in ["contact_work", "fluid_work", "kinetic", "internal", "plastic", "hourglass", "external_work"] {
+            c.push((format!("{n}_{e}"), energy.into()));
+        }
+        for pr in &part.probes {
+            for a in axes {
+                c.push((format!("{}_u{a}", pr.name), "m".into()));
+            }
+            c.push((format!("{}_strain_outer", pr.name), "-".into()));
+            c.push((format!("{}_strain_inner", pr.name), "-".into()));
         }
     }
     for g in &scene.gauges {
@@ -134,6 +160,29 @@ impl Recorder {
         for b in &s.bodies {
             for a in 0..V::DIM {
                 self.row.push(b.force[a]);
+            }
+            self.row.push(b.wetted());
+        }
+        for part in &s.parts {
+            for a in 0..V::DIM {
+                self.row.push(part.force[a]);
+            }
+            let momentum = part.momentum();
+            for a in 0..V::DIM {
+                self.row.push(part.impulse[a]);
+                self.row.push(part.fluid_impulse[a]);
+                self.row.push(momentum[a]);
+            }
+            let e = part.structure.energies();
+            // before the first step the kinetic energy is that of the initial velocities
+            let kinetic = if part.structure.time() == 0.0 { e.initial_kinetic } else { e.kinetic };
+            self.row.extend([part.work, part.fluid_work, kinetic, e.internal, e.plastic, e.hourglass, e.external_work]);
+            for pr in &part.probes {
+                let u = part.structure.node_displacement(pr.node);
+                for a in 0..V::DIM {
+                    self.row.push(u[a]);
+                }
+                self.row.extend(part.structure.gauge_strains(pr.element));
             }
         }
         for k in 0..s.gauges.len() {
@@ -194,6 +243,27 @@ impl Recorder {
             )?;
             pvd.add(s.t, k as u32 + 1, &file)?;
         }
+        let nb = s.bodies.len() as u32 + 1;
+        for (k, part) in s.parts.iter().enumerate() {
+            let fr = part.structure.fields();
+            let cells: Vec<Cell> = fr
+                .cells
+                .iter()
+                .map(|c| match *c {
+                    CellNodes::Line(n) => Cell::Line(n),
+                    CellNodes::Quad(n) if n[2] == n[3] => Cell::Triangle([n[0], n[1], n[2]]),
+                    CellNodes::Quad(n) => Cell::Quad(n),
+                    CellNodes::Hex(n) => Cell::Hex(n),
+                })
+                .collect();
+            let force = vtu::xyz(&part.surface.node_force);
+            let mut points: Vec<Field> = fr.point_fields.iter().map(|(n, v)| Field::vector(n, v)).collect();
+            points.push(Field::vector("contact_force", &force));
+            let cell_fields: Vec<Field> = fr.cell_fields.iter().map(|(n, v)| Field::scalar(n, v)).collect();
+            let file = out.frame_path(&part.name, self.frame);
+            vtu::write_mesh(&file, &fr.points, &cells, &points, &cell_fields)?;
+            pvd.add(s.t, nb + k as u32, &file)?;
+        }
         pvd.write()?;
         self.frame += 1;
         Ok(())
@@ -209,6 +279,7 @@ impl Recorder {
             vel: vtu::xyz(&p.vel_n[..n]),
             p: p.p[..n].to_vec(),
             p_smooth,
+            volume: (0..n).map(|i| p.mass[i] / p.rho_n[i]).collect(),
         });
     }
 

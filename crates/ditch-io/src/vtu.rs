@@ -87,6 +87,8 @@ pub enum Cell {
     Triangle([usize; 3]),
     /// A quadrilateral (shells), nodes in order around it: VTK_QUAD.
     Quad([usize; 4]),
+    /// A hexahedron (solids), VTK node order: VTK_HEXAHEDRON.
+    Hex([usize; 8]),
 }
 
 impl Cell {
@@ -95,6 +97,7 @@ impl Cell {
             Cell::Line(n) => n,
             Cell::Triangle(n) => n,
             Cell::Quad(n) => n,
+            Cell::Hex(n) => n,
         }
     }
 
@@ -103,6 +106,7 @@ impl Cell {
             Cell::Line(_) => CellType::Line,
             Cell::Triangle(_) => CellType::Triangle,
             Cell::Quad(_) => CellType::Quad,
+            Cell::Hex(_) => CellType::Hexahedron,
         }
     }
 }

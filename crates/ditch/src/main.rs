@@ -1,6 +1,6 @@
 //! `ditch`: run, check and inspect SPH-FE water-impact cases.
 //!
-//! `ditch` alone runs the default case (`cases/plate_slam_2d.ron`) into a new
+//! `ditch` alone runs the default case (`cases/ditching_2d_6deg.ron`) into a new
 //! folder under `out/`. `ditch run CASE.ron [--out DIR] [--threads N] [--force]`
 //! runs a case; `ditch check CASE.ron` parses and checks it and estimates the run.
 
@@ -48,8 +48,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.cmd {
         None => {
-            let case = Path::new("cases/plate_slam_2d.ron");
-            let out = free_folder(&Path::new("out").join("plate_slam_2d"));
+            let case = Path::new("cases/ditching_2d_6deg.ron");
+            let out = free_folder(&Path::new("out").join("ditching_2d_6deg"));
             run(case, &out, None, false)
         }
         Some(Cmd::Run { case, out, threads, force }) => {
