@@ -14,6 +14,7 @@ use crate::report::{CaseRow, Metric};
 pub const NAMES: &[&str] = &[
     "hydrostatic_2d",
     "hydrostatic_3d",
+    "hydrostatic_2d_graded",
     "dam_break_2d",
     "dam_break_lobovsky_2d",
     "plate_slam_2d",
@@ -36,7 +37,7 @@ pub fn run(name: &str, mode: Mode, root: &Path) -> Result<CaseRow, String> {
         return crate::ditching::run_elastic(name, case, mode, rigid);
     }
     match name {
-        "hydrostatic_2d" | "hydrostatic_3d" => hydrostatic(name, case, mode),
+        "hydrostatic_2d" | "hydrostatic_3d" | "hydrostatic_2d_graded" => hydrostatic(name, case, mode),
         "dam_break_2d" => dam_break(name, case, mode, root),
         "dam_break_lobovsky_2d" => lobovsky(name, case, mode),
         "plate_slam_2d" => plate_slam(name, case, mode),
@@ -83,11 +84,21 @@ fn interp(x: &[f64], y: &[f64], x0: f64) -> f64 {
 }
 
 fn hydrostatic(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
-    let t_end = if mode == Mode::Quick { 3.0 } else { case.t_end };
-    let o = go(&case, Some(t_end), vec![])?;
+    // the graded case must show no spurious flow after 5 s (issue 4)
+    let graded = name.ends_with("graded");
+    let t_end = match (mode, graded) {
+        (Mode::Quick, false) => 3.0,
+        (Mode::Quick, true) => 5.0,
+        (Mode::Full, _) => case.t_end,
+    };
+    let o = go(&case, Some(t_end), vec![t_end])?;
     let t = col(&o, "t")?;
     let (rho0, g) = (case.water.rho0, case.gravity);
-    let h = case.blocks[0].max[case.dim - 1];
+    let h = match (case.blocks.first(), case.fills.first()) {
+        (Some(b), _) => b.max[case.dim - 1],
+        (None, Some(f)) => f.surface.ok_or("a hydrostatic fill needs a surface")?,
+        _ => return Err("no water".into()),
+    };
     let t0 = 0.9 * t_end;
     let floor = mean_over(&t, &col(&o, "floor_p")?, t0, t_end);
     let (mut num, mut den) = (0.0, 0.0);
@@ -101,6 +112,7 @@ fn hydrostatic(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
     let rho = col(&o, "rho_mean")?;
     let drift = (rho.last().unwrap() / rho[0] - 1.0).abs();
     let zmax = mean_over(&t, &col(&o, "z_max")?, t0, t_end) + 0.5 * case.dx;
+    let vmax = o.snapshots[0].vel.iter().map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()).fold(0.0, f64::max);
     let reference = "hydrostatics p = rho g (H - z)";
     Ok(row(
         name,
@@ -112,6 +124,11 @@ fn hydrostatic(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
             Metric::at_most("mean_density_drift", drift, 0.005, "-", "mass conservation"),
             Metric::at_most("free_surface_offset", (zmax - h).abs() / case.dx, 0.5, "dx", "initial level H"),
             Metric::report("simulated_time", t_end, "s", "run length"),
+            if graded {
+                Metric::at_most("max_velocity", vmax / (g * h).sqrt(), 0.01, "sqrt(g H)", "at rest, issue 4")
+            } else {
+                Metric::report("max_velocity", vmax / (g * h).sqrt(), "sqrt(g H)", "at rest")
+            },
         ],
     ))
 }

@@ -34,6 +34,11 @@ fn histories(o: &RunOutcome, theta: f64) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>
     Ok((col(o, "t")?, fn_, col(o, "plate_wetted")?))
 }
 
+/// Time integral of `f` over the run (trapezoids).
+fn impulse(t: &[f64], f: &[f64]) -> f64 {
+    (1..t.len()).map(|k| 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1])).sum()
+}
+
 /// Running mean of `y` over `w` seconds (centred): a load cell's low-pass.
 fn smooth(t: &[f64], y: &[f64], w: f64) -> Vec<f64> {
     t.iter().map(|&tk| mean_over(t, y, tk - 0.5 * w, tk + 0.5 * w)).collect()
@@ -158,8 +163,13 @@ pub fn run(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
         "particles saved by the translating domain",
     ));
     metrics.push(Metric::report("fixed_domain_wall_time", fixed.wall_s, "s", "long fixed domain"));
+    metrics.push(Metric::report(
+        "fixed_domain_impulse_difference",
+        (impulse(&t, &fn_) / impulse(&tf, &ff) - 1.0).abs(),
+        "-",
+        "normal-force impulse over the run",
+    ));
     // (c) resolution: coarser (and in --full, finer) runs; the impulse over the run
-    let impulse = |t: &[f64], f: &[f64]| (1..t.len()).map(|k| 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1])).sum::<f64>();
     let factors: &[f64] = if mode == Mode::Quick { &[2.0] } else { &[2.0, 0.5] };
     // (dx, wall, impulse, quasi-steady force error against planing)
     let mut by_dx = vec![(case.dx, o.wall_s, impulse(&t, &fn_), quasi_steady(&t, &fn_, &wet))];
@@ -245,7 +255,6 @@ pub fn run_elastic(name: &str, case: Case, mode: Mode, rigid: Case) -> Result<Ca
     let (u, v) = velocity(&rigid)?;
     let r = go(&rigid, None, vec![])?;
     let (tr, fr, _) = histories(&r, theta)?;
-    let impulse = |t: &[f64], f: &[f64]| (1..t.len()).map(|k| 0.5 * (f[k] + f[k - 1]) * (t[k] - t[k - 1])).sum::<f64>();
     let window = 1e-3;
     let peak = |t: &[f64], f: &[f64]| smooth(t, f, window).into_iter().fold(0.0, f64::max);
     let (i_rigid, p_rigid) = (impulse(&tr, &fr), peak(&tr, &fr));

@@ -10,8 +10,8 @@ use ditch_sph::{Fluid, MirrorPlane};
 use crate::case::{Case, Follow, Shape, WallKind, tank_walls};
 use crate::structure::StructureGeometry;
 
-/// What a dimension needs to turn case geometry into faces and FE parts.
-pub trait Geometry: Vector + StructureGeometry {
+/// What a dimension needs to turn case geometry into faces, FE parts and filled water.
+pub trait Geometry: Vector + StructureGeometry + ditch_filler::FillDim {
     /// The named tank walls (see [`crate::case::tank_walls`]) as one contact body, normals
     /// toward the water inside.
     fn tank_body(min: Self, max: Self, face: f64, walls: &[&str]) -> RigidBody<Self>;
@@ -171,6 +171,15 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
             }
             let rho = if b.hydrostatic { eos.density(eos.rho0 * g * (hi.vertical() - x.vertical())) } else { eos.rho0 };
             parts.push(x, v0, rho, rho * dx.powi(V::DIM as i32), h);
+        }
+    }
+    for f in &case.fills {
+        let filled = ditch_filler::fill::<V>(&f.spec).map_err(|e| format!("fill: {e}"))?;
+        let v0 = f.velocity.as_deref().map_or(V::ZERO, V::from_slice);
+        for i in 0..filled.pos.len() {
+            let x = filled.pos[i];
+            let rho = f.surface.map_or(eos.rho0, |s| eos.density(eos.rho0 * g * (s - x.vertical())));
+            parts.push(x, v0, rho, rho * filled.volume[i], filled.h[i]);
         }
     }
     let mut planes: Vec<MirrorPlane> =

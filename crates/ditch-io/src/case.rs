@@ -38,7 +38,12 @@ pub struct Case {
     #[serde(default)]
     pub fluid: FluidParams,
     /// Boxes of water on a lattice of spacing dx.
+    #[serde(default)]
     pub blocks: Vec<Block>,
+    /// Regions of water filled by ditch-filler (EWVT, eqs. 11-12, and CGS): non-uniform
+    /// particle sizes from a size field.
+    #[serde(default)]
+    pub fills: Vec<Fill>,
     /// The tank holding the water, if any.
     #[serde(default)]
     pub tank: Option<Tank>,
@@ -130,6 +135,21 @@ pub enum KernelChoice {
     Wendland,
     /// Cubic B-spline.
     CubicSpline,
+}
+
+/// Water filled toward a size field by `ditch_filler` (its `FillSpec`); the filler's h
+/// is the particles' h, its volumes give the masses.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fill {
+    /// What to fill and how (see ditch_filler::FillSpec).
+    pub spec: ditch_filler::FillSpec,
+    /// Initial velocity [m/s] (default at rest).
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+    /// Free-surface level for a hydrostatic initial density [m] (default: rho0 everywhere).
+    #[serde(default)]
+    pub surface: Option<f64>,
 }
 
 /// A box of water particles.
@@ -414,8 +434,8 @@ impl Case {
                 return Err(err(f, v.to_string(), "must be positive and finite"));
             }
         }
-        if self.blocks.is_empty() {
-            return Err(err("blocks", "[]".into(), "a case needs at least one block of water"));
+        if self.blocks.is_empty() && self.fills.is_empty() {
+            return Err(err("blocks", "[]".into(), "a case needs at least one block or fill of water"));
         }
         let vec_in = |section: &str, f: &str, v: &[f64]| {
             if v.len() != self.dim || v.iter().any(|x| !x.is_finite()) {
@@ -433,6 +453,11 @@ impl Case {
             }
             if (0..self.dim).any(|a| b.max[a] - b.min[a] < self.dx) {
                 return Err(err("max", format!("{:?}", b.max), "a block must be at least dx wide on every axis"));
+            }
+        }
+        for f in &self.fills {
+            if let Some(v) = &f.velocity {
+                vec_in("fills", "velocity", v)?;
             }
         }
         if let Some(t) = &self.tank {

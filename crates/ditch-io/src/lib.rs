@@ -56,6 +56,7 @@
 pub mod build;
 pub mod case;
 pub mod error;
+pub mod fill;
 pub mod history;
 pub mod output;
 pub mod plot;

@@ -140,13 +140,13 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
     /// Full-step velocity and density from the half-step ones (leap-frog predictor,
     /// Monaghan 2005, section 9), then pressure and sound speed from the EOS.
     pub fn predict(&mut self) {
+        let rho_cut = self.rho_cut();
         let half = 0.5 * self.dt_prev;
         let n = self.parts.n_fluid;
         let eos = &self.eos;
         let p = &mut self.parts;
         let (vel, acc, rho, drho) = (&p.vel[..n], &p.acc[..n], &p.rho[..n], &p.drho[..n]);
         p.vel_n[..n].par_iter_mut().enumerate().for_each(|(i, v)| *v = vel[i] + acc[i] * half);
-        let rho_cut = self.eos.density(self.eos.pressure(0.0));
         p.rho_n[..n].par_iter_mut().enumerate().for_each(|(i, r)| *r = (rho[i] + drho[i] * half).max(rho_cut));
         let rho_n = &p.rho_n[..n];
         p.p[..n].par_iter_mut().zip(p.c[..n].par_iter_mut()).enumerate().for_each(|(i, (pp, cc))| {
@@ -315,9 +315,17 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
             .reduce(|| f64::INFINITY, f64::min)
     }
 
+    /// The lowest density continuity may reach: the EOS cut-off density with
+    /// [`FluidParams::cavitation`] (below it the pressure is clamped at p_min and the water
+    /// opens a void instead of stretching), else none.
+    fn rho_cut(&self) -> f64 {
+        if self.params.cavitation { self.eos.density(self.eos.pressure(0.0)) } else { f64::NEG_INFINITY }
+    }
+
     /// Leap-frog update with step `dt`: v(n+1/2) = v(n-1/2) + (dt_prev + dt)/2 a(n),
     /// x(n+1) = x(n) + dt v(n+1/2), and the density likewise.
     pub fn advance(&mut self, dt: f64) {
+        let rho_cut = self.rho_cut();
         let kick = 0.5 * (self.dt_prev + dt);
         let n = self.parts.n_fluid;
         let p = &mut self.parts;
@@ -326,10 +334,6 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
             *v += acc[i] * kick;
             *x += *v * dt;
         });
-        // Below the cut-off density the pressure no longer changes (the EOS is floored at
-        // p_min, a simple cavitation model): there the water opens a void between
-        // particles instead of stretching them, so continuity may not take rho lower.
-        let rho_cut = self.eos.density(self.eos.pressure(0.0));
         p.rho[..n].par_iter_mut().enumerate().for_each(|(i, r)| *r = (*r + drho[i] * kick).max(rho_cut));
         self.dt_prev = dt;
     }

@@ -95,6 +95,12 @@ pub struct FluidParams {
     pub rho_range: (f64, f64),
     /// Particle regularization during the run (default off).
     pub regularization: Regularization,
+    /// Cavitation (default off): hold the density at the EOS cut-off density when the
+    /// pressure is clamped at `p_min`. Below it the pressure no longer changes, so
+    /// continuity would stretch a particle toward the density limit; with this the water
+    /// opens a void between particles instead (a spray sheet in tension, a wake behind a
+    /// fast plate). Off, tension recovers only once the stretched density is made up.
+    pub cavitation: bool,
 }
 
 impl Default for FluidParams {
@@ -111,6 +117,7 @@ impl Default for FluidParams {
             sort_every: 8,
             rho_range: (0.5, 2.0),
             regularization: Regularization::Off,
+            cavitation: false,
         }
     }
 }

@@ -2,7 +2,9 @@
 //!
 //! `ditch` alone runs the default case (`cases/ditching_2d_6deg.ron`) into a new
 //! folder under `out/`. `ditch run CASE.ron [--out DIR] [--threads N] [--force]`
-//! runs a case; `ditch check CASE.ron` parses and checks it and estimates the run.
+//! runs a case; `ditch check CASE.ron` parses and checks it and estimates the run;
+//! `ditch fill CASE.ron [--out DIR]` fills the case's `fills` regions and writes them
+//! as VTU with their quality.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -42,6 +44,14 @@ enum Cmd {
         /// The case file.
         case: PathBuf,
     },
+    /// Fill the case's `fills` regions (EWVT + CGS) and write the particles as VTU.
+    Fill {
+        /// The case file.
+        case: PathBuf,
+        /// Output folder (default a new out/<case name>_fill).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -57,6 +67,10 @@ fn main() -> ExitCode {
             run(&case, &out, threads, force)
         }
         Some(Cmd::Check { case }) => check(&case),
+        Some(Cmd::Fill { case, out }) => {
+            let out = out.unwrap_or_else(|| free_folder(&Path::new("out").join(format!("{}_fill", stem(&case)))));
+            fill(&case, &out)
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -105,6 +119,22 @@ fn check(path: &Path) -> Result<(), String> {
     println!("  steps          {steps:.0} to t_end = {} s", case.t_end);
     println!("  memory         {:.0} MB (estimate)", bytes / 1e6);
     println!("  run time       {:.0} s (estimate at {mipps} MIPPS)", n as f64 * steps / (mipps * 1e6));
+    Ok(())
+}
+
+fn fill(path: &Path, out: &Path) -> Result<(), String> {
+    let case = Case::load(path).map_err(|e| e.to_string())?;
+    if case.fills.is_empty() {
+        return Err(format!("{}: the case has no `fills`", path.display()));
+    }
+    let dir = OutputDir::create(out, false).map_err(|e| e.to_string())?;
+    for (k, q) in ditch_io::fill::fill_case(&case, &dir)?.iter().enumerate() {
+        println!(
+            "fill {k}: {} particles, colour RMS {:.4} (interior {:.4}), volume error {:.1e}, min distance {:.2} local dx",
+            q.particles, q.colour_rms, q.colour_rms_interior, q.volume_error, q.min_distance
+        );
+    }
+    println!("  frames  {}", dir.frames().display());
     Ok(())
 }
 
