@@ -5,7 +5,7 @@ use std::path::Path;
 use ditch_io::case::Case;
 use ditch_io::plot::Series;
 use ditch_io::run::{RunOptions, RunOutcome, run_case};
-use ditch_sph::{Correction, Shepard};
+use ditch_sph::{Correction, Regularization, Shepard};
 
 use crate::Mode;
 use crate::report::{CaseRow, Metric};
@@ -133,16 +133,15 @@ fn hydrostatic(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
     ))
 }
 
-fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<CaseRow, String> {
-    if mode == Mode::Full {
-        case.dx *= 0.5;
-    }
+/// The surge front of a dam-break run against Martin & Moyce: (raw RMS, RMS after the
+/// best time shift, that shift, front-speed error, T, Z), in their variables.
+#[allow(clippy::type_complexity)]
+fn dam_front(case: &Case, o: &RunOutcome, root: &Path) -> Result<(f64, f64, f64, f64, Vec<f64>, Vec<f64>), String> {
     let a = case.blocks[0].max[0];
-    let o = go(&case, None, vec![])?;
     let scale = (2.0 * case.gravity / a).sqrt();
-    let tt: Vec<f64> = col(&o, "t")?.iter().map(|t| t * scale).collect();
+    let tt: Vec<f64> = col(o, "t")?.iter().map(|t| t * scale).collect();
     // The front is the foremost particle centre plus half a spacing.
-    let z: Vec<f64> = col(&o, "x_max")?.iter().map(|x| (x + 0.5 * case.dx) / a).collect();
+    let z: Vec<f64> = col(o, "x_max")?.iter().map(|x| (x + 0.5 * case.dx) / a).collect();
     let refs = ditch_io::history::read_csv(&root.join("validation/dam_break_2d/martin_moyce_1952_n2_2.csv"))
         .map_err(|e| e.to_string())?;
     let (te, ze) = (refs.require("T").map_err(|e| e.to_string())?, refs.require("Z").map_err(|e| e.to_string())?);
@@ -172,7 +171,25 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
     let (mt, mz): (Vec<f64>, Vec<f64>) = mid.iter().copied().unzip();
     let exp_speed = slope(&mt, &mz);
     let sph_z: Vec<f64> = mt.iter().map(|&t| interp(&tt, &z, t - dt_best)).collect();
-    let sph_speed = slope(&mt, &sph_z);
+    let speed_error = (slope(&mt, &sph_z) / exp_speed - 1.0).abs();
+    Ok((raw, best, dt_best, speed_error, tt, z))
+}
+
+/// RMS of p minus its kernel-smoothed value over the particles of the last snapshot [Pa].
+fn pressure_noise(o: &RunOutcome) -> f64 {
+    let s = o.snapshots.last().expect("a snapshot was asked for");
+    (s.p.iter().zip(&s.p_smooth).map(|(p, q)| (p - q).powi(2)).sum::<f64>() / s.p.len().max(1) as f64).sqrt()
+}
+
+fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<CaseRow, String> {
+    if mode == Mode::Full {
+        case.dx *= 0.5;
+    }
+    let o = go(&case, None, vec![case.t_end])?;
+    let (raw, best, dt_best, speed_error, tt, z) = dam_front(&case, &o, root)?;
+    let refs = ditch_io::history::read_csv(&root.join("validation/dam_break_2d/martin_moyce_1952_n2_2.csv"))
+        .map_err(|e| e.to_string())?;
+    let (te, ze) = (refs.require("T").map_err(|e| e.to_string())?, refs.require("Z").map_err(|e| e.to_string())?);
     let r = "Martin & Moyce 1952, n^2=2";
     let shifted: Vec<f64> = tt.iter().map(|t| t + dt_best).collect();
     let plot = root.join("target/validation/dam_break_2d_front.png");
@@ -186,6 +203,11 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
         Some(&Series::new("Martin & Moyce 1952", te, ze)),
     )
     .map_err(|e| e.to_string())?;
+    // the same run with colour-gradient shifting during the run (issue 4)
+    let mut cgs = case.clone();
+    cgs.fluid.regularization = Regularization::Cgs { alpha: 0.3, every: 5, surface: 0.8 };
+    let oc = go(&cgs, None, vec![case.t_end])?;
+    let (raw_c, best_c, _, speed_c, _, _) = dam_front(&cgs, &oc, root)?;
     let shifted_limit = if mode == Mode::Quick { 0.06 } else { 0.04 };
     Ok(row(
         name,
@@ -195,8 +217,13 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
             Metric::at_most("front_rms_error_raw", raw, 0.30, "x/a", r),
             Metric::at_most("front_rms_error_shifted", best, shifted_limit, "x/a", r),
             Metric::report("best_time_shift", dt_best, "T", "gate-opening delay, searched in [0, 0.4]"),
-            Metric::at_most("front_speed_error", (sph_speed / exp_speed - 1.0).abs(), 0.10, "-", r),
+            Metric::at_most("front_speed_error", speed_error, 0.10, "-", r),
             Metric::at_least("mipps", o.mipps(), 2.0, "MIPPS", "issue 2 floor, 2 threads"),
+            Metric::report("pressure_noise", pressure_noise(&o), "Pa", "RMS of p - Shepard(p) at the end"),
+            Metric::report("front_rms_error_raw_cgs", raw_c, "x/a", "CGS alpha 0.3 every 5 steps"),
+            Metric::report("front_rms_error_shifted_cgs", best_c, "x/a", "CGS alpha 0.3 every 5 steps"),
+            Metric::report("front_speed_error_cgs", speed_c, "-", "CGS alpha 0.3 every 5 steps"),
+            Metric::report("pressure_noise_cgs", pressure_noise(&oc), "Pa", "RMS of p - Shepard(p) at the end"),
         ],
     ))
 }
