@@ -136,15 +136,17 @@ fn hydrostatic(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
 /// The surge front of a dam-break run against Martin & Moyce: (raw RMS, RMS after the
 /// best time shift, that shift, front-speed error, T, Z), in their variables.
 #[allow(clippy::type_complexity)]
-fn dam_front(case: &Case, o: &RunOutcome, root: &Path) -> Result<(f64, f64, f64, f64, Vec<f64>, Vec<f64>), String> {
+fn dam_front(
+    case: &Case,
+    o: &RunOutcome,
+    te: &[f64],
+    ze: &[f64],
+) -> Result<(f64, f64, f64, f64, Vec<f64>, Vec<f64>), String> {
     let a = case.blocks[0].max[0];
     let scale = (2.0 * case.gravity / a).sqrt();
     let tt: Vec<f64> = col(o, "t")?.iter().map(|t| t * scale).collect();
     // The front is the foremost particle centre plus half a spacing.
     let z: Vec<f64> = col(o, "x_max")?.iter().map(|x| (x + 0.5 * case.dx) / a).collect();
-    let refs = ditch_io::history::read_csv(&root.join("validation/dam_break_2d/martin_moyce_1952_n2_2.csv"))
-        .map_err(|e| e.to_string())?;
-    let (te, ze) = (refs.require("T").map_err(|e| e.to_string())?, refs.require("Z").map_err(|e| e.to_string())?);
     let rms = |shift: f64| {
         let s: f64 = te.iter().zip(ze).map(|(&t, &ze)| (interp(&tt, &z, t - shift) - ze).powi(2)).sum();
         (s / te.len() as f64).sqrt()
@@ -185,11 +187,11 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
     if mode == Mode::Full {
         case.dx *= 0.5;
     }
-    let o = go(&case, None, vec![case.t_end])?;
-    let (raw, best, dt_best, speed_error, tt, z) = dam_front(&case, &o, root)?;
     let refs = ditch_io::history::read_csv(&root.join("validation/dam_break_2d/martin_moyce_1952_n2_2.csv"))
         .map_err(|e| e.to_string())?;
     let (te, ze) = (refs.require("T").map_err(|e| e.to_string())?, refs.require("Z").map_err(|e| e.to_string())?);
+    let o = go(&case, None, vec![case.t_end])?;
+    let (raw, best, dt_best, speed_error, tt, z) = dam_front(&case, &o, te, ze)?;
     let r = "Martin & Moyce 1952, n^2=2";
     let shifted: Vec<f64> = tt.iter().map(|t| t + dt_best).collect();
     let plot = root.join("target/validation/dam_break_2d_front.png");
@@ -207,7 +209,7 @@ fn dam_break(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<Case
     let mut cgs = case.clone();
     cgs.fluid.regularization = Regularization::Cgs { alpha: 0.3, every: 5, surface: 0.8 };
     let oc = go(&cgs, None, vec![case.t_end])?;
-    let (raw_c, best_c, _, speed_c, _, _) = dam_front(&cgs, &oc, root)?;
+    let (raw_c, best_c, _, speed_c, _, _) = dam_front(&cgs, &oc, te, ze)?;
     let shifted_limit = if mode == Mode::Quick { 0.06 } else { 0.04 };
     Ok(row(
         name,

@@ -29,9 +29,13 @@ fn velocity(case: &Case) -> Result<(f64, f64), String> {
 
 /// Normal force per unit width on the plate, its wetted length, and time.
 fn histories(o: &RunOutcome, theta: f64) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), String> {
-    let (fx, fz) = (col(o, "plate_Fx")?, col(o, "plate_Fz")?);
-    let fn_: Vec<f64> = fx.iter().zip(&fz).map(|(x, z)| z * theta.cos() - x * theta.sin()).collect();
-    Ok((col(o, "t")?, fn_, col(o, "plate_wetted")?))
+    Ok((col(o, "t")?, normal_force(o, "plate", theta)?, col(o, "plate_wetted")?))
+}
+
+/// `F_z cos(theta) - F_x sin(theta)` of body or part `name` [N/m].
+fn normal_force(o: &RunOutcome, name: &str, theta: f64) -> Result<Vec<f64>, String> {
+    let (fx, fz) = (col(o, &format!("{name}_Fx"))?, col(o, &format!("{name}_Fz"))?);
+    Ok(fx.iter().zip(&fz).map(|(x, z)| z * theta.cos() - x * theta.sin()).collect())
 }
 
 /// Time integral of `f` over the run (trapezoids).
@@ -283,8 +287,7 @@ pub fn run_elastic(name: &str, case: Case, mode: Mode, rigid: Case) -> Result<Ca
             continue;
         }
         let tt = col(&o, "t")?;
-        let (fx, fz) = (col(&o, "strip_Fx")?, col(&o, "strip_Fz")?);
-        let f: Vec<f64> = fx.iter().zip(&fz).map(|(x, z)| z * theta.cos() - x * theta.sin()).collect();
+        let f = normal_force(&o, "strip", theta)?;
         metrics.push(Metric::report(
             &format!("peak_ratio_{label}"),
             peak(&tt, &f) / p_rigid,

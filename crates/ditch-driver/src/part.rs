@@ -95,9 +95,9 @@ impl<V: Vector> FePart<V> {
 
     /// Record the point nearest `x`: its node and element.
     pub fn add_probe(&mut self, name: &str, x: V) {
+        let node = self.nearest_node(x);
         let s = &self.structure;
         let d2 = |p: V| (p - x).norm2();
-        let node = (0..s.n_nodes()).min_by(|&a, &b| d2(s.node_position(a)).total_cmp(&d2(s.node_position(b))));
         let fr = s.fields();
         let centre = |c: &ditch_fe::CellNodes| {
             let ids: &[usize] = match c {
@@ -109,7 +109,14 @@ impl<V: Vector> FePart<V> {
         };
         let element =
             (0..fr.cells.len()).min_by(|&a, &b| d2(centre(&fr.cells[a])).total_cmp(&d2(centre(&fr.cells[b]))));
-        self.probes.push(Probe { name: name.into(), node: node.unwrap_or(0), element: element.unwrap_or(0) });
+        self.probes.push(Probe { name: name.into(), node, element: element.unwrap_or(0) });
+    }
+
+    /// The node nearest `x` now.
+    pub fn nearest_node(&self, x: V) -> usize {
+        let s = &self.structure;
+        let d2 = |i: &usize| (s.node_position(*i) - x).norm2();
+        (0..s.n_nodes()).min_by(|a, b| d2(a).total_cmp(&d2(b))).unwrap_or(0)
     }
 
     /// Copy the structure's positions and velocities into the contact surface.

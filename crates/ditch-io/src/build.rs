@@ -231,22 +231,15 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
             }
             Some(Follow::Node { part, point }) => {
                 let p = case.structures.iter().position(|s| &s.name == part).expect("checked");
-                let s = &scene.parts[p].structure;
-                let x = V::from_slice(point);
-                let d2 = |i: &usize| (s.node_position(*i) - x).norm2();
-                let node = (0..s.n_nodes()).min_by(|a, b| d2(a).total_cmp(&d2(b))).unwrap_or(0);
+                let node = scene.parts[p].nearest_node(V::from_slice(point));
                 Some(ditch_driver::Follow::Node { part: p, node })
             }
         };
     }
     for gs in &case.gauges {
         let body = gs.body.as_ref().and_then(|n| case.bodies.iter().position(|b| &b.name == n));
-        let part = gs.body.as_ref().and_then(|n| case.structures.iter().position(|s| &s.name == n)).map(|p| {
-            let s = &scene.parts[p].structure;
-            let x = V::from_slice(&gs.point);
-            let d2 = |i: &usize| (s.node_position(*i) - x).norm2();
-            (p, (0..s.n_nodes()).min_by(|a, b| d2(a).total_cmp(&d2(b))).unwrap_or(0))
-        });
+        let part = gs.body.as_ref().and_then(|n| case.structures.iter().position(|s| &s.name == n));
+        let part = part.map(|p| (p, scene.parts[p].nearest_node(V::from_slice(&gs.point))));
         // Case body k is scene body k + 1 when the tank has contact walls.
         scene.gauges.push(Gauge {
             name: gs.name.clone(),
