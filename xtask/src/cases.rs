@@ -70,7 +70,7 @@ pub(crate) fn mean_over(t: &[f64], y: &[f64], t0: f64, t1: f64) -> f64 {
 }
 
 /// Linear interpolation of (x, y) at x0 (clamped at the ends).
-fn interp(x: &[f64], y: &[f64], x0: f64) -> f64 {
+pub(crate) fn interp(x: &[f64], y: &[f64], x0: f64) -> f64 {
     if x0 <= x[0] {
         return y[0];
     }

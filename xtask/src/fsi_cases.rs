@@ -1,16 +1,19 @@
 //! The SPH-FE coupling cases (issue 5): particles on deformable FE parts through
-//! penalty contact.
+//! penalty contact, and particles tied to elastic-fluid hexes.
 
-use ditch_io::case::{Case, Shape};
-use ditch_io::run::RunOutcome;
+use ditch_io::case::{Case, KernelChoice, Shape};
+use ditch_io::run::{RunOptions, RunOutcome, run_scene};
 use ditch_io::structure::ModelSpec;
+use ditch_kernels::{CubicSpline, EquationOfState, Kernel, Wendland};
+use ditch_math::DVec3;
 
 use crate::Mode;
 use crate::cases::{col, go, row};
 use crate::report::{CaseRow, Metric};
 
 /// Cases in the order they run.
-pub const NAMES: &[&str] = &["floating_box_2d", "elastic_plate_slam_2d", "strip_drop_2d"];
+pub const NAMES: &[&str] =
+    &["floating_box_2d", "floating_box_3d", "elastic_plate_slam_2d", "strip_drop_2d", "tied_column"];
 
 /// Run case `name` (one of [`NAMES`]) and measure it.
 pub fn run(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
@@ -18,6 +21,7 @@ pub fn run(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
         "elastic_plate_slam_2d" => elastic_plate_slam(name, case, mode),
         "strip_drop_2d" => strip_drop(name, case, mode),
         "floating_box_2d" | "floating_box_3d" => floating_box(name, case, mode),
+        "tied_column" => tied_column(name, case),
         _ => Err(format!("no analysis for {name}")),
     }
 }
@@ -135,21 +139,24 @@ fn strip_drop(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
     ))
 }
 
-/// Water depth from a snapshot: the volume of the particles at |x - xc| in `[r0, r1)`
-/// over the plan area of that region (`area`), robust to a disordered surface layer.
-fn depth_over(s: &ditch_io::run::Snapshot, xc: f64, r0: f64, r1: f64, area: f64) -> f64 {
-    let inside = |p: &[f64; 3]| (r0..r1).contains(&(p[0] - xc).abs());
-    s.pos.iter().zip(&s.volume).filter(|(p, _)| inside(p)).map(|(_, v)| v).sum::<f64>() / area
+/// Water depth from a snapshot: the volume of the particles whose distance from the box
+/// axis (|x - xc| in 2D, max(|x - xc|, |y - yc|) in 3D) lies in `[r0, r1)`, over the plan
+/// area of that band (per unit width in 2D), robust to a disordered surface layer.
+fn depth_over(s: &ditch_io::run::Snapshot, dim: usize, c: [f64; 2], r0: f64, r1: f64) -> f64 {
+    let r = |p: &[f64; 3]| if dim == 3 { (p[0] - c[0]).abs().max((p[1] - c[1]).abs()) } else { (p[0] - c[0]).abs() };
+    let area = if dim == 3 { 4.0 * (r1 * r1 - r0 * r0) } else { 2.0 * (r1 - r0) };
+    s.pos.iter().zip(&s.volume).filter(|(p, _)| (r0..r1).contains(&r(p))).map(|(_, v)| v).sum::<f64>() / area
 }
 
 fn floating_box(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
-    let t_end = if mode == Mode::Quick { 4.0 } else { case.t_end };
+    let t_end = if mode == Mode::Quick { case.t_end.min(4.0) } else { case.t_end };
     let Some(st) = case.structures.first() else { return Err("no structure".into()) };
     let ModelSpec::Rigid { shape: Shape::Box { min, max }, mass, .. } = &st.model else {
         return Err("floating_box needs a Rigid Box".into());
     };
     let (w, depth) = (max[0] - min[0], if case.dim == 3 { max[1] - min[1] } else { 1.0 });
-    let (xc, bottom0) = (0.5 * (min[0] + max[0]), min[case.dim - 1]);
+    let bottom0 = min[case.dim - 1];
+    let centre = [0.5 * (min[0] + max[0]), if case.dim == 3 { 0.5 * (min[1] + max[1]) } else { 0.0 }];
     let o = go(&case, Some(t_end), vec![t_end])?;
     let t = col(&o, "t")?;
     let t0 = t_end - 1.0;
@@ -159,12 +166,11 @@ fn floating_box(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
     let s = &o.snapshots[0];
     let dx = case.dx;
     let tank = case.tank.as_ref().ok_or("floating_box needs a tank")?;
-    let (half, across) =
-        (0.5 * (tank.max[0] - tank.min[0]), if case.dim == 3 { tank.max[1] - tank.min[1] } else { 1.0 });
+    // a square box centred in a square tank in 3D (the bands are square rings)
+    let half = 0.5 * (tank.max[0] - tank.min[0]);
     let r0 = 0.5 * w + 5.0 * dx;
-    let far = tank.min[case.dim - 1] + depth_over(s, xc, r0, half, 2.0 * (half - r0) * across);
-    let r1 = 0.5 * w - 2.0 * dx;
-    let under = tank.min[case.dim - 1] + depth_over(s, xc, 0.0, r1, 2.0 * r1 * depth);
+    let far = tank.min[case.dim - 1] + depth_over(s, case.dim, centre, r0, half);
+    let under = tank.min[case.dim - 1] + depth_over(s, case.dim, centre, 0.0, 0.5 * w - 2.0 * dx);
     let draft = mass / (case.water.rho0 * w * depth);
     let r = "Archimedes, m / (rho w)";
     Ok(row(
@@ -179,4 +185,145 @@ fn floating_box(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
             Metric::report("far_field_level", far, "m", "particle volume over plan area"),
         ],
     ))
+}
+
+/// Least-squares line through (z, p), evaluated at `z0`.
+fn line_at(z: &[f64], p: &[f64], z0: f64) -> f64 {
+    let n = z.len() as f64;
+    let (zm, pm) = (z.iter().sum::<f64>() / n, p.iter().sum::<f64>() / n);
+    let szz: f64 = z.iter().map(|z| (z - zm).powi(2)).sum();
+    let szp: f64 = z.iter().zip(p).map(|(z, p)| (z - zm) * (p - pm)).sum();
+    pm + szp / szz * (z0 - zm)
+}
+
+/// The tied column's geometry: the interface (top of the hex block) and the water level.
+fn column_levels(case: &Case) -> Result<(f64, f64), String> {
+    let Some(ModelSpec::Solid { mesh, .. }) = case.structures.first().map(|s| &s.model) else {
+        return Err("tied_column needs a Solid structure".into());
+    };
+    let level = case.blocks.first().ok_or("tied_column needs a block")?.max[2];
+    Ok((mesh.origin[2] + mesh.size[2], level))
+}
+
+fn tied_column(name: &str, case: Case) -> Result<CaseRow, String> {
+    let (zi, level) = column_levels(&case)?;
+    let rho_g = case.water.rho0 * case.gravity;
+    // (1) at rest under gravity: mean readings over the last two thirds of the run
+    let o = go(&case, None, vec![])?;
+    let t = col(&o, "t")?;
+    let t0 = case.t_end / 3.0;
+    let mean = |c: &str| col(&o, c).map(|v| crate::cases::mean_over(&t, &v, t0, case.t_end));
+    let (mut zs, mut ps) = (Vec::new(), Vec::new());
+    for g in &case.gauges {
+        zs.push(g.point[2]);
+        ps.push(mean(&format!("{}_p", g.name))?);
+    }
+    let (mut zh, mut ph) = (Vec::new(), Vec::new());
+    for pr in &case.structures[0].probes {
+        zh.push(pr.point[2]);
+        ph.push(mean(&format!("{}_pressure", pr.name))?);
+    }
+    let p_theory = rho_g * (level - zi);
+    let (p_sph, p_hex) = (line_at(&zs, &ps, zi), line_at(&zh, &ph, zi));
+    let weight = rho_g * (level - zi) * column_area(&case)?;
+    let fz = mean("pool_Fz")?;
+    // the profiles against p = rho g (level - z), largest gap at a gauge over the interface pressure
+    let profile = |z: &[f64], p: &[f64]| {
+        z.iter().zip(p).map(|(z, p)| (p - rho_g * (level - z)).abs()).fold(0.0, f64::max) / p_theory
+    };
+    let (sph_profile, hex_profile) = (profile(&zs, &ps), profile(&zh, &ph));
+    // (2) a pressure pulse sent down across the interface, gravity off
+    let pulse = pulse_run(&case, zi, level)?;
+    let r = "rho0 g (H - z)";
+    let mut metrics = vec![
+        Metric::at_most("interface_pressure_continuity", (p_sph - p_hex).abs() / p_theory, 0.02, "-", "SPH vs hex"),
+        Metric::report("interface_pressure_sph", p_sph, "Pa", "line fit of the gauges at z = 0"),
+        Metric::report("interface_pressure_hex", p_hex, "Pa", "line fit of the elements at z = 0"),
+        Metric::report("interface_pressure_theory", p_theory, "Pa", r),
+        Metric::report("sph_profile_error", sph_profile, "-", r),
+        Metric::report("hex_profile_error", hex_profile, "-", r),
+        Metric::at_most("interface_force_error", (-fz / weight - 1.0).abs(), 0.01, "-", "weight of the particles"),
+    ];
+    metrics.extend(pulse);
+    Ok(row(name, &case, &o, metrics))
+}
+
+/// Plan area of the column (the periodic box).
+fn column_area(case: &Case) -> Result<f64, String> {
+    let d = case.domain.as_ref().ok_or("tied_column needs a periodic domain")?;
+    Ok(d.periodic.iter().map(|p| p.hi - p.lo).product())
+}
+
+/// The pulse test of the tied column: gravity off, the water at rest but for a cos^2
+/// pressure pulse of half-width w centred 2/3 up the particle layer, with the velocity
+/// -p / (rho0 c0) of a wave running down. The same pulse also runs down a reference column
+/// of particles only (the block's place filled with particles), so that what the interface
+/// changes is the difference of the two runs: at the gauge d = H/3 above the interface it
+/// is the reflected wave; the element d below the interface against the particles there in
+/// the reference gives the transmission. Both runs end before the echo of the pulse off the
+/// bottom (fixed, or free in the reference) reaches the gauges.
+fn pulse_run(case: &Case, zi: f64, level: f64) -> Result<Vec<Metric>, String> {
+    let mut c = case.clone();
+    c.gravity = 0.0;
+    c.blocks.iter_mut().for_each(|b| b.hydrostatic = false);
+    let Some(ModelSpec::Solid { hydrostatic, mesh, .. }) = c.structures.first_mut().map(|s| &mut s.model) else {
+        return Err("tied_column needs a Solid structure".into());
+    };
+    *hydrostatic = None;
+    let depth = mesh.size[2];
+    let (h, c0) = (level - zi, case.water.c0);
+    let (zc, w, d, amplitude) = (zi + 2.0 * h / 3.0, h / 6.0, h / 3.0, 2000.0);
+    c.t_end = (zc + w - zi + d + 2.0 * w) / c0;
+    if zc - w - zi + 2.0 * depth - d < c.t_end * c0 {
+        return Err("the hex block is too short for the pulse test".into());
+    }
+    let nearest = |pts: Vec<(String, f64)>, z: f64| {
+        pts.into_iter().min_by(|a, b| (a.1 - z).abs().total_cmp(&(b.1 - z).abs())).map(|p| p.0).unwrap_or_default()
+    };
+    let above = nearest(c.gauges.iter().map(|g| (format!("{}_p", g.name), g.point[2])).collect(), zi + d);
+    let below =
+        nearest(c.structures[0].probes.iter().map(|p| (format!("{}_pressure", p.name), p.point[2])).collect(), zi - d);
+    let mut reference = c.clone();
+    reference.structures.clear();
+    let mut fill = reference.blocks[0].clone();
+    (fill.min[2], fill.max[2]) = (zi - depth, zi);
+    reference.blocks.push(fill);
+    let mut g = reference.gauges[0].clone();
+    (g.name, g.point[2]) = ("below".into(), zi - d);
+    reference.gauges.push(g);
+    let run = |c: &Case| match c.kernel {
+        KernelChoice::Wendland => pulse_scene::<Wendland>(c, zc, w, amplitude),
+        KernelChoice::CubicSpline => pulse_scene::<CubicSpline>(c, zc, w, amplitude),
+    };
+    let (o, r) = (run(&c)?, run(&reference)?);
+    let (pa, pb, ra, rb) = (col(&o, &above)?, col(&o, &below)?, col(&r, &above)?, col(&r, "below_p")?);
+    let peak = |p: &[f64]| p.iter().map(|p| p.abs()).fold(0.0, f64::max);
+    // the runs step differently: the reference read at the tied run's times
+    let (t, tr) = (col(&o, "t")?, col(&r, "t")?);
+    let change: Vec<f64> = t.iter().zip(&pa).map(|(t, a)| a - crate::cases::interp(&tr, &ra, *t)).collect();
+    let incident = peak(&ra);
+    Ok(vec![
+        Metric::at_most("pulse_reflection", peak(&change) / incident, 0.10, "-", "tied minus all-particle run"),
+        Metric::report("pulse_transmission", peak(&pb) / peak(&rb), "-", "element over particles there"),
+        Metric::report("pulse_incident", incident, "Pa", &format!("set {amplitude} Pa, at the gauge")),
+        Metric::report("pulse_wall_time", o.wall_s + r.wall_s, "s", "both runs"),
+    ])
+}
+
+fn pulse_scene<K: Kernel>(c: &Case, zc: f64, w: f64, amplitude: f64) -> Result<RunOutcome, String> {
+    let mut scene = ditch_io::build::build::<DVec3, K>(c)?;
+    let (eos, rho0, c0) = (scene.fluid.eos, c.water.rho0, c.water.c0);
+    let p = &mut scene.fluid.parts;
+    for i in 0..p.n_fluid {
+        let s = (p.pos[i].z - zc) / w;
+        let pi = if s.abs() < 1.0 { amplitude * (0.5 * std::f64::consts::PI * s).cos().powi(2) } else { 0.0 };
+        (p.rho[i], p.rho_n[i], p.p[i]) = (eos.density(pi), eos.density(pi), pi);
+        let v = DVec3::new(0.0, 0.0, -pi / (rho0 * c0));
+        (p.vel[i], p.vel_n[i]) = (v, v);
+    }
+    let o = run_scene(c, scene, RunOptions::default())?;
+    match &o.error {
+        Some(e) => Err(format!("pulse run stopped: {e}")),
+        None => Ok(o),
+    }
 }

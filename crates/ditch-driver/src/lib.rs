@@ -1,6 +1,6 @@
 //! The scene and its time loop: a fluid, rigid walls and bodies, and finite-element
-//! parts ([`FePart`], any `ditch_fe::Structure`) acting on it through penalty contact,
-//! gauges, all on one explicit clock.
+//! parts ([`FePart`], any `ditch_fe::Structure`) acting on it through penalty contact
+//! or a tied interface ([`Interface`]), gauges, all on one explicit clock.
 //!
 //! A step: predict the full-step fluid state, refresh neighbours, apply the
 //! density filter when due, compute fluid rates, add contact forces on both
@@ -39,5 +39,5 @@ mod part;
 mod scene;
 
 pub use body::RigidBody;
-pub use part::{FePart, Probe};
+pub use part::{FePart, Interface, Probe};
 pub use scene::{Follow, Gauge, Observer, RunError, Scene, SceneError};

@@ -1,7 +1,9 @@
 //! Deformable (or rigid) FE parts in the scene: a [`Structure`] whose outer faces are
-//! contact masters, synchronised with it every step.
+//! contact masters, synchronised with it every step. A part meets the water through
+//! sliding penalty contact ([`Interface::Contact`]) or, for elastic-fluid solids that
+//! carry on the water beyond the particles, through a tied interface ([`Interface::Tied`]).
 
-use ditch_contact::MasterSurface;
+use ditch_contact::{MasterSurface, Slaves, TiedContact, TiedParams};
 use ditch_fe::{FeError, Structure};
 use ditch_math::Vector;
 
@@ -30,7 +32,40 @@ pub struct FePart<V: Vector> {
     pub safety: f64,
     /// Recorded points.
     pub probes: Vec<Probe>,
+    /// How the part meets the water (set before [`crate::Scene::add_part`]).
+    pub interface: Interface,
     loaded: Vec<u32>,
+    // the tied contact of an `Interface::Tied` part, made by the scene, and the lumped
+    // mass of each node for its stable step
+    tied: Option<Tied<V>>,
+}
+
+/// How an FE part meets the water.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Interface {
+    /// Sliding penalty contact of the scene ([`ditch_contact::Contact`]): the water pushes
+    /// on the faces and leaves them freely.
+    #[default]
+    Contact,
+    /// Tied contact ([`ditch_contact::TiedContact`]): the particles within `distance` [m] of
+    /// the faces at the first step are held to them in tension and compression, so the
+    /// part's elastic-fluid elements carry on the water below the particles (Groenenboom
+    /// & Siemann 2015, section 2.2). A tie thickness of 0 becomes the scene's contact
+    /// thickness. Faces must stay where the water is contiguous: a tied part has no
+    /// sliding contact.
+    Tied {
+        /// Tie numerics.
+        params: TiedParams,
+        /// Reach of the ties at the first step [m].
+        distance: f64,
+    },
+}
+
+struct Tied<V> {
+    contact: TiedContact<V>,
+    distance: f64,
+    node_mass: Vec<f64>,
+    started: bool,
 }
 
 /// A recorded point of a part: its nearest node (displacement) and the nearest element
@@ -87,7 +122,9 @@ impl<V: Vector> FePart<V> {
             fluid_work: 0.0,
             safety: 0.9,
             probes: Vec::new(),
+            interface: Interface::Contact,
             loaded,
+            tied: None,
         };
         part.sync();
         part
@@ -126,6 +163,38 @@ impl<V: Vector> FePart<V> {
             self.surface.nodes[i] = self.structure.node_position(i);
             self.surface.node_vel[i] = self.structure.node_velocity(i);
         }
+    }
+
+    /// Make the tied contact of an [`Interface::Tied`] part, with sound speed `c_ref` and
+    /// `thickness` for a tie thickness left at 0 (the scene does this when it adds the part).
+    pub(crate) fn make_ties(&mut self, c_ref: f64, thickness: f64) {
+        let Interface::Tied { mut params, distance } = self.interface else {
+            self.tied = None;
+            return;
+        };
+        if params.thickness <= 0.0 {
+            params.thickness = thickness;
+        }
+        let node_mass = (0..self.structure.n_nodes()).map(|i| self.structure.node_mass(i)).collect();
+        self.tied = Some(Tied { contact: TiedContact::new(params, c_ref), distance, node_mass, started: false });
+    }
+
+    /// The tied contact's forces on the particles into `force` and on the faces into the
+    /// surface (tying the particles within reach at the first call); returns its stable
+    /// step, or `None` for a part in sliding contact.
+    pub(crate) fn apply_ties(&mut self, slaves: Slaves<'_, V>, ids: &[u32], force: &mut [V]) -> Option<f64> {
+        let t = self.tied.as_mut()?;
+        if !t.started {
+            t.contact.tie(slaves, ids, &self.surface, t.distance);
+            t.started = true;
+        }
+        t.contact.apply(slaves, ids, &mut self.surface, force);
+        Some(t.contact.stable_dt().min(t.contact.stable_dt_nodes(&t.node_mass)))
+    }
+
+    /// Number of particles tied to the part (0 in sliding contact).
+    pub fn n_tied(&self) -> usize {
+        self.tied.as_ref().map_or(0, |t| t.contact.n_tied())
     }
 
     /// Hand the contact's nodal reactions to the structure as its external forces.

@@ -136,9 +136,11 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         }
     }
 
-    /// Add an FE part; it feels the scene's gravity from now on.
+    /// Add an FE part; it feels the scene's gravity from now on. A tied part
+    /// ([`crate::Interface::Tied`]) ties the particles within reach at the next step.
     pub fn add_part(&mut self, mut part: FePart<V>) {
         part.structure.set_gravity(self.fluid.gravity);
+        part.make_ties(self.fluid.eos.c0, self.contact.params.thickness);
         self.parts.push(part);
     }
 
@@ -170,7 +172,11 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
                 pf.clear();
                 pf.resize(n, V::ZERO);
-                self.contact.apply(slaves, &mut part.surface, pf);
+                match part.apply_ties(slaves, &p.id[..n], pf) {
+                    Some(dt_tie) if dt_tie < dt => (dt, by) = (dt_tie, "tied contact"),
+                    Some(_) => {}
+                    None => self.contact.apply(slaves, &mut part.surface, pf),
+                }
                 part.load();
                 for (s, &fi) in self.slave_force.iter_mut().zip(pf.iter()) {
                     *s += fi;

@@ -1,7 +1,8 @@
 //! Scene-level invariants: identical bits on 1 and 2 threads with contact, and
 //! the blow-up and time-step-floor diagnoses.
 
-use ditch_driver::{FePart, RigidBody, Scene, SceneError};
+use ditch_contact::TiedParams;
+use ditch_driver::{FePart, Interface, RigidBody, Scene, SceneError};
 use ditch_fe::{BeamKind, BeamSection2d, Frame2dBuilder};
 use ditch_kernels::{Tait, Wendland};
 use ditch_math::DVec2;
@@ -146,4 +147,42 @@ fn a_structure_error_names_the_part_and_the_step() {
     let e = s.step().unwrap_err();
     assert!(matches!(e, SceneError::Structure { ref part, step: 0, .. } if part == "bar"), "{e}");
     assert!(e.to_string().starts_with("part `bar` at step 0"), "{e}");
+}
+
+/// A tied part: the strip, at rest, tied to the top layer of the pool and lifted away at
+/// 0.5 m/s, pulls that layer up with it (the tie acts in tension), gives the water the
+/// momentum it loses, and does so with the same bits on 1 and 2 threads.
+#[test]
+fn a_tied_part_pulls_its_particles_and_exchanges_momentum() {
+    let run = |threads| {
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+            let mut s = scene(0.0, 40.0);
+            s.bodies.clear();
+            let mut b = Frame2dBuilder::new();
+            let sec = b.add_section(BeamSection2d {
+                thickness: 0.003,
+                width: 1.0,
+                integration_points: 3,
+                material: "al2024_t3".into(),
+                kind: BeamKind::PlateStrip,
+            });
+            b.add_line(DVec2::new(0.05, 0.1015), DVec2::new(0.15, 0.1015), 10, sec);
+            let mut f = b.build().unwrap();
+            (0..f.n_nodes()).for_each(|i| f.set_velocity(i, DVec2::new(0.0, 0.5)));
+            let mut part = FePart::new("lid", Box::new(f));
+            part.interface = Interface::Tied { params: TiedParams::default(), distance: 0.01 };
+            s.add_part(part);
+            let mut forces = Vec::new();
+            for _ in 0..200 {
+                s.step().unwrap();
+                forces.push(s.parts[0].force.y.to_bits());
+            }
+            let p = &s.parts[0];
+            assert!(p.n_tied() > 0);
+            assert!(p.impulse.y < 0.0, "the tied water holds the strip back: {}", p.impulse.y);
+            assert!((p.impulse + p.fluid_impulse).length() <= 1e-12 * p.impulse.length());
+            forces
+        })
+    };
+    assert_eq!(run(1), run(2));
 }

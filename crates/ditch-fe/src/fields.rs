@@ -164,8 +164,7 @@ impl Model {
         }
         for h in 0..nh {
             cells.push(CellNodes::Hex(self.hex_nodes(h)));
-            let s = self.hex_stress(h);
-            f[10].1[ns + h] = -(s[0] + s[1] + s[2]) / 3.0;
+            f[10].1[ns + h] = crate::Structure::cell_pressure(self, ns + h);
         }
         for b in 0..nb {
             cells.push(CellNodes::Line(self.beam_nodes_of(b)));

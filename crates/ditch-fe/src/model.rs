@@ -1024,6 +1024,12 @@ impl Model {
     pub fn hex_stress(&self, h: usize) -> [f64; 6] {
         self.hex_sig[h]
     }
+    /// Set the stress of hex h before the first step: an initial stress such as the
+    /// hydrostatic pressure of an elastic-fluid block under gravity, so that the block
+    /// starts in equilibrium instead of settling (its strain energy is not counted).
+    pub fn set_hex_stress(&mut self, h: usize, s: [f64; 6]) {
+        self.hex_sig[h] = s;
+    }
     /// Outer faces for contact: every shell (its 4 nodes, normal `r31 x r42`; a
     /// mid-surface), every hex face not shared by two hexes and every rigid-body face
     /// ([`ModelBuilder::add_rigid_face`]), the last two with nodes ordered so that the

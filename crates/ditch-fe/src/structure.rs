@@ -58,6 +58,9 @@ pub trait Structure {
     /// of [`Structure::fields`]) read along its first axis (the beam axis in 2D, the
     /// element frame's x in 3D); 0 for cells without surfaces (hexes, rigid facets).
     fn gauge_strains(&self, cell: usize) -> [f64; 2];
+    /// Mean pressure -tr(sigma)/3 of solid element `cell` (a cell of [`Structure::fields`]):
+    /// what a pressure transducer in an elastic-fluid block reads; 0 for other cells.
+    fn cell_pressure(&self, cell: usize) -> f64;
 }
 
 impl Structure for Model {
@@ -115,6 +118,15 @@ impl Structure for Model {
             [0.0; 2]
         }
     }
+    fn cell_pressure(&self, cell: usize) -> f64 {
+        match cell.checked_sub(self.n_shells()) {
+            Some(h) if h < self.n_hexes() => {
+                let s = self.hex_stress(h);
+                -(s[0] + s[1] + s[2]) / 3.0
+            }
+            _ => 0.0,
+        }
+    }
 }
 
 impl Structure for Frame2d {
@@ -166,6 +178,9 @@ impl Structure for Frame2d {
     }
     fn gauge_strains(&self, cell: usize) -> [f64; 2] {
         if cell < self.n_beams() { self.surface_strains(cell) } else { [0.0; 2] }
+    }
+    fn cell_pressure(&self, _cell: usize) -> f64 {
+        0.0
     }
 }
 

@@ -215,7 +215,7 @@ pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String>
     let mut scene = Scene::new(fluid, bodies, case.contact, dx);
     scene.dt_floor = case.dt_floor;
     for st in &case.structures {
-        scene.add_part(V::fe_part(st, &case.dir, face(0.0))?);
+        scene.add_part(V::fe_part(st, &case.dir, face(0.0), g)?);
     }
     if let Some(d) = &case.domain {
         let domain = Domain::new(d.periodic.clone(), d.zones.clone(), &scene.fluid.parts);

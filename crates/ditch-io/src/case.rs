@@ -9,7 +9,7 @@ use ditch_kernels::Tait;
 use ditch_sph::FluidParams;
 use serde::Deserialize;
 
-use crate::structure::{ModelSpec, StructureSpec};
+use crate::structure::{InterfaceSpec, ModelSpec, StructureSpec};
 use ditch_domain::{DampingZone, PeriodicAxis};
 
 /// A whole case.
@@ -577,6 +577,19 @@ impl Case {
             for p in &st.probes {
                 vec_in(sec, "point", &p.point)?;
             }
+            if let InterfaceSpec::Tied { distance, params } = &st.interface {
+                if !(*distance > 0.0 && distance.is_finite()) {
+                    return Err(err_in(sec, "distance", distance.to_string(), "the tie reach must be positive"));
+                }
+                if !(params.thickness >= 0.0 && params.kappa > 0.0 && params.damping >= 0.0) {
+                    return Err(err_in(
+                        sec,
+                        "params",
+                        format!("{params:?}"),
+                        "thickness >= 0, kappa > 0, damping >= 0",
+                    ));
+                }
+            }
             if !(st.safety > 0.0 && st.safety <= 1.0) {
                 return Err(err_in(sec, "safety", st.safety.to_string(), "must be in (0, 1]"));
             }
@@ -622,6 +635,12 @@ impl Case {
                     }
                     thickness.push(section.thickness);
                     materials.push(&section.material);
+                }
+                ModelSpec::Solid { material, .. } => {
+                    if self.dim != 3 {
+                        return Err(err_in(sec, "model", "Solid".into(), "a hex Solid is a 3D model"));
+                    }
+                    materials.push(material);
                 }
                 ModelSpec::Gmsh { shells, solids, .. } => {
                     if self.dim != 3 {

@@ -136,6 +136,7 @@ fn columns<V: Vector, K: Kernel>(scene: &Scene<V, K>) -> Vec<(String, String)> {
             }
             c.push((format!("{}_strain_outer", pr.name), "-".into()));
             c.push((format!("{}_strain_inner", pr.name), "-".into()));
+            c.push((format!("{}_pressure", pr.name), "Pa".into()));
         }
     }
     for g in &scene.gauges {
@@ -183,6 +184,7 @@ impl Recorder {
                     self.row.push(u[a]);
                 }
                 self.row.extend(part.structure.gauge_strains(pr.element));
+                self.row.push(part.structure.cell_pressure(pr.element));
             }
         }
         for k in 0..s.gauges.len() {
@@ -321,7 +323,16 @@ impl<V: Vector, K: Kernel> Observer<V, K> for Recorder {
 }
 
 fn run<V: Geometry, K: Kernel>(case: &Case, opts: RunOptions) -> Result<RunOutcome, String> {
-    let mut scene = build::<V, K>(case)?;
+    run_scene(case, build::<V, K>(case)?, opts)
+}
+
+/// Run a scene built from `case` (by [`build`], then changed: an initial field the case
+/// file cannot state, say) to the case's end, recording as [`run_case`] does.
+pub fn run_scene<V: Vector, K: Kernel>(
+    case: &Case,
+    mut scene: Scene<V, K>,
+    opts: RunOptions,
+) -> Result<RunOutcome, String> {
     let t_end = opts.t_end.unwrap_or(case.t_end);
     let cols = columns(&scene);
     let history = match &opts.out {

@@ -1,11 +1,14 @@
 //! Finite-element parts in a case file: the schema and the builder of `ditch_fe`
 //! structures (2D plate strips and beams, 3D shell plates and Gmsh meshes), with
-//! supports selected by a box, initial velocity and probes.
+//! supports selected by a box, initial velocity and probes, and how each part meets the
+//! water (sliding contact or a tied interface).
 
 use std::path::Path;
 
-use ditch_driver::FePart;
+use ditch_contact::TiedParams;
+use ditch_driver::{FePart, Interface};
 use ditch_fe::RigidBodySpec;
+use ditch_fe::mesh::BoxMesh;
 use ditch_fe::{
     BeamKind, BeamSection2d, Frame2d, Frame2dBuilder, Hourglass, Material, Model, ModelBuilder, ShellSection, dof,
     dof2, gmsh::GmshMesh, mesh::PlateMesh,
@@ -42,6 +45,36 @@ pub struct StructureSpec {
     /// Safety factor on the elements' stable step (default 0.9).
     #[serde(default = "default_safety")]
     pub safety: f64,
+    /// How the part meets the water (default sliding penalty contact).
+    #[serde(default)]
+    pub interface: InterfaceSpec,
+}
+
+/// How an FE part meets the water.
+#[derive(Clone, Copy, Debug, Default, Deserialize)]
+pub enum InterfaceSpec {
+    /// Sliding penalty contact (the case's `contact` numerics).
+    #[default]
+    Contact,
+    /// Tied: the particles within `distance` of the part's faces at the start are held to
+    /// them in tension and compression, sliding freely along them unless
+    /// `params.tangential` is `Tied` (an elastic-fluid block carrying on the water).
+    Tied {
+        /// Tie numerics (thickness 0: the contact thickness).
+        #[serde(default)]
+        params: TiedParams,
+        /// Reach of the ties at the start [m].
+        distance: f64,
+    },
+}
+
+impl From<InterfaceSpec> for Interface {
+    fn from(s: InterfaceSpec) -> Self {
+        match s {
+            InterfaceSpec::Contact => Interface::Contact,
+            InterfaceSpec::Tied { params, distance } => Interface::Tied { params, distance },
+        }
+    }
 }
 
 fn default_safety() -> f64 {
@@ -109,6 +142,19 @@ pub enum ModelSpec {
         origin: [f64; 3],
         /// Shell section.
         section: ShellSection,
+    },
+    /// 3D: a structured box of 8-node hexahedra of one material (an elastic-fluid block
+    /// of far-field water, or a solid).
+    Solid {
+        /// The box and its divisions.
+        mesh: BoxMesh,
+        /// Material name.
+        material: String,
+        /// Start every element at the hydrostatic pressure rho g (level - z) of its centre,
+        /// with rho the material's density and a free surface at z = `level` [m], so that a
+        /// far-field block under the case's gravity starts in equilibrium (default unstressed).
+        #[serde(default)]
+        hydrostatic: Option<f64>,
     },
     /// 3D: a Gmsh 4 ASCII mesh (path relative to the case file); quads and triangles
     /// of the named physical groups become shells, hexes become solids.
@@ -194,8 +240,8 @@ pub struct ProbeSpec {
 /// What a dimension needs to build FE parts.
 pub trait StructureGeometry: Vector {
     /// Build the part `spec`; `dir` is the case file's folder, `face` the contact face
-    /// size of rigid outlines [m].
-    fn fe_part(spec: &StructureSpec, dir: &Path, face: f64) -> Result<FePart<Self>, String>;
+    /// size of rigid outlines [m], `g` the acceleration of gravity [m/s^2] (for initial stress).
+    fn fe_part(spec: &StructureSpec, dir: &Path, face: f64, g: f64) -> Result<FePart<Self>, String>;
 }
 
 fn in_box<V: Vector>(x: V, s: &Support) -> bool {
@@ -247,7 +293,7 @@ fn check_supports<V: Vector>(spec: &StructureSpec, nodes: &[V]) -> Result<(), St
 }
 
 impl StructureGeometry for DVec2 {
-    fn fe_part(spec: &StructureSpec, _dir: &Path, face: f64) -> Result<FePart<Self>, String> {
+    fn fe_part(spec: &StructureSpec, _dir: &Path, face: f64, _g: f64) -> Result<FePart<Self>, String> {
         let name = &spec.name;
         if let ModelSpec::Rigid { shape, mass, inertia, guided } = &spec.model {
             let corners = outline(name, shape)?;
@@ -324,7 +370,7 @@ impl StructureGeometry for DVec2 {
 }
 
 impl StructureGeometry for DVec3 {
-    fn fe_part(spec: &StructureSpec, dir: &Path, face: f64) -> Result<FePart<Self>, String> {
+    fn fe_part(spec: &StructureSpec, dir: &Path, face: f64, g: f64) -> Result<FePart<Self>, String> {
         let name = &spec.name;
         let mut b = ModelBuilder::new();
         for m in &spec.materials {
@@ -354,6 +400,10 @@ impl StructureGeometry for DVec3 {
                 }
                 let find = |v: &[(i32, usize)], p: i32| v.iter().find(|(g, _)| *g == p).map(|(_, s)| *s);
                 mesh.add_to(&mut b, |p| find(&shell_of, p), |p| find(&solid_of, p));
+            }
+            ModelSpec::Solid { mesh, material, .. } => {
+                let s = b.add_solid_section(material, Hourglass::default());
+                mesh.add_to(&mut b, s).map_err(fe)?;
             }
             ModelSpec::Rigid { shape, mass, guided, .. } => {
                 let (lo, hi) = match shape {
@@ -388,6 +438,17 @@ impl StructureGeometry for DVec3 {
             b.add_point_mass(nearest(&nodes, DVec3::from_slice(&pm.point)), pm.mass, 0.0);
         }
         let mut m: Model = b.build().map_err(fe)?;
+        if let ModelSpec::Solid { material, hydrostatic: Some(level), .. } = &spec.model {
+            let rho = (spec.materials.iter().cloned())
+                .chain(Material::preset(material).ok())
+                .find(|x| &x.name == material)
+                .map_or(0.0, |x| x.density);
+            for h in 0..m.n_hexes() {
+                let zc = m.hex_nodes(h).iter().map(|&i| nodes[i].z).sum::<f64>() / 8.0;
+                let p = rho * g * (level - zc);
+                m.set_hex_stress(h, [-p, -p, -p, 0.0, 0.0, 0.0]);
+            }
+        }
         if let Some((body, guided)) = rigid {
             let v = spec.velocity.as_deref().map_or(DVec3::ZERO, DVec3::from_slice);
             m.set_rigid_velocity(body, v, DVec3::ZERO);
@@ -427,6 +488,7 @@ fn nearest<V: Vector>(nodes: &[V], x: V) -> usize {
 
 fn finish<V: Vector>(spec: &StructureSpec, mut part: FePart<V>) -> FePart<V> {
     part.safety = spec.safety;
+    part.interface = spec.interface.into();
     for p in &spec.probes {
         part.add_probe(&p.name, V::from_slice(&p.point));
     }

@@ -82,7 +82,8 @@ impl<V: Vector> Periodic<V> {
     pub fn delta(&self, xi: V, xj: V) -> V {
         let mut d = xi - xj;
         for a in 0..V::DIM {
-            if self.axes[a] {
+            // most pairs are within half a period already: skip the (libm) rounding
+            if self.axes[a] && !(d[a].abs() < 0.5 * self.len[a]) {
                 d[a] -= self.len[a] * (d[a] / self.len[a]).round();
             }
         }
