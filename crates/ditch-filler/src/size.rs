@@ -30,7 +30,8 @@ pub enum SizeSpec {
     /// h grows with the distance d from a surface (segments in 2D, triangles or
     /// quads in 3D; need not be closed): each layer of particles is `growth`
     /// times the size of the one before, i.e. dh/dd = (growth - 1) h_factor,
-    /// h(d) = min(h_surface + (growth - 1) h_factor d, h_max).
+    /// h(d) = min(h_surface + (growth - 1) h_factor max(d - band, 0), h_max):
+    /// a zone of uniform h_surface `band` thick around the surface, then the growth.
     Distance {
         /// The surface.
         surface: SurfaceSpec,
@@ -40,6 +41,9 @@ pub enum SizeSpec {
         growth: f64,
         /// Largest h.
         h_max: f64,
+        /// Distance from the surface within which h stays h_surface (default 0).
+        #[serde(default)]
+        band: f64,
     },
 }
 
@@ -48,7 +52,7 @@ pub enum SizeSpec {
 pub(crate) enum Size<V: FillDim> {
     Constant(f64),
     Ramp { from: f64, to: f64, origin: V, dir: V, length: f64 },
-    Distance { h0: f64, slope: f64, h_max: f64, reach: f64, grid: Box<FaceGrid<V>> },
+    Distance { h0: f64, slope: f64, h_max: f64, band: f64, reach: f64, grid: Box<FaceGrid<V>> },
 }
 
 impl<V: FillDim> Size<V> {
@@ -69,7 +73,7 @@ impl<V: FillDim> Size<V> {
                     length: positive("size.length", *length)?,
                 }
             }
-            SizeSpec::Distance { surface, h_surface, growth, h_max } => {
+            SizeSpec::Distance { surface, h_surface, growth, h_max, band } => {
                 let h0 = positive("size.h_surface", *h_surface)?;
                 let h_max = positive("size.h_max", *h_max)?;
                 if h_max < h0 {
@@ -78,10 +82,15 @@ impl<V: FillDim> Size<V> {
                 if !(*growth >= 1.0 && growth.is_finite()) {
                     return Err(FillError::invalid("size.growth", growth, "must be >= 1 and finite"));
                 }
+                if !(*band >= 0.0 && band.is_finite()) {
+                    return Err(FillError::invalid("size.band", band, "must be >= 0 and finite"));
+                }
                 let slope = (growth - 1.0) * h_factor;
-                let reach = if slope > 0.0 { (h_max - h0) / slope } else { 0.0 };
+                // Beyond `reach` from the surface h is h_max.
+                let reach = if slope > 0.0 { band + (h_max - h0) / slope } else { 0.0 };
                 let faces = surface.build::<V>("size.surface")?;
-                Size::Distance { h0, slope, h_max, reach, grid: Box::new(FaceGrid::new(faces, reach)) }
+                let grid = Box::new(FaceGrid::new(faces, reach));
+                Size::Distance { h0, slope, h_max, band: *band, reach, grid }
             }
         })
     }
@@ -104,12 +113,12 @@ impl<V: FillDim> Size<V> {
                 let t = ((x - *origin).dot(*dir) / length).clamp(0.0, 1.0);
                 from + (to - from) * t
             }
-            Size::Distance { h0, slope, h_max, reach, grid } => {
+            Size::Distance { h0, slope, h_max, band, reach, grid } => {
                 if *slope == 0.0 {
                     return *h0;
                 }
                 let d = grid.nearest(x, *reach).map_or(*reach, |(d, _)| d);
-                (h0 + slope * d).min(*h_max)
+                (h0 + slope * (d - band).max(0.0)).min(*h_max)
             }
         }
     }
@@ -129,11 +138,18 @@ mod tests {
         assert!((s.eval(DVec2::new(1.5, 0.0)) - 2.5).abs() < 1e-14);
         assert_eq!(s.eval(DVec2::new(9.0, 0.0)), 4.0);
         let surface = SurfaceSpec { nodes: vec![vec![0.0, 0.0], vec![1.0, 0.0]], faces: vec![vec![0, 1]] };
-        let spec = SizeSpec::Distance { surface, h_surface: 0.01, growth: 1.1, h_max: 0.05 };
+        let spec =
+            SizeSpec::Distance { surface: surface.clone(), h_surface: 0.01, growth: 1.1, h_max: 0.05, band: 0.0 };
         let s = Size::<DVec2>::new(&spec, 1.25).unwrap();
         assert!((s.eval(DVec2::new(0.5, 0.1)) - (0.01 + 0.1 * 1.25 * 0.1)).abs() < 1e-14);
         assert_eq!(s.eval(DVec2::new(0.5, 5.0)), 0.05);
         assert_eq!(s.bounds(), (0.01, 0.05));
+        // a uniform band 0.2 thick, then the same growth
+        let spec = SizeSpec::Distance { surface, h_surface: 0.01, growth: 1.1, h_max: 0.05, band: 0.2 };
+        let s = Size::<DVec2>::new(&spec, 1.25).unwrap();
+        assert_eq!(s.eval(DVec2::new(0.5, -0.15)), 0.01);
+        assert!((s.eval(DVec2::new(0.5, 0.3)) - (0.01 + 0.1 * 1.25 * 0.1)).abs() < 1e-14);
+        assert_eq!(s.eval(DVec2::new(0.5, 0.2 + 0.04 / 0.125 + 0.01)), 0.05);
     }
 
     #[test]
@@ -141,8 +157,12 @@ mod tests {
         let e = Size::<DVec2>::new(&SizeSpec::Constant(-0.1), 1.3).unwrap_err().to_string();
         assert_eq!(e, "size.Constant = -0.1: must be positive and finite");
         let surface = SurfaceSpec { nodes: vec![vec![0.0, 0.0], vec![1.0, 0.0]], faces: vec![vec![0, 1]] };
-        let spec = SizeSpec::Distance { surface, h_surface: 0.01, growth: 0.9, h_max: 0.05 };
+        let spec =
+            SizeSpec::Distance { surface: surface.clone(), h_surface: 0.01, growth: 0.9, h_max: 0.05, band: 0.0 };
         let e = Size::<DVec2>::new(&spec, 1.3).unwrap_err().to_string();
         assert!(e.starts_with("size.growth = 0.9"), "{e}");
+        let spec = SizeSpec::Distance { surface, h_surface: 0.01, growth: 1.1, h_max: 0.05, band: -1.0 };
+        let e = Size::<DVec2>::new(&spec, 1.3).unwrap_err().to_string();
+        assert!(e.starts_with("size.band = -1"), "{e}");
     }
 }

@@ -104,7 +104,7 @@ fn circle(n: usize, r: f64) -> SurfaceSpec {
 fn circle_2d_refined_towards_its_wall() {
     // A closed polygon of 96 segments, h growing away from the wall by 4 % a layer.
     let c = circle(96, 0.25);
-    let size = SizeSpec::Distance { surface: c.clone(), h_surface: 0.006, growth: 1.04, h_max: 0.015 };
+    let size = SizeSpec::Distance { surface: c.clone(), h_surface: 0.006, growth: 1.04, h_max: 0.015, band: 0.0 };
     let spec = FillSpec::new(DomainSpec::Surface(c), size);
     let (f, s) = timed::<DVec2>(&spec);
     check("circle 2D graded", &f, s);
@@ -136,7 +136,7 @@ fn cube_mesh_3d_refined_towards_its_floor() {
         nodes: vec![vec![0.0, 0.0, 0.0], vec![0.4, 0.0, 0.0], vec![0.4, 0.4, 0.0], vec![0.0, 0.4, 0.0]],
         faces: vec![vec![0, 1, 2, 3]],
     };
-    let size = SizeSpec::Distance { surface: floor, h_surface: 0.025, growth: 1.1, h_max: 0.06 };
+    let size = SizeSpec::Distance { surface: floor, h_surface: 0.025, growth: 1.1, h_max: 0.06, band: 0.0 };
     let spec = FillSpec::new(DomainSpec::Surface(cube_mesh(0.4)), size);
     let (f, s) = timed::<DVec3>(&spec);
     check("cube mesh 3D graded", &f, s);
