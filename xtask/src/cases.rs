@@ -1,6 +1,8 @@
 //! The validation cases: how each is run and measured.
 
 use std::path::Path;
+use std::sync::Mutex;
+use std::time::Instant;
 
 use ditch_io::case::Case;
 use ditch_io::plot::Series;
@@ -20,6 +22,7 @@ pub const NAMES: &[&str] = &[
     "plate_slam_2d",
     "wedge_entry_2d",
     "wedge_entry_2d_30deg",
+    "wedge_entry_2d_graded",
     "wedge_entry_2d_fe",
 ];
 
@@ -42,6 +45,7 @@ pub fn run(name: &str, mode: Mode, root: &Path) -> Result<CaseRow, String> {
         "dam_break_lobovsky_2d" => lobovsky(name, case, mode),
         "plate_slam_2d" => plate_slam(name, case, mode),
         "wedge_entry_2d" | "wedge_entry_2d_30deg" | "wedge_entry_2d_fe" => wedge(name, case, mode),
+        "wedge_entry_2d_graded" => wedge_graded(name, case, mode, root),
         _ => Err(format!("no analysis for {name}")),
     }
 }
@@ -313,10 +317,30 @@ fn plate_slam(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String>
     Ok(CaseRow::new(name, 2, particles, steps, wall, metrics))
 }
 
-fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
-    if mode == Mode::Full {
-        case.dx *= 0.5;
-    }
+/// What a wedge run measured, for the graded case to compare with.
+#[derive(Clone, Copy, Debug)]
+struct WedgeRun {
+    mode: Mode,
+    /// Force coefficient Cf = 2 F / (rho V^3 t) over the self-similar stage.
+    cf: f64,
+    /// Largest face pressure coefficient, averaged likewise.
+    cp: f64,
+    /// Spray-root height over V t, from the gauge of the largest pressure.
+    zr: f64,
+    particles: usize,
+    steps: usize,
+    /// Time loop [s].
+    wall_s: f64,
+    /// Scene build (and fill) plus time loop [s].
+    wall_total_s: f64,
+    mipps: f64,
+}
+
+/// The uniform 30 deg run of this process, kept for wedge_entry_2d_graded.
+static UNIFORM_30DEG: Mutex<Option<WedgeRun>> = Mutex::new(None);
+
+/// Run a wedge case and measure Cf, Cp_max and the spray-root height; returns the deadrise too.
+fn wedge_run(case: &Case, mode: Mode) -> Result<(RunOutcome, WedgeRun, f64), String> {
     let shape = match (case.bodies.first(), case.structures.first().map(|s| &s.model)) {
         (Some(b), _) => &b.shape,
         (None, Some(ditch_io::structure::ModelSpec::Rigid { shape, .. })) => shape,
@@ -326,7 +350,9 @@ fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
         ditch_io::case::Shape::Wedge { deadrise_deg, .. } => *deadrise_deg,
         _ => return Err("the wedge case needs a Wedge body".into()),
     };
-    let o = go(&case, None, vec![])?;
+    let start = Instant::now();
+    let o = go(case, None, vec![])?;
+    let wall_total_s = start.elapsed().as_secs_f64();
     let (rho, v) = (case.water.rho0, 5.0f64);
     let t = col(&o, "t")?;
     let fz = col(&o, "wedge_Fz")?;
@@ -357,7 +383,30 @@ fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
         zr.push((x * tb - v * t[k]) / (v * t[k]));
     }
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
-    let (cf, cp, zr) = (mean(&cf), mean(&cp), mean(&zr));
+    let w = WedgeRun {
+        mode,
+        cf: mean(&cf),
+        cp: mean(&cp),
+        zr: mean(&zr),
+        particles: o.particles,
+        steps: o.steps as usize,
+        wall_s: o.wall_s,
+        wall_total_s,
+        mipps: o.mipps(),
+    };
+    Ok((o, w, beta))
+}
+
+fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
+    if mode == Mode::Full {
+        case.dx *= 0.5;
+    }
+    let (o, w, beta) = wedge_run(&case, mode)?;
+    if name == "wedge_entry_2d_30deg" {
+        *UNIFORM_30DEG.lock().unwrap() = Some(w);
+    }
+    let (cf, cp, zr) = (w.cf, w.cp, w.zr);
+    let tb = beta.to_radians().tan();
     let wagner = std::f64::consts::PI.powi(3) / (4.0 * tb * tb);
     let zf = "Zhao & Faltinsen 1993";
     let metrics = if beta == 20.0 {
@@ -376,6 +425,78 @@ fn wedge(name: &str, mut case: Case, mode: Mode) -> Result<CaseRow, String> {
             Metric::report("cp_max", cp, "-", "recalled: 6.927 (not verified)"),
         ]
     };
+    Ok(row(name, &case, &o, metrics))
+}
+
+/// Scale a graded case's resolution by `factor` (< 1 refines): dx, and the fill's size
+/// field so that the new h(x) is `factor` times the old one everywhere.
+fn refine_fills(case: &mut Case, factor: f64) {
+    use ditch_filler::SizeSpec;
+    case.dx *= factor;
+    for f in &mut case.fills {
+        match &mut f.spec.size {
+            SizeSpec::Constant(h) => *h *= factor,
+            SizeSpec::Ramp { from, to, .. } => (*from, *to) = (*from * factor, *to * factor),
+            // dh/dd = (growth - 1) h_factor scales with h
+            SizeSpec::Distance { h_surface, growth, h_max, .. } => {
+                (*h_surface, *h_max, *growth) = (*h_surface * factor, *h_max * factor, 1.0 + (*growth - 1.0) * factor)
+            }
+        }
+    }
+}
+
+/// wedge_entry_2d_30deg with graded particles (issue 4): Cf within 3 % of the uniform
+/// case with at least 3x fewer particles. The uniform run is the one wedge_entry_2d_30deg
+/// made in this process if there was one, else it runs here.
+fn wedge_graded(name: &str, mut case: Case, mode: Mode, root: &Path) -> Result<CaseRow, String> {
+    let base = case.clone();
+    if mode == Mode::Full {
+        refine_fills(&mut case, 0.5);
+    }
+    let (o, g, beta) = wedge_run(&case, mode)?;
+    let cached = *UNIFORM_30DEG.lock().unwrap();
+    let u = match cached {
+        Some(u) if u.mode == mode => u,
+        _ => {
+            eprintln!("   (running wedge_entry_2d_30deg for the comparison)");
+            let mut uc = Case::load(&root.join("cases/wedge_entry_2d_30deg.ron")).map_err(|e| e.to_string())?;
+            if mode == Mode::Full {
+                uc.dx *= 0.5;
+            }
+            let (_, u, _) = wedge_run(&uc, mode)?;
+            *UNIFORM_30DEG.lock().unwrap() = Some(u);
+            u
+        }
+    };
+    let tb = beta.to_radians().tan();
+    let wagner = std::f64::consts::PI.powi(3) / (4.0 * tb * tb);
+    let uni = "wedge_entry_2d_30deg, uniform dx";
+    let mut metrics = vec![
+        Metric::at_most("force_coefficient_difference", (g.cf / u.cf - 1.0).abs(), 0.03, "-", uni),
+        Metric::report("force_coefficient", g.cf, "-", "graded"),
+        Metric::report("force_coefficient_uniform", u.cf, "-", uni),
+        Metric::at_least("particle_ratio", u.particles as f64 / g.particles as f64, 3.0, "x", uni),
+        Metric::report("particles", g.particles as f64, "-", "graded"),
+        Metric::report("particles_uniform", u.particles as f64, "-", uni),
+        Metric::report("wall_time", g.wall_s, "s", "graded, time loop"),
+        Metric::report("wall_time_uniform", u.wall_s, "s", "uniform, time loop"),
+        Metric::report("wall_time_total", g.wall_total_s, "s", "graded, fill + time loop"),
+        Metric::report("wall_time_total_uniform", u.wall_total_s, "s", "uniform, build + time loop"),
+        Metric::report("mipps", g.mipps, "MIPPS", "graded"),
+        Metric::report("mipps_uniform", u.mipps, "MIPPS", uni),
+        Metric::report("steps_uniform", u.steps as f64, "-", uni),
+        Metric::at_most("force_over_wagner", g.cf / wagner, 1.0, "-", "Wagner 1932 upper bound"),
+        Metric::report("spray_root_height", g.zr, "Vt", "recalled: 0.4243 (not verified)"),
+        Metric::report("cp_max", g.cp, "-", "recalled: 6.927 (not verified)"),
+        Metric::report("cp_max_uniform", u.cp, "-", uni),
+    ];
+    if mode == Mode::Full {
+        // convergence: the graded case at its own (quick) resolution beside the refined one
+        let (_, c, _) = wedge_run(&base, mode)?;
+        metrics.push(Metric::report("force_coefficient_coarse", c.cf, "-", "graded at the case's resolution"));
+        metrics.push(Metric::report("force_coefficient_change", (g.cf / c.cf - 1.0).abs(), "-", "coarse to fine"));
+        metrics.push(Metric::report("particles_coarse", c.particles as f64, "-", "graded at the case's resolution"));
+    }
     Ok(row(name, &case, &o, metrics))
 }
 
