@@ -63,6 +63,7 @@
 //! );
 //! let filled = fill::<DVec2>(&spec).unwrap();
 //! assert_eq!(filled.pos.len(), 200);
+//! assert_eq!(ditch_filler::particle_count::<DVec2>(&spec).unwrap(), 200);
 //! let q = &filled.quality;
 //! assert!(q.colour_rms < 0.01, "{q:?}");
 //! assert!(q.volume_error.abs() < 1e-12 && q.min_distance > 0.5 && q.outside == 0);
@@ -307,11 +308,7 @@ pub fn fill<V: FillDim>(spec: &FillSpec) -> Result<Filled<V>, FillError> {
     if let Some(a) = spec.cgs.alpha {
         positive("cgs.alpha", a)?;
     }
-    // h may end some percent above the field (the global scale): leave room in the wall reach.
-    let reach = 1.5 * (1.2 * Wendland::SUPPORT + skin) * h_max;
-    // The limiter looks no farther than gap + one step (in spacings, with the same room).
-    let near = 1.5 * (spec.walls.gap + spec.ewvt.max_step.max(spec.cgs.max_step)) * h_max / hf;
-    let domain = Domain::<V>::new(&spec.domain, reach, near)?;
+    let domain = domain_of::<V>(spec, h_max, hf, skin)?;
     let jitter = if let Start::Jittered { seed } = spec.start { Some(seed) } else { None };
     let mut pos = start::positions(&domain, &size, hf, jitter, spec.max_particles)?;
 
@@ -439,6 +436,28 @@ pub fn fill<V: FillDim>(spec: &FillSpec) -> Result<Filled<V>, FillError> {
         ghost_source: cloud.ghosts.maps().iter().map(|m| m.source).collect(),
         quality,
     })
+}
+
+/// The region of `spec` with its wall grids sized for fields up to `h_max`.
+fn domain_of<V: FillDim>(spec: &FillSpec, h_max: f64, hf: f64, skin: f64) -> Result<Domain<V>, FillError> {
+    // h may end some percent above the field (the global scale): leave room in the wall reach.
+    let reach = 1.5 * (1.2 * Wendland::SUPPORT + skin) * h_max;
+    // The limiter looks no farther than gap + one step (in spacings, with the same room).
+    let near = 1.5 * (spec.walls.gap + spec.ewvt.max_step.max(spec.cgs.max_step)) * h_max / hf;
+    Domain::<V>::new(&spec.domain, reach, near)
+}
+
+/// The number of particles [`fill`] makes for `spec` (the integral of dx^-DIM over the
+/// region, by the start's error diffusion), without filling; no `max_particles` limit.
+///
+/// # Errors
+/// A [`FillError`] when the domain or size field is invalid.
+pub fn particle_count<V: FillDim>(spec: &FillSpec) -> Result<usize, FillError> {
+    let hf = positive("h_factor", spec.h_factor)?;
+    let size = Size::<V>::new(&spec.size, hf)?;
+    let skin = positive("skin", spec.skin)?;
+    let domain = domain_of::<V>(spec, size.bounds().1, hf, skin)?;
+    start::count(&domain, &size, hf)
 }
 
 /// `x` must lie in `[lo, hi]`.

@@ -28,6 +28,30 @@ pub(crate) fn positions<V: FillDim>(
     jitter: Option<u64>,
     max_particles: usize,
 ) -> Result<Vec<V>, FillError> {
+    let st = diffuse(domain, size, h_factor, jitter, max_particles, false)?;
+    if st.out.len() > max_particles {
+        return Err(FillError::TooManyParticles { needed: st.expected.round() as usize, limit: max_particles });
+    }
+    if st.out.is_empty() {
+        return Err(FillError::Empty { volume: domain.volume(), h_min: size.bounds().0 });
+    }
+    Ok(st.out)
+}
+
+/// How many particles [`positions`] would place, without placing them (nor any limit on the count).
+pub(crate) fn count<V: FillDim>(domain: &Domain<V>, size: &Size<V>, h_factor: f64) -> Result<usize, FillError> {
+    Ok(diffuse(domain, size, h_factor, None, usize::MAX, true)?.placed)
+}
+
+/// The error diffusion over the adaptive grid; with `count_only` the positions are counted, not kept.
+fn diffuse<'a, V: FillDim>(
+    domain: &'a Domain<V>,
+    size: &'a Size<V>,
+    h_factor: f64,
+    jitter: Option<u64>,
+    max_particles: usize,
+    count_only: bool,
+) -> Result<State<'a, V>, FillError> {
     let bbox = domain.bbox();
     let ext = bbox.extent();
     let dx_max = size.bounds().1 / h_factor;
@@ -39,11 +63,22 @@ pub(crate) fn positions<V: FillDim>(
         cell[a] = ext[a] / counts[a] as f64;
         total_cells *= counts[a] as f64;
     }
-    if total_cells > 4.0 * max_particles as f64 + 1e6 {
+    if !count_only && total_cells > 4.0 * max_particles as f64 + 1e6 {
         return Err(FillError::TooManyParticles { needed: total_cells as usize, limit: max_particles });
     }
-    let mut st =
-        State { domain, size, h_factor, jitter, acc: 0.0, expected: 0.0, leaf: 0, out: Vec::new(), max_particles };
+    let mut st = State {
+        domain,
+        size,
+        h_factor,
+        jitter,
+        acc: 0.0,
+        expected: 0.0,
+        leaf: 0,
+        out: Vec::new(),
+        placed: 0,
+        count_only,
+        max_particles,
+    };
     for i in 0..counts[0] {
         for j in 0..counts[1] {
             for k in 0..counts[2] {
@@ -56,13 +91,7 @@ pub(crate) fn positions<V: FillDim>(
             }
         }
     }
-    if st.out.len() > max_particles {
-        return Err(FillError::TooManyParticles { needed: st.expected.round() as usize, limit: max_particles });
-    }
-    if st.out.is_empty() {
-        return Err(FillError::Empty { volume: domain.volume(), h_min: size.bounds().0 });
-    }
-    Ok(st.out)
+    Ok(st)
 }
 
 struct State<'a, V: FillDim> {
@@ -76,6 +105,9 @@ struct State<'a, V: FillDim> {
     expected: f64,
     leaf: u64,
     out: Vec<V>,
+    /// Particles placed (kept in `out` unless `count_only`).
+    placed: usize,
+    count_only: bool,
     max_particles: usize,
 }
 
@@ -108,6 +140,10 @@ impl<V: FillDim> State<'_, V> {
         self.acc += e;
         let k = self.acc.round().max(0.0) as usize;
         self.acc -= k as f64;
+        self.placed += k;
+        if self.count_only {
+            return;
+        }
         for m in 0..k {
             self.leaf += 1;
             let p = match self.jitter {
@@ -165,6 +201,7 @@ mod tests {
         // integral of (0.05 (1 + 3x))^-3 over the unit cube = (1 - 1/16) / (6 * 0.05^3)
         let exact = (1.0 - 1.0 / 16.0) / (6.0 * 0.05f64.powi(3));
         assert!((p.len() as f64 / exact - 1.0).abs() < 0.02, "{} vs {exact}", p.len());
+        assert_eq!(count(&d, &s, 1.0).unwrap(), positions(&d, &s, 1.0, None, 1_000_000).unwrap().len());
         let e = positions(&d, &s, 1.0, None, 100).unwrap_err();
         assert!(matches!(e, FillError::TooManyParticles { .. }), "{e}");
     }

@@ -96,20 +96,17 @@ fn free_folder(base: &Path) -> PathBuf {
     p
 }
 
-/// Particles, dt and steps without running: the lattice count and the CFL step at c0.
-fn estimate(case: &Case) -> (usize, f64, f64) {
-    let n: usize = case
-        .blocks
-        .iter()
-        .map(|b| (0..case.dim).map(|a| ((b.max[a] - b.min[a]) / case.dx).round().max(1.0) as usize).product::<usize>())
-        .sum();
+/// Particles, dt and steps without running: the count of the blocks' lattices and the
+/// fills (as the filler counts them) and the CFL step at c0.
+fn estimate(case: &Case) -> Result<(usize, f64, f64), String> {
+    let n = ditch_io::fill::case_particles(case)?;
     let dt = case.fluid.cfl * case.h_factor * case.dx / (case.water.c0 * 1.05);
-    (n, dt, case.t_end / dt)
+    Ok((n, dt, case.t_end / dt))
 }
 
 fn check(path: &Path) -> Result<(), String> {
     let case = Case::load(path).map_err(|e| e.to_string())?;
-    let (n, dt, steps) = estimate(&case);
+    let (n, dt, steps) = estimate(&case)?;
     // Measured on this project's 2-core reference machine: about 3 MIPPS in 2D, 1 in 3D.
     let mipps = if case.dim == 2 { 3.0 } else { 1.0 };
     let bytes = n as f64 * (if case.dim == 2 { 400.0 } else { 900.0 });
@@ -144,7 +141,7 @@ fn run(path: &Path, out: &Path, threads: Option<usize>, force: bool) -> Result<(
         rayon::ThreadPoolBuilder::new().num_threads(t).build_global().map_err(|e| e.to_string())?;
     }
     let dir = OutputDir::create(out, force).map_err(|e| e.to_string())?;
-    let (n, _, steps) = estimate(&case);
+    let (n, _, steps) = estimate(&case)?;
     eprintln!("ditch: {} ({n} particles, about {steps:.0} steps) -> {}", path.display(), out.display());
     let opts = RunOptions { out: Some(dir.clone()), progress: true, ..Default::default() };
     let outcome = run_case(&case, opts)?;
