@@ -354,7 +354,7 @@ proptest! {
                 prop_assert!(f.regularize(k));
             }
             let (m1, pv1, pn1, _, ke1) = totals(&f.parts);
-            prop_assert!(f.parts.pos[..n].iter().zip(&x0).any(|(a, b)| a != b), "nothing moved");
+            prop_assert!(f.parts.pos[..n].iter().zip(&x0).any(|(a, b)| a != b), "nothing moved (dim {})", V::DIM);
             prop_assert!((m1 - m0).abs() <= 1e-12 * m0, "mass {m0} -> {m1}");
             prop_assert!((pv1 - pv0).norm() <= 1e-12 * scale, "momentum {pv0:?} -> {pv1:?}");
             prop_assert!((pn1 - pn0).norm() <= 1e-12 * scale, "full-step momentum {pn0:?} -> {pn1:?}");
@@ -368,7 +368,9 @@ proptest! {
         f.set_periodic(Some(Periodic::new(DVec2::ZERO, DVec2::splat(14.0 * dx), [true, true, false])));
         run(f, &spread, 14.0 * dx, Some(1e-2))?;
         let floor = MirrorPlane { axis: 1, position: 0.0, side: 1.0 };
-        run(cgs(block::<DVec2>(14, dx, &jitter, 0.0), 0.3, vec![floor]), &spread, 14.0 * dx, Some(1e-2))?;
+        // 20 dx wide: the wall and free-surface exemptions (and the spurious surface flags
+        // heavy jitter raises inside) still leave an interior that moves
+        run(cgs(block::<DVec2>(20, dx, &jitter, 0.0), 0.3, vec![floor]), &spread, 20.0 * dx, Some(1e-2))?;
         let mut f = cgs(block::<DVec3>(8, dx, &jitter, 0.0), 0.3, vec![]);
         f.set_periodic(Some(Periodic::new(DVec3::ZERO, DVec3::splat(8.0 * dx), [true, true, true])));
         run(f, &spread, 8.0 * dx, None)?;
