@@ -3,7 +3,7 @@
 
 use ditch_contact::TiedParams;
 use ditch_driver::{FePart, Interface, RigidBody, Scene, SceneError};
-use ditch_fe::{BeamKind, BeamSection2d, Frame2dBuilder};
+use ditch_fe::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder};
 use ditch_kernels::{Tait, Wendland};
 use ditch_math::DVec2;
 use ditch_particles::Particles;
@@ -82,10 +82,9 @@ fn contact_pressure_is_force_over_tributary_length() {
     assert_eq!(plate.contact_pressure(DVec2::new(0.5, 0.1), 0.01), 0.0);
 }
 
-/// The pool of `scene` with a free aluminium strip 3 mm thick falling onto it at 2 m/s.
-fn strip_scene() -> Scene<DVec2, Wendland> {
-    let mut s = scene(0.0, 40.0);
-    s.bodies.clear();
+/// A free aluminium strip 3 mm thick over the pool of `scene`, its lower surface one
+/// contact thickness (dx / 2) above the top particle centres, moving at `vz`.
+fn al_strip(vz: f64) -> Frame2d {
     let mut b = Frame2dBuilder::new();
     let sec = b.add_section(BeamSection2d {
         thickness: 0.003,
@@ -94,12 +93,18 @@ fn strip_scene() -> Scene<DVec2, Wendland> {
         material: "al2024_t3".into(),
         kind: BeamKind::PlateStrip,
     });
-    // lower surface one contact thickness (dx / 2) above the top particle centres
     let z = 0.1 + 0.0015;
     b.add_line(DVec2::new(0.05, z), DVec2::new(0.15, z), 10, sec);
     let mut f = b.build().unwrap();
-    (0..f.n_nodes()).for_each(|i| f.set_velocity(i, DVec2::new(0.0, -2.0)));
-    s.add_part(FePart::new("strip", Box::new(f)));
+    (0..f.n_nodes()).for_each(|i| f.set_velocity(i, DVec2::new(0.0, vz)));
+    f
+}
+
+/// The pool of `scene` with the strip falling onto it at 2 m/s.
+fn strip_scene() -> Scene<DVec2, Wendland> {
+    let mut s = scene(0.0, 40.0);
+    s.bodies.clear();
+    s.add_part(FePart::new("strip", Box::new(al_strip(-2.0))));
     s
 }
 
@@ -158,18 +163,7 @@ fn a_tied_part_pulls_its_particles_and_exchanges_momentum() {
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
             let mut s = scene(0.0, 40.0);
             s.bodies.clear();
-            let mut b = Frame2dBuilder::new();
-            let sec = b.add_section(BeamSection2d {
-                thickness: 0.003,
-                width: 1.0,
-                integration_points: 3,
-                material: "al2024_t3".into(),
-                kind: BeamKind::PlateStrip,
-            });
-            b.add_line(DVec2::new(0.05, 0.1015), DVec2::new(0.15, 0.1015), 10, sec);
-            let mut f = b.build().unwrap();
-            (0..f.n_nodes()).for_each(|i| f.set_velocity(i, DVec2::new(0.0, 0.5)));
-            let mut part = FePart::new("lid", Box::new(f));
+            let mut part = FePart::new("lid", Box::new(al_strip(0.5)));
             part.interface = Interface::Tied { params: TiedParams::default(), distance: 0.01 };
             s.add_part(part);
             let mut forces = Vec::new();

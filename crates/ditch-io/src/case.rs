@@ -788,4 +788,20 @@ mod tests {
         let e = parse(&GOOD.replace("max: [0.2, 0.1]", "max: [0.7, 0.1]")).unwrap_err().to_string();
         assert!(e.contains("outside the tank") && e.starts_with("case.ron:6:"), "{e}");
     }
+
+    #[test]
+    fn a_tied_solid_parses_and_a_bad_tie_is_named() {
+        let solid = r#"structures: [(name: "pool", interface: Tied(distance: 0.02),
+            model: Solid(mesh: (nx: 1, ny: 1, nz: 2, size: (0.1, 0.1, 0.2)), material: "water"))],
+        )"#;
+        let three = GOOD.replace("dim: 2", "dim: 3").replace("[0.0, 0.0]", "[0.0, 0.0, 0.0]");
+        let three = three.replace("[0.2, 0.1]", "[0.2, 0.2, 0.1]").replace("[0.5, 0.3]", "[0.5, 0.5, 0.3]");
+        let case = three.trim_end().trim_end_matches(')').to_string() + solid;
+        let c = parse(&case).unwrap();
+        assert!(matches!(c.structures[0].interface, InterfaceSpec::Tied { distance, .. } if distance == 0.02));
+        let e = parse(&case.replace("distance: 0.02", "distance: -1.0")).unwrap_err().to_string();
+        assert!(e.contains("`distance` = -1") && e.contains("positive"), "{e}");
+        let e = parse(&case.replace("dim: 3", "dim: 2")).unwrap_err().to_string();
+        assert!(!e.is_empty());
+    }
 }
