@@ -353,4 +353,30 @@ mod tests {
         assert_eq!(m.n_shells(), 6);
         assert!((m.total_mass() - 7850.0 * 0.01).abs() < 1e-9);
     }
+
+    /// A column of elastic-fluid hexes on rollers, pinned at its foot, under gravity: started
+    /// at its hydrostatic stress it stays at rest; started unstressed it sags.
+    #[test]
+    fn a_hydrostatic_block_starts_in_equilibrium() {
+        let sag = |prestress: bool| {
+            let mesh = BoxMesh { nx: 1, ny: 1, nz: 10, size: [0.1, 0.1, 0.3], origin: [0.0; 3] };
+            let mut b = ModelBuilder::new();
+            let s = b.add_solid_section("water", crate::Hourglass::default());
+            mesh.add_to(&mut b, s).unwrap();
+            let mut m = b.build().unwrap();
+            for i in 0..m.n_nodes() {
+                m.fix(i, if m.position(i).z < 1e-9 { crate::dof::TRANS } else { crate::dof::X | crate::dof::Y });
+            }
+            m.set_gravity(DVec3::new(0.0, 0.0, -9.81));
+            if prestress {
+                m.set_hydrostatic_stress(0.3, 9.81).unwrap();
+            }
+            m.run_steps(200, 0.9).unwrap();
+            (0..m.n_nodes()).map(|i| m.velocity(i).length()).fold(0.0, f64::max)
+        };
+        let (at_rest, sagging) = (sag(true), sag(false));
+        // unstressed, the column's foot wave runs up at about g dz / c = 2e-4 m/s
+        assert!(sagging > 5e-5, "{sagging}");
+        assert!(at_rest < 1e-9 * sagging, "{at_rest}");
+    }
 }

@@ -1024,11 +1024,21 @@ impl Model {
     pub fn hex_stress(&self, h: usize) -> [f64; 6] {
         self.hex_sig[h]
     }
-    /// Set the stress of hex h before the first step: an initial stress such as the
-    /// hydrostatic pressure of an elastic-fluid block under gravity, so that the block
-    /// starts in equilibrium instead of settling (its strain energy is not counted).
-    pub fn set_hex_stress(&mut self, h: usize, s: [f64; 6]) {
-        self.hex_sig[h] = s;
+    /// Before the first step, set every hex to the hydrostatic pressure rho g (level - z)
+    /// at its centre, rho its material's density, gravity g [m/s^2] along -z and a free
+    /// surface at z = `level` [m]: an elastic-fluid block of far-field water under gravity
+    /// then starts in equilibrium instead of settling (the initial strain energy is not
+    /// counted in the energies). The internal forces of that stress are evaluated at
+    /// once, since the first step takes them as they stand (zero for an unstressed model).
+    pub fn set_hydrostatic_stress(&mut self, level: f64, g: f64) -> Result<(), FeError> {
+        assert!(!self.clock.started, "an initial stress is set before the first step");
+        for h in 0..self.n_hexes() {
+            let zc = self.hex_nodes[h].iter().map(|&i| self.x[i as usize].z).sum::<f64>() / 8.0;
+            let p = self.hex_const[self.hex_sec[h] as usize].rho * g * (level - zc);
+            self.hex_sig[h] = [-p, -p, -p, 0.0, 0.0, 0.0];
+        }
+        // dt_prev is 0 before the first step: no strain increment, forces only
+        self.element_pass()
     }
     /// Outer faces for contact: every shell (its 4 nodes, normal `r31 x r42`; a
     /// mid-surface), every hex face not shared by two hexes and every rigid-body face

@@ -438,16 +438,8 @@ impl StructureGeometry for DVec3 {
             b.add_point_mass(nearest(&nodes, DVec3::from_slice(&pm.point)), pm.mass, 0.0);
         }
         let mut m: Model = b.build().map_err(fe)?;
-        if let ModelSpec::Solid { material, hydrostatic: Some(level), .. } = &spec.model {
-            let rho = (spec.materials.iter().cloned())
-                .chain(Material::preset(material).ok())
-                .find(|x| &x.name == material)
-                .map_or(0.0, |x| x.density);
-            for h in 0..m.n_hexes() {
-                let zc = m.hex_nodes(h).iter().map(|&i| nodes[i].z).sum::<f64>() / 8.0;
-                let p = rho * g * (level - zc);
-                m.set_hex_stress(h, [-p, -p, -p, 0.0, 0.0, 0.0]);
-            }
+        if let ModelSpec::Solid { hydrostatic: Some(level), .. } = &spec.model {
+            m.set_hydrostatic_stress(*level, g).map_err(fe)?;
         }
         if let Some((body, guided)) = rigid {
             let v = spec.velocity.as_deref().map_or(DVec3::ZERO, DVec3::from_slice);
