@@ -6,6 +6,7 @@
 use ditch_contact::{MasterSurface, Slaves, TiedContact, TiedParams};
 use ditch_fe::{FeError, Structure};
 use ditch_math::Vector;
+use serde::Deserialize;
 
 /// A structure on the scene's clock. Its facets become contact faces (a 3D quad as two
 /// triangles), its nodes are the surface's nodes one to one, and the contact's nodal
@@ -40,8 +41,8 @@ pub struct FePart<V: Vector> {
     tied: Option<Tied<V>>,
 }
 
-/// How an FE part meets the water.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// How an FE part meets the water (as a case file states it, too).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
 pub enum Interface {
     /// Sliding penalty contact of the scene ([`ditch_contact::Contact`]): the water pushes
     /// on the faces and leaves them freely.
@@ -54,7 +55,8 @@ pub enum Interface {
     /// thickness. Faces must stay where the water is contiguous: a tied part has no
     /// sliding contact.
     Tied {
-        /// Tie numerics.
+        /// Tie numerics (default: those of [`TiedParams::default`]).
+        #[serde(default)]
         params: TiedParams,
         /// Reach of the ties at the first step [m].
         distance: f64,

@@ -9,8 +9,9 @@ use ditch_kernels::Tait;
 use ditch_sph::FluidParams;
 use serde::Deserialize;
 
-use crate::structure::{InterfaceSpec, ModelSpec, StructureSpec};
+use crate::structure::{ModelSpec, StructureSpec};
 use ditch_domain::{DampingZone, PeriodicAxis};
+use ditch_driver::Interface;
 
 /// A whole case.
 #[derive(Clone, Debug, Deserialize)]
@@ -577,7 +578,7 @@ impl Case {
             for p in &st.probes {
                 vec_in(sec, "point", &p.point)?;
             }
-            if let InterfaceSpec::Tied { distance, params } = &st.interface {
+            if let Interface::Tied { distance, params } = &st.interface {
                 if !(*distance > 0.0 && distance.is_finite()) {
                     return Err(err_in(sec, "distance", distance.to_string(), "the tie reach must be positive"));
                 }
@@ -798,7 +799,7 @@ mod tests {
         let three = three.replace("[0.2, 0.1]", "[0.2, 0.2, 0.1]").replace("[0.5, 0.3]", "[0.5, 0.5, 0.3]");
         let case = three.trim_end().trim_end_matches(')').to_string() + solid;
         let c = parse(&case).unwrap();
-        assert!(matches!(c.structures[0].interface, InterfaceSpec::Tied { distance, .. } if distance == 0.02));
+        assert!(matches!(c.structures[0].interface, Interface::Tied { distance, .. } if distance == 0.02));
         let e = parse(&case.replace("distance: 0.02", "distance: -1.0")).unwrap_err().to_string();
         assert!(e.contains("`distance` = -1") && e.contains("positive"), "{e}");
         let e = parse(&case.replace("dim: 3", "dim: 2")).unwrap_err().to_string();

@@ -5,7 +5,6 @@
 
 use std::path::Path;
 
-use ditch_contact::TiedParams;
 use ditch_driver::{FePart, Interface};
 use ditch_fe::RigidBodySpec;
 use ditch_fe::mesh::BoxMesh;
@@ -45,36 +44,10 @@ pub struct StructureSpec {
     /// Safety factor on the elements' stable step (default 0.9).
     #[serde(default = "default_safety")]
     pub safety: f64,
-    /// How the part meets the water (default sliding penalty contact).
+    /// How the part meets the water: `Contact` (default, sliding penalty contact with the
+    /// case's `contact` numerics) or `Tied(params, distance)`.
     #[serde(default)]
-    pub interface: InterfaceSpec,
-}
-
-/// How an FE part meets the water.
-#[derive(Clone, Copy, Debug, Default, Deserialize)]
-pub enum InterfaceSpec {
-    /// Sliding penalty contact (the case's `contact` numerics).
-    #[default]
-    Contact,
-    /// Tied: the particles within `distance` of the part's faces at the start are held to
-    /// them in tension and compression, sliding freely along them unless
-    /// `params.tangential` is `Tied` (an elastic-fluid block carrying on the water).
-    Tied {
-        /// Tie numerics (thickness 0: the contact thickness).
-        #[serde(default)]
-        params: TiedParams,
-        /// Reach of the ties at the start [m].
-        distance: f64,
-    },
-}
-
-impl From<InterfaceSpec> for Interface {
-    fn from(s: InterfaceSpec) -> Self {
-        match s {
-            InterfaceSpec::Contact => Interface::Contact,
-            InterfaceSpec::Tied { params, distance } => Interface::Tied { params, distance },
-        }
-    }
+    pub interface: Interface,
 }
 
 fn default_safety() -> f64 {
@@ -480,7 +453,7 @@ fn nearest<V: Vector>(nodes: &[V], x: V) -> usize {
 
 fn finish<V: Vector>(spec: &StructureSpec, mut part: FePart<V>) -> FePart<V> {
     part.safety = spec.safety;
-    part.interface = spec.interface.into();
+    part.interface = spec.interface;
     for p in &spec.probes {
         part.add_probe(&p.name, V::from_slice(&p.point));
     }
