@@ -493,6 +493,20 @@ mod tests {
     use super::*;
     use ditch_math::{DVec2, DVec3};
 
+    /// `for_each_within` reports exactly the points a brute-force scan finds, for each
+    /// query point and radius.
+    fn assert_within_is_brute_force(g: &CellGrid<DVec2>, p: &[DVec2], queries: &[DVec2], radii: &[f64]) {
+        for &q in queries {
+            for &r in radii {
+                let mut got = Vec::new();
+                g.for_each_within(p, q, r, |j| got.push(j));
+                got.sort_unstable();
+                let want: Vec<usize> = (0..p.len()).filter(|&j| (p[j] - q).norm2() < r * r).collect();
+                assert_eq!(got, want, "q {q:?} r {r}");
+            }
+        }
+    }
+
     fn cloud3(n: usize, seed: u64) -> Vec<DVec3> {
         let mut s = seed;
         let mut u = move || {
@@ -522,15 +536,8 @@ mod tests {
     fn within_matches_brute_force_2d_including_outside_queries() {
         let p: Vec<DVec2> = cloud3(500, 7).iter().map(|v| DVec2::new(v.x, v.y)).collect();
         let g = CellGrid::from_points(&p, 0.07);
-        for q in [DVec2::new(0.5, 1.0), DVec2::new(-0.05, 0.3), DVec2::new(1.2, 2.1), DVec2::new(9.0, 9.0)] {
-            for r in [0.01, 0.1, 0.3, 5.0] {
-                let mut got = Vec::new();
-                g.for_each_within(&p, q, r, |j| got.push(j));
-                got.sort_unstable();
-                let want: Vec<usize> = (0..p.len()).filter(|&j| (p[j] - q).norm2() < r * r).collect();
-                assert_eq!(got, want, "q {q:?} r {r}");
-            }
-        }
+        let queries = [DVec2::new(0.5, 1.0), DVec2::new(-0.05, 0.3), DVec2::new(1.2, 2.1), DVec2::new(9.0, 9.0)];
+        assert_within_is_brute_force(&g, &p, &queries, &[0.01, 0.1, 0.3, 5.0]);
     }
 
     #[test]
@@ -567,15 +574,8 @@ mod tests {
         assert_eq!(g.cell_size(), 0.02);
         let n_fine = p.iter().filter(|x| x.x < 0.5).count();
         assert!(g.sorted_indices()[..n_fine].iter().all(|&i| p[i as usize].x < 0.5));
-        for q in [DVec2::new(0.5, 1.0), DVec2::new(0.1, 0.3), DVec2::new(1.2, 2.1)] {
-            for r in [0.01, 0.1, 0.7, 5.0] {
-                let mut got = Vec::new();
-                g.for_each_within(&p, q, r, |j| got.push(j));
-                got.sort_unstable();
-                let want: Vec<usize> = (0..p.len()).filter(|&j| (p[j] - q).norm2() < r * r).collect();
-                assert_eq!(got, want, "q {q:?} r {r}");
-            }
-        }
+        let queries = [DVec2::new(0.5, 1.0), DVec2::new(0.1, 0.3), DVec2::new(1.2, 2.1)];
+        assert_within_is_brute_force(&g, &p, &queries, &[0.01, 0.1, 0.7, 5.0]);
     }
 
     #[test]
