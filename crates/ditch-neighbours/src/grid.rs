@@ -194,17 +194,18 @@ impl<V: Vector> CellGrid<V> {
                 .fold(|| Span::EMPTY, |s, &x| s.add(x))
                 .reduce(|| Span::EMPTY, Span::merge);
         } else {
-            spans = (0..n)
-                .into_par_iter()
-                .with_min_len(MIN_LEN)
-                .fold(
-                    || [Span::EMPTY; MAX_LEVELS],
-                    |mut s, i| {
+            // Chunks tallied in place: a per-point fold would move the array.
+            spans = pos
+                .par_chunks(MIN_LEN)
+                .enumerate()
+                .map(|(c, chunk)| {
+                    let mut s = [Span::EMPTY; MAX_LEVELS];
+                    for (i, &x) in (c * MIN_LEN..).zip(chunk) {
                         let l = level_of(i);
-                        s[l] = s[l].add(pos[i]);
-                        s
-                    },
-                )
+                        s[l] = s[l].add(x);
+                    }
+                    s
+                })
                 .reduce(|| [Span::EMPTY; MAX_LEVELS], |a, b| std::array::from_fn(|l| a[l].merge(b[l])));
         }
 

@@ -11,9 +11,10 @@
 //! - [`Periodic`]: a box periodic along any of its axes; with
 //!   [`VerletSearch::set_periodic`] the search finds pairs across its faces
 //!   (minimum image) and does not count a wrapped particle as moved.
-//! - [`NeighbourList`]: the result, a compressed (CSR) list; each particle's
-//!   neighbours are sorted ascending, so sums over them have a fixed order and
-//!   results are bit-identical whatever the thread count.
+//! - [`NeighbourList`]: the result, a compressed list (CSR per block of
+//!   particles); each particle's neighbours are sorted ascending, so sums
+//!   over them have a fixed order and results are bit-identical whatever the
+//!   thread count.
 //! - [`cell_sort_permutation`] and [`apply_permutation`]: reorder particle
 //!   arrays by cell for memory locality.
 //!

@@ -82,7 +82,9 @@ impl<V: Vector> Periodic<V> {
     pub fn delta(&self, xi: V, xj: V) -> V {
         let mut d = xi - xj;
         for a in 0..V::DIM {
-            // most pairs are within half a period already: skip the (libm) rounding
+            // Most pairs are within half a period already: skip the (libm)
+            // rounding. Negated so that NaN takes the rounding path too.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
             if self.axes[a] && !(d[a].abs() < 0.5 * self.len[a]) {
                 d[a] -= self.len[a] * (d[a] / self.len[a]).round();
             }

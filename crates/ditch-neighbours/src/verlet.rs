@@ -1,6 +1,4 @@
-//! [`NeighbourList`] (CSR) and [`VerletSearch`] (Verlet pair list with a skin).
-
-use std::ops::Range;
+//! [`NeighbourList`] (CSR per block) and [`VerletSearch`] (Verlet pair list with a skin).
 
 use ditch_math::Vector;
 use rayon::prelude::*;
@@ -15,33 +13,46 @@ const MIN_LEN: usize = 4096;
 /// Cell edge as a fraction of a level's largest cut-off `max R + skin`.
 const CELL_FRACTION: f64 = 0.5;
 
-/// A compressed (CSR) neighbour list: for particle `i`, its neighbours are
-/// `indices[offsets[i]..offsets[i + 1]]`, every `j != i`, sorted ascending.
+/// A compressed neighbour list: the neighbours of particle `i` (every
+/// `j != i`, sorted ascending) are one contiguous slice.
+///
+/// Storage is CSR per block of [`NeighbourList::BLOCK`] consecutive
+/// particles: each block has its own index buffer, filled in a single pass by
+/// the thread that owns it (no count pass, no copy), and reused by the next
+/// build.
 ///
 /// The fixed order makes sums over neighbours bit-identical whatever the
 /// number of threads. The list is symmetric: `j` is a neighbour of `i` exactly
 /// when `i` is one of `j`, so every unordered pair is stored twice.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
-    offsets: Vec<u32>,
-    indices: Vec<u32>,
+    /// Per particle, its slice `start..end` of its block's buffer.
+    spans: Vec<[u32; 2]>,
+    /// One buffer per block; only the spans' ranges are meaningful.
+    blocks: Vec<Vec<u32>>,
+    n_pairs: usize,
 }
 
-impl Default for NeighbourList {
-    fn default() -> Self {
-        Self::new()
+impl PartialEq for NeighbourList {
+    fn eq(&self, o: &Self) -> bool {
+        self.len() == o.len() && (0..self.len()).all(|i| self.neighbours(i) == o.neighbours(i))
     }
 }
 
+impl Eq for NeighbourList {}
+
 impl NeighbourList {
+    /// Particles per block of storage (and per rayon task of the build).
+    pub const BLOCK: usize = BLOCK;
+
     /// An empty list (no particles).
     pub fn new() -> Self {
-        Self { offsets: vec![0], indices: Vec::new() }
+        Self::default()
     }
 
     /// Number of particles.
     pub fn len(&self) -> usize {
-        self.offsets.len().saturating_sub(1)
+        self.spans.len()
     }
 
     /// True when the list holds no particles.
@@ -51,23 +62,14 @@ impl NeighbourList {
 
     /// Number of stored (i, j) entries: twice the number of unordered pairs.
     pub fn n_pairs(&self) -> usize {
-        self.indices.len()
+        self.n_pairs
     }
 
     /// The neighbours of particle `i`, ascending.
     #[inline]
     pub fn neighbours(&self, i: usize) -> &[u32] {
-        &self.indices[self.offsets[i] as usize..self.offsets[i + 1] as usize]
-    }
-
-    /// Offsets into [`NeighbourList::indices`], `len() + 1` entries, starting at 0.
-    pub fn offsets(&self) -> &[u32] {
-        &self.offsets
-    }
-
-    /// All neighbour indices, particle after particle.
-    pub fn indices(&self) -> &[u32] {
-        &self.indices
+        let [a, b] = self.spans[i];
+        &self.blocks[i / BLOCK][a as usize..b as usize]
     }
 }
 
@@ -107,8 +109,9 @@ impl NeighbourList {
 /// pair support plus skin), so that one image at most is within reach;
 /// [`VerletSearch::rebuild`] panics otherwise.
 ///
-/// The build runs in parallel with rayon (count pass, prefix sum, fill pass
-/// into disjoint slices) and gives the same list whatever the thread count.
+/// The build runs in parallel with rayon, in one pass over blocks of
+/// particles (each writes its own buffer of the list), and gives the same
+/// list whatever the thread count.
 /// Buffers are reused across rebuilds; `update` does not allocate when
 /// nothing needs rebuilding.
 ///
@@ -116,7 +119,8 @@ impl NeighbourList {
 /// per-particle array by `grid().sorted_indices()` (or
 /// [`crate::cell_sort_permutation`]) with [`crate::apply_permutation`] every few
 /// rebuilds. In the grid's own order the neighbours come out already sorted
-/// (away from periodic faces) and the build is about twice as fast. After a
+/// (unless periodic), the build skips sorting them and is about 1.5x faster
+/// in 2D. After a
 /// reorder call [`VerletSearch::rebuild`]: the list refers to particle indices.
 #[derive(Clone, Debug)]
 pub struct VerletSearch<V> {
@@ -300,29 +304,36 @@ impl<V: Vector> VerletSearch<V> {
         // Levels by cut-off R + skin, powers of 2 of the smallest; empty ones dropped.
         let q_min = r_min + skin;
         let mut level_rmax = [0.0f64; MAX_LEVELS];
+        // Levels whose radii are all equal: their cut-offs need no per-slot radius.
+        let mut level_uniform = [false; MAX_LEVELS];
         let mut compact = [0u8; MAX_LEVELS];
         let top = self.max_levels;
         let n_levels = if top == 1 || n == 0 || r_max + skin < 2.0 * q_min {
             level_rmax[0] = r_max;
+            level_uniform[0] = r_min == r_max;
             1
         } else {
+            // Smallest and largest radius on each raw level (largest < 0: empty).
             let raw = radius
-                .par_iter()
-                .with_min_len(MIN_LEN)
-                .fold(
-                    || [-1.0f64; MAX_LEVELS],
-                    |mut m, &r| {
+                .par_chunks(MIN_LEN)
+                .map(|chunk| {
+                    let mut m = [(f64::INFINITY, -1.0f64); MAX_LEVELS];
+                    for &r in chunk {
                         let l = raw_level(r + skin, q_min, top);
-                        m[l] = m[l].max(r);
-                        m
-                    },
-                )
-                .reduce(|| [-1.0; MAX_LEVELS], |a, b| std::array::from_fn(|l| a[l].max(b[l])));
+                        m[l] = (m[l].0.min(r), m[l].1.max(r));
+                    }
+                    m
+                })
+                .reduce(
+                    || [(f64::INFINITY, -1.0); MAX_LEVELS],
+                    |a, b| std::array::from_fn(|l| (a[l].0.min(b[l].0), a[l].1.max(b[l].1))),
+                );
             let mut k = 0;
-            for (l, &m) in raw.iter().enumerate() {
-                if m >= 0.0 {
+            for (l, &(lo, hi)) in raw.iter().enumerate() {
+                if hi >= 0.0 {
                     compact[l] = k as u8;
-                    level_rmax[k] = m;
+                    level_rmax[k] = hi;
+                    level_uniform[k] = lo == hi;
                     k += 1;
                 }
             }
@@ -352,7 +363,7 @@ impl<V: Vector> VerletSearch<V> {
         }
 
         // Coordinates (one column per axis) and radii in cell order: the inner
-        // loop reads them contiguously and the count pass vectorises.
+        // loop reads them contiguously.
         let order = self.grid.sorted_indices();
         self.scoord.resize(V::DIM * n, 0.0);
         self.srad.resize(n, 0.0);
@@ -379,24 +390,25 @@ impl<V: Vector> VerletSearch<V> {
             radius,
             skin,
             level_rmax,
+            level_uniform: &level_uniform[..n_levels],
             periodic: self.periodic.as_ref(),
+            // Slots are visited level by level, row by row, ascending: in
+            // the grid's own order (and with no images) they are particle
+            // indices ascending.
+            ascending: self.periodic.is_none()
+                && order.par_iter().enumerate().with_min_len(MIN_LEN).all(|(k, &i)| k == i as usize),
         };
-        // Count pass.
-        let offsets = &mut self.list.offsets;
-        offsets.resize(n + 1, 0);
-        offsets[0] = 0;
-        offsets[1..].par_iter_mut().enumerate().with_min_len(BLOCK).for_each(|(i, c)| *c = ctx.count(i));
-        // Prefix sum.
-        let mut total = 0u64;
-        for c in offsets[1..].iter_mut() {
-            total += u64::from(*c);
-            assert!(total < u64::from(u32::MAX), "neighbour list too long for u32 offsets");
-            *c = total as u32;
-        }
-        // Fill pass into disjoint slices, each sorted.
-        let indices = &mut self.list.indices;
-        indices.resize(total as usize, 0);
-        fill(&ctx, 0..n, indices, offsets);
+        // One pass: each block of particles writes its own buffer.
+        let list = &mut self.list;
+        list.spans.resize(n, [0, 0]);
+        list.blocks.resize_with(n.div_ceil(BLOCK), Vec::new);
+        list.n_pairs = list
+            .spans
+            .par_chunks_mut(BLOCK)
+            .zip(list.blocks.par_iter_mut())
+            .enumerate()
+            .map(|(b, (spans, buf))| ctx.fill_block(b * BLOCK, spans, buf))
+            .sum();
 
         self.x_ref.clear();
         self.x_ref.extend_from_slice(pos);
@@ -433,7 +445,11 @@ struct Ctx<'a, V> {
     skin: f64,
     /// Largest radius on each level.
     level_rmax: &'a [f64],
+    /// Levels whose radii are all equal (to their largest).
+    level_uniform: &'a [bool],
     periodic: Option<&'a Periodic<V>>,
+    /// Every particle's neighbours come out ascending.
+    ascending: bool,
 }
 
 impl<V: Vector> Ctx<'_, V> {
@@ -442,25 +458,25 @@ impl<V: Vector> Ctx<'_, V> {
     /// every image of `x_i` that reaches into the box; `view.pass(k)` tells
     /// whether slot `k` is a neighbour (within the cut-off of that image:
     /// the box lengths exceed twice the cut-offs, so one image at most
-    /// passes). The values `f` returns are summed.
+    /// passes).
     #[inline]
-    fn scan<const D: usize>(&self, i: usize, mut f: impl FnMut(Range<usize>, &Run<'_, D>) -> u32) -> u32 {
+    fn scan<const D: usize>(&self, i: usize, mut f: impl FnMut(&Run<'_, D>)) {
         let n = self.order.len();
         let (x, ri) = (self.pos[i], self.radius[i]);
-        let mut total = 0;
-        for (l, &rl) in self.level_rmax.iter().enumerate() {
+        for (l, (&rl, &uniform)) in self.level_rmax.iter().zip(self.level_uniform).enumerate() {
             let search = 0.5 * (ri + rl) + self.skin;
             let mut around = |y: V| {
                 self.grid.for_each_run(l, y, search, |run| {
                     let view = Run {
                         cols: std::array::from_fn(|a| &self.scoord[a * n + run.start..a * n + run.end]),
-                        rad: &self.srad[run.clone()],
-                        base: run.start,
+                        rad: (!uniform).then(|| &self.srad[run.clone()]),
+                        rl,
+                        order: &self.order[run.clone()],
                         xi: std::array::from_fn(|a| y[a]),
                         ri,
                         skin: self.skin,
                     };
-                    total += f(run, &view);
+                    f(&view);
                 })
             };
             match self.periodic {
@@ -468,107 +484,93 @@ impl<V: Vector> Ctx<'_, V> {
                 Some(p) => p.for_each_image(x, search, around),
             }
         }
-        total
     }
 
-    /// Number of neighbours `j != i` of particle `i`.
-    #[inline]
-    fn count(&self, i: usize) -> u32 {
-        let m = match V::DIM {
-            1 => self.count_d::<1>(i),
-            2 => self.count_d::<2>(i),
-            _ => self.count_d::<3>(i),
-        };
-        // A finite `i` was scanned once itself (its cell is always covered) and
-        // passed when 0 < (R_i + skin)^2; a non-finite one scans nothing.
-        let c = 0.5 * (self.radius[i] + self.radius[i]) + self.skin;
-        m - u32::from(self.pos[i].is_finite_v() && 0.0 < c * c)
-    }
-
-    #[inline]
-    fn count_d<const D: usize>(&self, i: usize) -> u32 {
-        self.scan::<D>(i, |run, v| run.map(|k| u32::from(v.pass(k))).sum())
-    }
-
-    /// Write the neighbours `j != i` of particle `i` into `out` (exactly
-    /// [`Ctx::count`] long) and sort them.
-    #[inline]
-    fn fill_one(&self, i: usize, out: &mut [u32]) {
-        let w = match V::DIM {
-            1 => self.fill_one_d::<1>(i, out),
-            2 => self.fill_one_d::<2>(i, out),
-            _ => self.fill_one_d::<3>(i, out),
-        };
-        debug_assert_eq!(w as usize, out.len());
-        // Already ascending when the particles are in the grid's cell order.
-        if !out.is_sorted() {
-            out.sort_unstable();
-        }
-    }
-
-    #[inline]
-    fn fill_one_d<const D: usize>(&self, i: usize, out: &mut [u32]) -> u32 {
-        let mut w = 0usize;
-        let mut spill = 0u32;
-        self.scan::<D>(i, |run, v| {
-            // Branch-free: every candidate is written at the cursor, which
-            // advances only for a neighbour (a full slice writes to `spill`).
-            // Locals keep the cursor and `i` in registers.
-            let (mut c, me) = (w, i as u32);
-            let order = &self.order[run.clone()];
-            for (k, &j) in run.zip(order) {
-                let keep = v.pass(k) & (j != me);
-                let dst = if c < out.len() { &mut out[c] } else { &mut spill };
-                *dst = j;
-                c += usize::from(keep);
+    /// Write the neighbours of particles `first..first + spans.len()` into
+    /// `buf` one after the other, each sorted, and their ranges into `spans`;
+    /// returns how many were written. `buf` only grows.
+    fn fill_block(&self, first: usize, spans: &mut [[u32; 2]], buf: &mut Vec<u32>) -> usize {
+        let mut w = 0;
+        for (i, span) in (first..).zip(spans) {
+            let start = w;
+            w = match V::DIM {
+                1 => self.fill_one::<1>(i, buf, w),
+                2 => self.fill_one::<2>(i, buf, w),
+                _ => self.fill_one::<3>(i, buf, w),
+            };
+            let out = &mut buf[start..w];
+            if !self.ascending && !out.is_sorted() {
+                out.sort_unstable();
             }
-            w = c;
-            0
+            assert!(w < u32::MAX as usize, "neighbour block too long for u32 offsets");
+            *span = [start as u32, w as u32];
+        }
+        w
+    }
+
+    /// Append the neighbours `j != i` of particle `i` to `buf` from slot `w`;
+    /// returns the new end.
+    #[inline]
+    fn fill_one<const D: usize>(&self, i: usize, buf: &mut Vec<u32>, mut w: usize) -> usize {
+        self.scan::<D>(i, |v| {
+            let m = v.order.len();
+            if buf.len() < w + m {
+                buf.resize((w + m).max(2 * buf.len()), 0);
+            }
+            let out = &mut buf[w..w + m];
+            w += v.compress(out, i as u32);
         });
-        w as u32
+        w
     }
 }
 
-/// One contiguous run of candidate slots for particle `i`.
+/// One contiguous run of candidate slots for particle `i`: their
+/// coordinates, radii and particle indices (slices of equal length).
 struct Run<'a, const D: usize> {
     cols: [&'a [f64]; D],
-    rad: &'a [f64],
-    base: usize,
+    /// The slots' radii, or `None` when all are `rl`.
+    rad: Option<&'a [f64]>,
+    rl: f64,
+    order: &'a [u32],
     xi: [f64; D],
     ri: f64,
     skin: f64,
 }
 
 impl<const D: usize> Run<'_, D> {
-    /// True when slot `k` is within `0.5 (R_i + R_k) + skin` of `x_i`.
+    /// Append the run's slots `j != me` within `0.5 (R_i + R_j) + skin` of
+    /// `x_i` to the front of `out` (as long as the run); returns how many.
     #[inline(always)]
-    fn pass(&self, k: usize) -> bool {
-        let k = k - self.base;
-        // Same arithmetic as (x_k - x_i).norm2(): ((dx dx + dy dy) + dz dz).
-        let d = self.cols[0][k] - self.xi[0];
-        let mut d2 = d * d;
-        for a in 1..D {
-            let d = self.cols[a][k] - self.xi[a];
-            d2 += d * d;
+    fn compress(&self, out: &mut [u32], me: u32) -> usize {
+        match self.rad {
+            None => {
+                let c = 0.5 * (self.ri + self.rl) + self.skin;
+                self.compress_by(out, me, |_| c)
+            }
+            Some(rad) => self.compress_by(out, me, |k| 0.5 * (self.ri + rad[k]) + self.skin),
         }
-        let c = 0.5 * (self.ri + self.rad[k]) + self.skin;
-        d2 < c * c
     }
-}
 
-/// Fill the neighbours of particles `range` into `out` (which starts at
-/// `offsets[range.start]`), splitting the work with `rayon::join`.
-fn fill<V: Vector>(ctx: &Ctx<'_, V>, range: Range<usize>, out: &mut [u32], offsets: &[u32]) {
-    if range.len() <= BLOCK {
-        let base = offsets[range.start] as usize;
-        for i in range {
-            ctx.fill_one(i, &mut out[offsets[i] as usize - base..offsets[i + 1] as usize - base]);
+    /// [`Run::compress`] with the cut-off of slot `k` given by `cut(k)`.
+    #[inline(always)]
+    fn compress_by(&self, out: &mut [u32], me: u32, cut: impl Fn(usize) -> f64) -> usize {
+        // Branch-free: every slot is written at the cursor, which advances
+        // only for a neighbour.
+        let mut c = 0;
+        for (k, &j) in self.order.iter().enumerate() {
+            // Same arithmetic as (x_k - x_i).norm2(): ((dx dx + dy dy) + dz dz).
+            let d = self.cols[0][k] - self.xi[0];
+            let mut d2 = d * d;
+            for a in 1..D {
+                let d = self.cols[a][k] - self.xi[a];
+                d2 += d * d;
+            }
+            let r = cut(k);
+            out[c] = j;
+            c += usize::from((d2 < r * r) & (j != me));
         }
-        return;
+        c
     }
-    let mid = range.start + range.len() / 2;
-    let (left, right) = out.split_at_mut((offsets[mid] - offsets[range.start]) as usize);
-    rayon::join(|| fill(ctx, range.start..mid, left, offsets), || fill(ctx, mid..range.end, right, offsets));
 }
 
 #[cfg(test)]
@@ -658,10 +660,10 @@ mod tests {
         let r = vec![2.6; 400];
         let mut s = VerletSearch::new(0.3);
         s.rebuild(&pos, &r);
-        let p0 = (s.list.indices.as_ptr(), s.list.offsets.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr());
+        let p0 = (s.list.blocks[0].as_ptr(), s.list.spans.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr());
         let shifted: Vec<DVec2> = pos.iter().map(|&x| x + DVec2::new(0.5, 0.0)).collect();
         assert!(s.update(&shifted, &r));
-        assert_eq!(p0, (s.list.indices.as_ptr(), s.list.offsets.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr()));
+        assert_eq!(p0, (s.list.blocks[0].as_ptr(), s.list.spans.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr()));
     }
 
     #[test]
@@ -744,9 +746,9 @@ mod tests {
         let mut s = VerletSearch::new(0.3);
         s.set_periodic(Some(Periodic::new(DVec2::new(-0.5, -0.5), DVec2::new(60.0, 40.0), [true, true, false])));
         s.rebuild(&pos, &r);
-        let p0 = (s.list.indices.as_ptr(), s.wpos.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr());
+        let p0 = (s.list.blocks[0].as_ptr(), s.wpos.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr());
         let shifted: Vec<DVec2> = pos.iter().map(|&x| x + DVec2::new(0.5, 0.0)).collect();
         assert!(s.update(&shifted, &r));
-        assert_eq!(p0, (s.list.indices.as_ptr(), s.wpos.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr()));
+        assert_eq!(p0, (s.list.blocks[0].as_ptr(), s.wpos.as_ptr(), s.scoord.as_ptr(), s.x_ref.as_ptr()));
     }
 }

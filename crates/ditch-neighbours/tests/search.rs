@@ -392,3 +392,21 @@ fn cell_sorted_particles_give_the_same_pairs() {
         assert_eq!(mapped, a.list().neighbours(i_old as usize));
     }
 }
+
+#[test]
+fn particles_in_the_grids_own_order_give_ascending_lists_on_every_level() {
+    // Three scales (three levels), then renumbered in the search grid's order:
+    // the build then skips sorting, so its lists must come out ascending.
+    let mut pos = jittered::<DVec2>(40, 0.5);
+    let radius: Vec<f64> = (0..pos.len()).map(|i| [1.3, 2.9, 6.1][(i / 7 + i) % 3]).collect();
+    let mut s = VerletSearch::new(0.2);
+    s.rebuild(&pos, &radius);
+    assert_eq!(s.grid().n_levels(), 3);
+    let perm = s.grid().sorted_indices().to_vec();
+    let (mut r2, mut s1, mut s2) = (radius.clone(), Vec::new(), Vec::new());
+    apply_permutation(&perm, &mut pos, &mut s1);
+    apply_permutation(&perm, &mut r2, &mut s2);
+    s.rebuild(&pos, &r2);
+    assert_eq!(s.grid().sorted_indices(), (0..pos.len() as u32).collect::<Vec<_>>());
+    assert_eq!(as_vecs(s.list()), brute(&pos, &r2, 0.2));
+}
