@@ -10,6 +10,7 @@ mod fe_cases;
 mod fsi_cases;
 mod gaps;
 mod report;
+mod search_cases;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -43,12 +44,20 @@ fn main() -> ExitCode {
     };
     let mut rows: Vec<CaseRow> = Vec::new();
     let mut failed = false;
-    for name in cases::NAMES.iter().chain(fsi_cases::NAMES).chain(ditching::ALL).chain(fe_cases::NAMES) {
+    for name in cases::NAMES
+        .iter()
+        .chain(fsi_cases::NAMES)
+        .chain(ditching::ALL)
+        .chain(fe_cases::NAMES)
+        .chain(search_cases::NAMES)
+    {
         if only.as_deref().is_some_and(|o| o != *name) || !root.join("validation").join(name).is_dir() {
             continue;
         }
         eprintln!("== {name} ({mode:?})");
-        let result = fe_cases::run(name, mode == Mode::Quick, &root).unwrap_or_else(|| cases::run(name, mode, &root));
+        let result = fe_cases::run(name, mode == Mode::Quick, &root)
+            .or_else(|| search_cases::run(name, &root))
+            .unwrap_or_else(|| cases::run(name, mode, &root));
         match result {
             Ok(row) => rows.push(row),
             Err(e) => {

@@ -1,0 +1,139 @@
+//! The multilevel_search cases (issue 4): the multi-level Verlet build on a
+//! two-scale cloud (radius ratio 4) against a uniform cloud of as many pairs
+//! and against a single grid sized by the largest radius. Parameters in
+//! `cases/NAME.ron`; reference and limits in `validation/NAME/README.md`.
+
+use std::path::Path;
+use std::time::Instant;
+
+use ditch_math::{DVec2, DVec3, Vector};
+use ditch_neighbours::{VerletSearch, apply_permutation};
+use serde::Deserialize;
+
+use crate::report::{CaseRow, Metric};
+
+/// Names of the search cases.
+pub const NAMES: &[&str] = &["multilevel_search_2d", "multilevel_search_3d"];
+
+/// A case file: lattice blocks (counts per axis, spacing 1 for fine and
+/// uniform, `ratio` for coarse), each point jittered by up to ±0.2 spacing.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Spec {
+    /// Fine block (radius `radius`).
+    fine: Vec<usize>,
+    /// Coarse block beside it along +x (spacing and radius times `ratio`).
+    coarse: Vec<usize>,
+    /// Uniform block (radius `radius`), about as many pairs as the two-scale cloud.
+    uniform: Vec<usize>,
+    radius: f64,
+    ratio: f64,
+    skin: f64,
+    /// Timed rebuilds per search (the fastest counts).
+    reps: usize,
+}
+
+/// Run a search case; `None` when `case` is not one.
+pub fn run(case: &str, root: &Path) -> Option<Result<CaseRow, String>> {
+    if !NAMES.contains(&case) {
+        return None;
+    }
+    let path = root.join("cases").join(format!("{case}.ron"));
+    let spec: Spec = match std::fs::read_to_string(&path)
+        .map_err(|e| e.to_string())
+        .and_then(|t| ron::from_str(&t).map_err(|e| e.to_string()))
+    {
+        Ok(s) => s,
+        Err(e) => return Some(Err(format!("{}: {e}", path.display()))),
+    };
+    let dim = if case.ends_with("3d") { 3 } else { 2 };
+    if [&spec.fine, &spec.coarse, &spec.uniform].iter().any(|d| d.len() != dim) {
+        return Some(Err(format!("{}: fine, coarse and uniform need {dim} counts each", path.display())));
+    }
+    Some(Ok(if dim == 2 { measure::<DVec2>(case, &spec) } else { measure::<DVec3>(case, &spec) }))
+}
+
+/// Rebuild timings of one cloud, renumbered in the search grid's cell order
+/// (as the solver keeps its particles): fastest rebuild in seconds and list
+/// entries.
+fn time_rebuilds<V: Vector>(pos: &[V], radius: &[f64], skin: f64, levels: usize, reps: usize) -> (f64, usize) {
+    let mut s = VerletSearch::new(skin);
+    s.set_max_levels(levels);
+    s.rebuild(pos, radius);
+    let perm = s.grid().sorted_indices().to_vec();
+    let (mut p, mut r, mut sp, mut sr) = (pos.to_vec(), radius.to_vec(), Vec::new(), Vec::new());
+    apply_permutation(&perm, &mut p, &mut sp);
+    apply_permutation(&perm, &mut r, &mut sr);
+    let mut best = f64::INFINITY;
+    for _ in 0..reps.max(1) {
+        let t = Instant::now();
+        s.rebuild(&p, &r);
+        best = best.min(t.elapsed().as_secs_f64());
+    }
+    (best, s.list().n_pairs())
+}
+
+fn measure<V: Vector>(case: &str, spec: &Spec) -> CaseRow {
+    let t0 = Instant::now();
+    let mut u = xorshift(7);
+    let (r, k) = (spec.radius, spec.ratio);
+    let mut pos = block::<V>(&spec.fine, 1.0, V::ZERO, &mut u);
+    let mut radius = vec![r; pos.len()];
+    // The coarse block a mean spacing beyond the fine one along +x.
+    let x0 = V::unit(0) * (spec.fine[0] as f64 - 1.0 + 0.5 * (1.0 + k));
+    pos.extend(block::<V>(&spec.coarse, k, x0, &mut u));
+    radius.resize(pos.len(), k * r);
+    let uni = block::<V>(&spec.uniform, 1.0, V::ZERO, &mut u);
+
+    let reps = spec.reps;
+    let (t_uni, pairs_uni) = time_rebuilds(&uni, &vec![r; uni.len()], spec.skin, VerletSearch::<V>::MAX_LEVELS, reps);
+    let (t_two, pairs) = time_rebuilds(&pos, &radius, spec.skin, VerletSearch::<V>::MAX_LEVELS, reps);
+    let (t_one, _) = time_rebuilds(&pos, &radius, spec.skin, 1, reps);
+    let per_pair = (t_two / pairs as f64) / (t_uni / pairs_uni as f64);
+    // Both searches find the same pairs (in the cloud's own numbering).
+    let (mut two, mut one) = (VerletSearch::new(spec.skin), VerletSearch::new(spec.skin));
+    one.set_max_levels(1);
+    two.rebuild(&pos, &radius);
+    one.rebuild(&pos, &radius);
+    let same = two.list() == one.list() && two.grid().n_levels() == 2;
+    let ms = |t: f64| 1e3 * t;
+    let metrics = vec![
+        Metric::at_most("per_pair_cost_vs_uniform", per_pair, 1.5, "-", "issue 4: within 1.5x of a uniform cloud"),
+        Metric::at_least("speedup_vs_single_grid", t_one / t_two, 5.0, "-", "issue 4: at least 5x a single grid"),
+        Metric::at_least("two_level_equals_single_grid", f64::from(u8::from(same)), 1.0, "-", "same list, 2 levels"),
+        Metric::report("rebuild_two_level", ms(t_two), "ms", "fastest of reps, cell-sorted"),
+        Metric::report("rebuild_single_grid", ms(t_one), "ms", "fastest of reps, cell-sorted"),
+        Metric::report("rebuild_uniform", ms(t_uni), "ms", "fastest of reps, cell-sorted"),
+        Metric::report("entries_per_particle", pairs as f64 / pos.len() as f64, "-", "two-scale cloud"),
+    ];
+    // MIPPS here: particle-rebuilds per second of the two-level search.
+    eprintln!("   {case}: built and timed in {:.1} s", t0.elapsed().as_secs_f64());
+    CaseRow::new(case, V::DIM, pos.len(), reps, t_two * reps as f64, metrics)
+}
+
+/// Points on a lattice of `dims` (one count per axis) with spacing `dx` from
+/// `origin`, each jittered by up to ±0.2 dx.
+fn block<V: Vector>(dims: &[usize], dx: f64, origin: V, u: &mut impl FnMut() -> f64) -> Vec<V> {
+    let n: usize = dims.iter().product();
+    (0..n)
+        .map(|k| {
+            let (mut x, mut k) = (origin, k);
+            for (a, &m) in dims.iter().enumerate() {
+                x[a] += dx * ((k % m) as f64 + 0.4 * (u() - 0.5));
+                k /= m;
+            }
+            x
+        })
+        .collect()
+}
+
+/// Uniform numbers in [0, 1) (xorshift64).
+fn xorshift(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
