@@ -12,11 +12,17 @@ use serde::Deserialize;
 
 use crate::report::{CaseRow, Metric};
 
+/// The benchmarks' clouds.
+#[path = "../../crates/ditch-neighbours/benches/support/clouds.rs"]
+mod clouds;
+use clouds::two_scale;
+
 /// Names of the search cases.
 pub const NAMES: &[&str] = &["multilevel_search_2d", "multilevel_search_3d"];
 
 /// A case file: lattice blocks (counts per axis, spacing 1 for fine and
-/// uniform, `ratio` for coarse), each point jittered by up to ±0.2 spacing.
+/// uniform, `ratio` for coarse), each point jittered by up to ±0.2 spacing
+/// (`clouds::two_scale`).
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Spec {
@@ -75,18 +81,11 @@ fn time_rebuilds<V: Vector>(pos: &[V], radius: &[f64], skin: f64, levels: usize,
 
 fn measure<V: Vector>(case: &str, spec: &Spec) -> CaseRow {
     let t0 = Instant::now();
-    let mut u = xorshift(7);
-    let (r, k) = (spec.radius, spec.ratio);
-    let mut pos = block::<V>(&spec.fine, 1.0, V::ZERO, &mut u);
-    let mut radius = vec![r; pos.len()];
-    // The coarse block a mean spacing beyond the fine one along +x.
-    let x0 = V::unit(0) * (spec.fine[0] as f64 - 1.0 + 0.5 * (1.0 + k));
-    pos.extend(block::<V>(&spec.coarse, k, x0, &mut u));
-    radius.resize(pos.len(), k * r);
-    let uni = block::<V>(&spec.uniform, 1.0, V::ZERO, &mut u);
+    let ((pos, radius), (uni, uni_r)) =
+        two_scale::<V>(&spec.fine, &spec.coarse, &spec.uniform, spec.radius, spec.ratio);
 
     let reps = spec.reps;
-    let (t_uni, pairs_uni) = time_rebuilds(&uni, &vec![r; uni.len()], spec.skin, VerletSearch::<V>::MAX_LEVELS, reps);
+    let (t_uni, pairs_uni) = time_rebuilds(&uni, &uni_r, spec.skin, VerletSearch::<V>::MAX_LEVELS, reps);
     let (t_two, pairs) = time_rebuilds(&pos, &radius, spec.skin, VerletSearch::<V>::MAX_LEVELS, reps);
     let (t_one, _) = time_rebuilds(&pos, &radius, spec.skin, 1, reps);
     let per_pair = (t_two / pairs as f64) / (t_uni / pairs_uni as f64);
@@ -109,31 +108,4 @@ fn measure<V: Vector>(case: &str, spec: &Spec) -> CaseRow {
     // MIPPS here: particle-rebuilds per second of the two-level search.
     eprintln!("   {case}: built and timed in {:.1} s", t0.elapsed().as_secs_f64());
     CaseRow::new(case, V::DIM, pos.len(), reps, t_two * reps as f64, metrics)
-}
-
-/// Points on a lattice of `dims` (one count per axis) with spacing `dx` from
-/// `origin`, each jittered by up to ±0.2 dx.
-fn block<V: Vector>(dims: &[usize], dx: f64, origin: V, u: &mut impl FnMut() -> f64) -> Vec<V> {
-    let n: usize = dims.iter().product();
-    (0..n)
-        .map(|k| {
-            let (mut x, mut k) = (origin, k);
-            for (a, &m) in dims.iter().enumerate() {
-                x[a] += dx * ((k % m) as f64 + 0.4 * (u() - 0.5));
-                k /= m;
-            }
-            x
-        })
-        .collect()
-}
-
-/// Uniform numbers in [0, 1) (xorshift64).
-fn xorshift(seed: u64) -> impl FnMut() -> f64 {
-    let mut s = seed;
-    move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    }
 }

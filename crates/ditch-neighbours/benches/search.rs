@@ -9,18 +9,12 @@ use criterion::{BenchmarkId, Criterion, criterion_main};
 use ditch_math::{DVec2, DVec3, Vector};
 use ditch_neighbours::{CellGrid, VerletSearch, apply_permutation, cell_sort_permutation};
 
+#[path = "support/clouds.rs"]
+mod clouds;
+use clouds::{rng, two_scale};
+
 const R: f64 = 2.6;
 const SKIN: f64 = 0.26;
-
-fn rng(seed: u64) -> impl FnMut() -> f64 {
-    let mut s = seed;
-    move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// `n_side^DIM` points on a unit lattice, each jittered by up to ±0.2 dx.
 fn jittered<V: Vector>(n_side: usize) -> Vec<V> {
@@ -110,22 +104,6 @@ fn bench_dim<V: Vector>(c: &mut Criterion, name: &str, n_side: usize) {
     g.finish();
 }
 
-/// Points on a lattice of `dims` (one count per axis) with spacing `dx`
-/// from `origin`, each jittered by up to ±0.2 dx.
-fn block<V: Vector>(dims: &[usize], dx: f64, origin: V, u: &mut impl FnMut() -> f64) -> Vec<V> {
-    let n: usize = dims.iter().product();
-    (0..n)
-        .map(|k| {
-            let (mut x, mut k) = (origin, k);
-            for (a, &m) in dims.iter().enumerate() {
-                x[a] += dx * ((k % m) as f64 + 0.4 * (u() - 0.5));
-                k /= m;
-            }
-            x
-        })
-        .collect()
-}
-
 /// Rebuild benchmarks of one cloud, in its own order and sorted by the
 /// search grid's cell order; prints its pairs so that the time per pair can be
 /// read off.
@@ -163,15 +141,7 @@ fn bench_rebuilds<V: Vector>(
 /// everywhere) and against the two-scale cloud on a single grid sized by the
 /// largest radius.
 fn bench_multiscale<V: Vector>(c: &mut Criterion, name: &str, fine: &[usize], coarse: &[usize], uniform: &[usize]) {
-    let mut u = rng(7);
-    let mut pos = block::<V>(fine, 1.0, V::ZERO, &mut u);
-    let mut radius = vec![R; pos.len()];
-    // Coarse block to the +x side of the fine one, a mean spacing away.
-    let x0 = V::unit(0) * (fine[0] as f64 - 1.0 + 2.5);
-    pos.extend(block::<V>(coarse, 4.0, x0, &mut u));
-    radius.resize(pos.len(), 4.0 * R);
-    let uni = block::<V>(uniform, 1.0, V::ZERO, &mut u);
-    let uni_r = vec![R; uni.len()];
+    let ((pos, radius), (uni, uni_r)) = two_scale::<V>(fine, coarse, uniform, R, 4.0);
 
     let mut g = c.benchmark_group(format!("multiscale_{name}"));
     g.sample_size(10);
