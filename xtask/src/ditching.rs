@@ -27,8 +27,11 @@ fn velocity(case: &Case) -> Result<(f64, f64), String> {
     Ok((v[0], -v[1]))
 }
 
-/// Normal force per unit width on the plate, its wetted length, and time.
-fn histories(o: &RunOutcome, theta: f64) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), String> {
+/// Three history columns.
+type Columns = (Vec<f64>, Vec<f64>, Vec<f64>);
+
+/// Time, the normal force per unit width on the plate, and its wetted length.
+fn histories(o: &RunOutcome, theta: f64) -> Result<Columns, String> {
     Ok((col(o, "t")?, normal_force(o, "plate", theta)?, col(o, "plate_wetted")?))
 }
 
@@ -213,9 +216,11 @@ pub fn run(name: &str, case: Case, mode: Mode) -> Result<CaseRow, String> {
     Ok(row(name, &case, &o, metrics))
 }
 
-/// Speed against error of the ditching cases' resolution studies (--full): per series,
-/// wall times [s] and relative errors.
-pub static SPEED_ERROR: std::sync::Mutex<Vec<(String, Vec<f64>, Vec<f64>)>> = std::sync::Mutex::new(Vec::new());
+/// One series of a resolution study: name, wall times [s] and relative errors.
+type Series = (String, Vec<f64>, Vec<f64>);
+
+/// Speed against error of the ditching cases' resolution studies (--full).
+pub static SPEED_ERROR: std::sync::Mutex<Vec<Series>> = std::sync::Mutex::new(Vec::new());
 
 /// Plot [`SPEED_ERROR`] to `path` (nothing when it is empty).
 pub fn plot_speed_vs_error(path: &std::path::Path) -> Result<(), String> {

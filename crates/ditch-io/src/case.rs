@@ -410,6 +410,8 @@ impl Case {
         Ok(case)
     }
 
+    // `!(x > y)` on purpose: a NaN fails the checks too.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
     fn check(&self, path: &Path, text: &str) -> Result<(), CaseError> {
         let err_in = |section: &str, field: &str, value: String, msg: &str| CaseError::Value {
             path: path.into(),
