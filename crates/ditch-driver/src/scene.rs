@@ -81,6 +81,9 @@ pub trait Observer<V: Vector, K: Kernel> {
     fn after_step(&mut self, scene: &Scene<V, K>) -> Result<(), String>;
 }
 
+/// What can set a step's size, in the order of [`Scene::dt_limits`].
+pub const DT_LIMITS: [&str; 5] = ["fluid CFL/force", "tied contact", "structure", "contact", "dt_max"];
+
 /// Fluid, rigid bodies and their contact.
 pub struct Scene<V: Vector, K: Kernel> {
     /// The water.
@@ -109,6 +112,8 @@ pub struct Scene<V: Vector, K: Kernel> {
     slave_force: Vec<V>,
     // the contact force of each FE part on the fluid (for its work and impulse)
     part_force: Vec<Vec<V>>,
+    // steps whose size each of DT_LIMITS set
+    dt_by: [u64; DT_LIMITS.len()],
 }
 
 impl<V: Vector, K: Kernel> Scene<V, K> {
@@ -133,6 +138,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             contact: Contact::new(contact, c0),
             slave_force: Vec::new(),
             part_force: Vec::new(),
+            dt_by: [0; DT_LIMITS.len()],
         }
     }
 
@@ -157,7 +163,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         f.filter(self.t, self.step);
         f.compute_rates();
         let mut dt = f.stable_dt();
-        let mut by = "fluid CFL/force";
+        let mut by = 0;
         if !self.bodies.is_empty() || !self.parts.is_empty() {
             let n = f.parts.n_fluid;
             self.slave_force.clear();
@@ -173,7 +179,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
                 pf.clear();
                 pf.resize(n, V::ZERO);
                 match part.apply_ties(slaves, &p.id[..n], pf) {
-                    Some(dt_tie) if dt_tie < dt => (dt, by) = (dt_tie, "tied contact"),
+                    Some(dt_tie) if dt_tie < dt => (dt, by) = (dt_tie, 1),
                     Some(_) => {}
                     None => self.contact.apply(slaves, &mut part.surface, pf),
                 }
@@ -183,7 +189,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
                 }
                 let dp = part.stable_dt();
                 if dp < dt {
-                    (dt, by) = (dp, "structure");
+                    (dt, by) = (dp, 2);
                 }
             }
             let p = &mut f.parts;
@@ -192,15 +198,21 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             }
             let dc = self.contact.stable_dt();
             if dc < dt {
-                (dt, by) = (dc, "contact");
+                (dt, by) = (dc, 3);
             }
         }
         if self.dt_max < dt {
-            dt = self.dt_max;
+            (dt, by) = (self.dt_max, 4);
         }
         // NaN fails both tests: a non-finite step stops the run too.
         if dt.is_nan() || dt < self.dt_floor || dt <= 0.0 {
-            return Err(SceneError::TimeStep { dt, floor: self.dt_floor, step: self.step, t: self.t, by });
+            return Err(SceneError::TimeStep {
+                dt,
+                floor: self.dt_floor,
+                step: self.step,
+                t: self.t,
+                by: DT_LIMITS[by],
+            });
         }
         // the contact's work on the fluid, central differences as on the structures
         let power = |pf: &[V], vel: &[V]| pf.iter().zip(vel).fold(0.0, |w, (fi, vi)| w + fi.dot(*vi));
@@ -233,8 +245,15 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         self.t += dt;
         self.step += 1;
         self.dt = dt;
+        self.dt_by[by] += 1;
         self.fluid.check(self.step)?;
         Ok(dt)
+    }
+
+    /// Steps whose size each of [`DT_LIMITS`] set, in that order: what to refine or
+    /// stiffen to make the run cheaper.
+    pub fn dt_limits(&self) -> [(&'static str, u64); DT_LIMITS.len()] {
+        std::array::from_fn(|k| (DT_LIMITS[k], self.dt_by[k]))
     }
 
     /// Step until `t_end`, calling the observer after each step.

@@ -126,6 +126,10 @@ fn fe_part_coupling_is_deterministic_and_exchanges_momentum() {
             let e = p.structure.energies();
             let de = e.kinetic - e.initial_kinetic + e.internal + e.hourglass - e.external_work;
             assert!(de.abs() < 1e-4 * e.initial_kinetic, "the strip's energy balance: {de}");
+            // Every step is booked to the limit that set it; the stiff strip sets some.
+            let limits = s.dt_limits();
+            assert_eq!(limits.iter().map(|l| l.1).sum::<u64>(), s.step);
+            assert!(limits.iter().any(|&(name, k)| name == "structure" && k > 0), "{limits:?}");
             forces
         })
     };

@@ -63,6 +63,8 @@ pub struct RunOutcome {
     pub wall_s: f64,
     /// Why the run stopped early, if it did.
     pub error: Option<String>,
+    /// Steps whose size each limit set ([`ditch_driver::Scene::dt_limits`]).
+    pub dt_limits: Vec<(&'static str, u64)>,
 }
 
 impl RunOutcome {
@@ -75,6 +77,19 @@ impl RunOutcome {
     /// Particle-steps per second / 1e6.
     pub fn mipps(&self) -> f64 {
         self.particles as f64 * self.steps as f64 / self.wall_s.max(1e-12) / 1e6
+    }
+
+    /// What set the step sizes, e.g. `fluid CFL/force 71 %, structure 29 %` (limits
+    /// that set none are left out).
+    pub fn dt_summary(&self) -> String {
+        let total = self.dt_limits.iter().map(|l| l.1).sum::<u64>().max(1) as f64;
+        let parts: Vec<String> = self
+            .dt_limits
+            .iter()
+            .filter(|l| l.1 > 0)
+            .map(|(name, k)| format!("{name} {:.0} %", 100.0 * *k as f64 / total))
+            .collect();
+        parts.join(", ")
     }
 }
 
@@ -391,5 +406,6 @@ pub fn run_scene<V: Vector, K: Kernel>(
         steps: scene.step,
         wall_s,
         error,
+        dt_limits: scene.dt_limits().to_vec(),
     })
 }

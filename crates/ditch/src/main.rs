@@ -179,6 +179,7 @@ fn run(path: &Path, out: &Path, threads: Option<usize>, force: bool) -> Result<(
         plots.push(file);
     }
     eprintln!("ditch: {} steps in {:.1} s ({:.2} MIPPS)", outcome.steps, outcome.wall_s, outcome.mipps());
+    eprintln!("  dt set by  {}", outcome.dt_summary());
     eprintln!("  frames     {} (open in ParaView)", dir.pvd_path("run").display());
     eprintln!("  histories  {}", dir.history_path("history").display());
     for p in &plots {
