@@ -142,6 +142,8 @@ impl<V: Vector> Contact<V> {
             *f = V::ZERO;
         }
         if surface.faces.is_empty() {
+            // no slave in contact (not the hits of the last surface)
+            self.hits.clear();
             return;
         }
         self.grid.build(surface, t, |k| t + surface.face_half_thickness(k));

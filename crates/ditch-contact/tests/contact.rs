@@ -37,6 +37,22 @@ proptest! {
     }
 }
 
+/// One contact serves several surfaces in turn: after a surface with no faces it reports
+/// no slave in contact, not those of the surface before.
+#[test]
+fn an_empty_surface_has_no_slaves_in_contact() {
+    let mut floor = MasterSurface::new(vec![DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0)], vec![[0, 1, 0]]);
+    let mut none = MasterSurface::new(vec![DVec2::new(-1.0, 0.0)], Vec::new());
+    let pos = [DVec2::new(0.0, 0.005)];
+    let (vel, mass) = ([DVec2::ZERO], [0.1]);
+    let mut f = [DVec2::ZERO];
+    let mut c = Contact::new(params(), 50.0);
+    c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut floor, &mut f);
+    assert_eq!(c.n_active(), 1);
+    c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut none, &mut f);
+    assert_eq!(c.n_active(), 0);
+}
+
 /// A particle over the joint of two collinear floor segments is pushed once, as over one.
 #[test]
 fn the_nearest_face_only() {
