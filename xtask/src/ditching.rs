@@ -243,6 +243,18 @@ pub fn plot_speed_vs_error(path: &std::path::Path) -> Result<(), String> {
     .map_err(|e| e.to_string())
 }
 
+/// The strip's energy balance error in the frame of the supports (they do no work there):
+/// |W' - dE'| / |W'| with W' = W - V.I and dK' = dK - V.dP.
+fn energy_balance_error(o: &RunOutcome, u: f64, v: f64) -> Result<f64, String> {
+    let last = |c: &str| col(o, &format!("strip_{c}")).map(|v| (v[0], *v.last().unwrap()));
+    let w = last("contact_work")?.1 - u * last("impulse_x")?.1 + v * last("impulse_z")?.1;
+    let (k0, k1) = last("kinetic")?;
+    let ((px0, px1), (pz0, pz1)) = (last("momentum_x")?, last("momentum_z")?);
+    let dk = k1 - k0 - u * (px1 - px0) + v * (pz1 - pz0);
+    let de = dk + last("internal")?.1 + last("hourglass")?.1;
+    Ok((w - de).abs() / w.abs())
+}
+
 /// The elastic-plastic ditching case: the strip at 3 mm and 0.8 mm against the rigid plate
 /// at the same resolution and run length.
 pub fn run_elastic(name: &str, case: Case, mode: Mode, rigid: Case) -> Result<CaseRow, String> {
@@ -271,6 +283,23 @@ pub fn run_elastic(name: &str, case: Case, mode: Mode, rigid: Case) -> Result<Ca
         Metric::report("rigid_peak_normal_force", p_rigid, "N/m", "1 ms running mean"),
         Metric::report("rigid_impulse", i_rigid, "N s/m", "normal force over the run"),
     ];
+    // The rigid plate at (about) the step a strip that sets the step imposes on the water:
+    // how much of a subcycled strip's difference is the fluid's own step dependence.
+    let mut at_fine_step: Option<(u64, f64)> = None;
+    let mut rigid_at_fine_step = |steps: u64| -> Result<f64, String> {
+        if let Some((_, i)) = at_fine_step.filter(|&(s, _)| s == steps) {
+            return Ok(i);
+        }
+        let mut c = rigid.clone();
+        let k = r.steps as f64 / steps as f64;
+        c.fluid.cfl *= k;
+        c.fluid.cfl_force *= k;
+        let o = go(&c, None, vec![])?;
+        let (t, f, _) = histories(&o, theta)?;
+        let i = impulse(&t, &f);
+        at_fine_step = Some((steps, i));
+        Ok(i)
+    };
     let n = (-theta.sin(), theta.cos());
     let mut main = None;
     for (label, t) in [("3mm", 0.003), ("0.8mm", 0.0008)] {
@@ -305,24 +334,61 @@ pub fn run_elastic(name: &str, case: Case, mode: Mode, rigid: Case) -> Result<Ca
             "-",
             "to the rigid plate",
         ));
-        // energy in the frame of the supports (they do no work there): W' = W - V.I,
-        // dK' = dK - V.dP
-        let last = |c: &str| col(&o, &format!("strip_{c}")).map(|v| (v[0], *v.last().unwrap()));
-        let w = last("contact_work")?.1 - u * last("impulse_x")?.1 + v * last("impulse_z")?.1;
-        let (k0, k1) = last("kinetic")?;
-        let ((px0, px1), (pz0, pz1)) = (last("momentum_x")?, last("momentum_z")?);
-        let dk = k1 - k0 - u * (px1 - px0) + v * (pz1 - pz0);
-        let de = dk + last("internal")?.1 + last("hourglass")?.1;
         metrics.push(Metric::at_most(
             &format!("energy_balance_error_{label}"),
-            (w - de).abs() / w.abs(),
+            energy_balance_error(&o, u, v)?,
             0.02,
             "-",
             "contact work in the supports' frame",
         ));
+        // The same strip subcycled: its own stable steps within the fluid's.
+        c.structures[0].subcycle = true;
+        let os = ditch_io::run::run_case(&c, Default::default())?;
+        if let Some(e) = &os.error {
+            return Err(format!("{name} {label} subcycled: {e}"));
+        }
+        let (ts, fs) = (col(&os, "t")?, normal_force(&os, "strip", theta)?);
+        let diff = impulse(&ts, &fs) / impulse(&tt, &f) - 1.0;
+        let fluid_step = i_rigid / rigid_at_fine_step(o.steps)? - 1.0;
+        metrics.extend([
+            Metric::report(
+                &format!("subcycled_impulse_difference_{label}"),
+                diff,
+                "-",
+                "the strip setting the fluid's step",
+            ),
+            Metric::report(
+                &format!("fluid_step_effect_{label}"),
+                fluid_step,
+                "-",
+                "rigid plate, its step against the strip's",
+            ),
+            Metric::at_most(
+                &format!("subcycling_impulse_error_{label}"),
+                (diff - fluid_step).abs(),
+                0.03,
+                "-",
+                "difference less the fluid's step effect",
+            ),
+            Metric::report(
+                &format!("subcycled_peak_difference_{label}"),
+                peak(&ts, &fs) / peak(&tt, &f) - 1.0,
+                "-",
+                "the strip setting the fluid's step",
+            ),
+            Metric::at_most(
+                &format!("subcycled_energy_balance_error_{label}"),
+                energy_balance_error(&os, u, v)?,
+                0.02,
+                "-",
+                "contact work in the supports' frame",
+            ),
+            Metric::report(&format!("subcycled_speedup_{label}"), o.wall_s / os.wall_s, "x", "time loop"),
+            Metric::report(&format!("subcycled_steps_{label}"), os.steps as f64, "-", &format!("against {}", o.steps)),
+        ]);
         metrics.push(Metric::report(
             &format!("plastic_dissipation_{label}"),
-            last("plastic")?.1,
+            *col(&o, "strip_plastic")?.last().unwrap(),
             "J/m",
             "J2, Al 2024-T3",
         ));

@@ -7,8 +7,11 @@
 //! sides, take dt = min(fluid CFL and force limits, contact limit, the
 //! structures' element limits, dt_max), advance the leap-frog, the bodies and
 //! the structures, then check the state. A scene pays only for the parts it
-//! has: no body, no contact search; no FE part, no structure. Structures are
-//! not subcycled: they step with the scene's dt.
+//! has: no body, no contact search; no FE part, no structure. A structure steps
+//! with the scene's dt unless its part is subcycled ([`FePart::subcycle`]): then
+//! it takes its own stable steps within the scene's, with the contact evaluated
+//! at each (the particles moved on at their velocities) and the mean force on the
+//! particles handed to the fluid, so it no longer sets the scene's dt.
 //!
 //! Not for: reading case files or writing output (ditch-io); observers see the
 //! scene after each step through [`Observer`].

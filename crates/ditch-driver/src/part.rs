@@ -3,7 +3,7 @@
 //! sliding penalty contact ([`Interface::Contact`]) or, for elastic-fluid solids that
 //! carry on the water beyond the particles, through a tied interface ([`Interface::Tied`]).
 
-use ditch_contact::{MasterSurface, Slaves, TiedContact, TiedParams};
+use ditch_contact::{Contact, MasterSurface, Slaves, TiedContact, TiedParams};
 use ditch_fe::{FeError, Structure};
 use ditch_math::Vector;
 use serde::Deserialize;
@@ -35,6 +35,11 @@ pub struct FePart<V: Vector> {
     pub probes: Vec<Probe>,
     /// How the part meets the water (set before [`crate::Scene::add_part`]).
     pub interface: Interface,
+    /// Subcycling (sliding contact only): within each scene step the structure takes as
+    /// many steps of its own stable size as fit, the contact evaluated at each of them
+    /// with the particles moved on at their velocities, instead of setting the scene's
+    /// step ([`FePart::subcycle_step`]).
+    pub subcycle: bool,
     loaded: Vec<u32>,
     // the tied contact of an `Interface::Tied` part, made by the scene, and the lumped
     // mass of each node for its stable step
@@ -125,6 +130,7 @@ impl<V: Vector> FePart<V> {
             safety: 0.9,
             probes: Vec::new(),
             interface: Interface::Contact,
+            subcycle: false,
             loaded,
             tied: None,
         };
@@ -192,6 +198,45 @@ impl<V: Vector> FePart<V> {
         }
         t.contact.apply(slaves, ids, &mut self.surface, force);
         Some(t.contact.stable_dt().min(t.contact.stable_dt_nodes(&t.node_mass)))
+    }
+
+    /// One scene step `dt` of a subcycled part: `m` structure steps h = dt / m of at most
+    /// its stable step. Before each, the contact is evaluated on `slaves` moved on to
+    /// x + v tau (tau = k h, the fluid's velocities held over the scene step) and the faces
+    /// where the structure is; the structure steps under it, and `force` receives the
+    /// forces on the particles averaged over the scene step, so the impulse the water
+    /// gets is exactly minus the structure's. `pos` and `step_force` are scratch.
+    pub(crate) fn subcycle_step(
+        &mut self,
+        contact: &mut Contact<V>,
+        slaves: Slaves<'_, V>,
+        dt: f64,
+        force: &mut [V],
+        pos: &mut Vec<V>,
+        step_force: &mut Vec<V>,
+    ) -> Result<(), FeError> {
+        assert!(self.tied.is_none(), "part {}: subcycling needs sliding contact", self.name);
+        let m = (dt / self.stable_dt()).ceil().max(1.0);
+        let h = dt / m;
+        let n = slaves.pos.len();
+        step_force.resize(n, V::ZERO);
+        let mut total = V::ZERO;
+        for k in 0..m as u64 {
+            let tau = k as f64 * h;
+            pos.clear();
+            pos.extend(slaves.pos.iter().zip(slaves.vel).map(|(&x, &v)| x + v * tau));
+            step_force.fill(V::ZERO);
+            contact.apply(Slaves { pos, ..slaves }, &mut self.surface, step_force);
+            for (f, &fk) in force.iter_mut().zip(step_force.iter()) {
+                *f += fk * (h / dt);
+            }
+            self.load();
+            total += self.force;
+            self.advance(h)?;
+        }
+        // `advance` booked each step's impulse; `force` is the scene step's mean
+        self.force = total / m;
+        Ok(())
     }
 
     /// Number of particles tied to the part (0 in sliding contact).

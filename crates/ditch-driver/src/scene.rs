@@ -114,6 +114,9 @@ pub struct Scene<V: Vector, K: Kernel> {
     part_force: Vec<Vec<V>>,
     // steps whose size each of DT_LIMITS set
     dt_by: [u64; DT_LIMITS.len()],
+    // scratch of subcycled parts: predicted particle positions and one step's contact forces
+    sub_pos: Vec<V>,
+    sub_force: Vec<V>,
 }
 
 impl<V: Vector, K: Kernel> Scene<V, K> {
@@ -139,6 +142,8 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             slave_force: Vec::new(),
             part_force: Vec::new(),
             dt_by: [0; DT_LIMITS.len()],
+            sub_pos: Vec::new(),
+            sub_force: Vec::new(),
         }
     }
 
@@ -164,8 +169,9 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         f.compute_rates();
         let mut dt = f.stable_dt();
         let mut by = 0;
-        if !self.bodies.is_empty() || !self.parts.is_empty() {
-            let n = f.parts.n_fluid;
+        let coupled = !self.bodies.is_empty() || !self.parts.is_empty();
+        let n = f.parts.n_fluid;
+        if coupled {
             self.slave_force.clear();
             self.slave_force.resize(n, V::ZERO);
             self.part_force.resize_with(self.parts.len(), Vec::new);
@@ -178,23 +184,19 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
                 pf.clear();
                 pf.resize(n, V::ZERO);
+                if part.subcycle {
+                    continue; // its contact is evaluated within its own steps, below
+                }
                 match part.apply_ties(slaves, &p.id[..n], pf) {
                     Some(dt_tie) if dt_tie < dt => (dt, by) = (dt_tie, 1),
                     Some(_) => {}
                     None => self.contact.apply(slaves, &mut part.surface, pf),
                 }
                 part.load();
-                for (s, &fi) in self.slave_force.iter_mut().zip(pf.iter()) {
-                    *s += fi;
-                }
                 let dp = part.stable_dt();
                 if dp < dt {
                     (dt, by) = (dp, 2);
                 }
-            }
-            let p = &mut f.parts;
-            for i in 0..n {
-                p.acc[i] += self.slave_force[i] / p.mass[i];
             }
             let dc = self.contact.stable_dt();
             if dc < dt {
@@ -214,6 +216,24 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
                 by: DT_LIMITS[by],
             });
         }
+        let (step, t) = (self.step, self.t);
+        if coupled {
+            let p = &f.parts;
+            let slaves = Slaves { pos: &p.pos[..n], vel: &p.vel_n[..n], mass: &p.mass[..n] };
+            for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
+                if part.subcycle {
+                    part.subcycle_step(&mut self.contact, slaves, dt, pf, &mut self.sub_pos, &mut self.sub_force)
+                        .map_err(|error| SceneError::Structure { part: part.name.clone(), step, t, error })?;
+                }
+                for (s, &fi) in self.slave_force.iter_mut().zip(pf.iter()) {
+                    *s += fi;
+                }
+            }
+            let p = &mut f.parts;
+            for i in 0..n {
+                p.acc[i] += self.slave_force[i] / p.mass[i];
+            }
+        }
         // the contact's work on the fluid, central differences as on the structures
         let power = |pf: &[V], vel: &[V]| pf.iter().zip(vel).fold(0.0, |w, (fi, vi)| w + fi.dot(*vi));
         for (part, pf) in self.parts.iter_mut().zip(&self.part_force) {
@@ -223,9 +243,10 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         for b in &mut self.bodies {
             b.advance(dt);
         }
-        let (step, t) = (self.step, self.t);
         for (part, pf) in self.parts.iter_mut().zip(&self.part_force) {
-            part.advance(dt).map_err(|error| SceneError::Structure { part: part.name.clone(), step, t, error })?;
+            if !part.subcycle {
+                part.advance(dt).map_err(|error| SceneError::Structure { part: part.name.clone(), step, t, error })?;
+            }
             part.fluid_work += 0.5 * dt * power(pf, &f.parts.vel);
             part.fluid_impulse += pf.iter().fold(V::ZERO, |a, &fi| a + fi) * dt;
         }

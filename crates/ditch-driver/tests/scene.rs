@@ -112,9 +112,17 @@ fn strip_scene() -> Scene<DVec2, Wendland> {
 /// momentum the contact gives the strip is what it takes from the water.
 #[test]
 fn fe_part_coupling_is_deterministic_and_exchanges_momentum() {
+    for subcycle in [false, true] {
+        coupling_is_deterministic_and_exchanges_momentum(subcycle);
+    }
+}
+
+/// As [`fe_part_coupling_is_deterministic_and_exchanges_momentum`], the strip subcycled or not.
+fn coupling_is_deterministic_and_exchanges_momentum(subcycle: bool) {
     let run = |threads| {
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
             let mut s = strip_scene();
+            s.parts[0].subcycle = subcycle;
             let mut forces = Vec::new();
             for _ in 0..400 {
                 s.step().unwrap();
@@ -126,10 +134,12 @@ fn fe_part_coupling_is_deterministic_and_exchanges_momentum() {
             let e = p.structure.energies();
             let de = e.kinetic - e.initial_kinetic + e.internal + e.hourglass - e.external_work;
             assert!(de.abs() < 1e-4 * e.initial_kinetic, "the strip's energy balance: {de}");
-            // Every step is booked to the limit that set it; the stiff strip sets some.
+            // Every step is booked to the limit that set it; the stiff strip sets some,
+            // unless it is subcycled.
             let limits = s.dt_limits();
             assert_eq!(limits.iter().map(|l| l.1).sum::<u64>(), s.step);
-            assert!(limits.iter().any(|&(name, k)| name == "structure" && k > 0), "{limits:?}");
+            let by_structure = limits.iter().any(|&(name, k)| name == "structure" && k > 0);
+            assert_eq!(by_structure, !subcycle, "{limits:?}");
             forces
         })
     };

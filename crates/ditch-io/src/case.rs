@@ -592,6 +592,14 @@ impl Case {
                         "thickness >= 0, kappa > 0, damping >= 0",
                     ));
                 }
+                if st.subcycle {
+                    return Err(err_in(
+                        sec,
+                        "subcycle",
+                        "true".into(),
+                        "subcycling needs the sliding `Contact` interface",
+                    ));
+                }
             }
             if !(st.safety > 0.0 && st.safety <= 1.0) {
                 return Err(err_in(sec, "safety", st.safety.to_string(), "must be in (0, 1]"));
@@ -802,6 +810,9 @@ mod tests {
         let case = three.trim_end().trim_end_matches(')').to_string() + solid;
         let c = parse(&case).unwrap();
         assert!(matches!(c.structures[0].interface, Interface::Tied { distance, .. } if distance == 0.02));
+        let sub = case.replace("interface: Tied(distance: 0.02),", "interface: Tied(distance: 0.02), subcycle: true,");
+        let e = parse(&sub).unwrap_err().to_string();
+        assert!(e.contains("subcycle") && e.contains("Contact"), "{e}");
         let e = parse(&case.replace("distance: 0.02", "distance: -1.0")).unwrap_err().to_string();
         assert!(e.contains("`distance` = -1") && e.contains("positive"), "{e}");
         let e = parse(&case.replace("dim: 3", "dim: 2")).unwrap_err().to_string();

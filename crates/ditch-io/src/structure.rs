@@ -48,6 +48,11 @@ pub struct StructureSpec {
     /// case's `contact` numerics) or `Tied(params, distance)`.
     #[serde(default)]
     pub interface: Interface,
+    /// Subcycle the structure (sliding contact only): within each scene step it takes its
+    /// own stable steps, the contact evaluated at each, instead of setting the scene's
+    /// step (default false).
+    #[serde(default)]
+    pub subcycle: bool,
 }
 
 fn default_safety() -> f64 {
@@ -454,6 +459,7 @@ fn nearest<V: Vector>(nodes: &[V], x: V) -> usize {
 fn finish<V: Vector>(spec: &StructureSpec, mut part: FePart<V>) -> FePart<V> {
     part.safety = spec.safety;
     part.interface = spec.interface;
+    part.subcycle = spec.subcycle;
     for p in &spec.probes {
         part.add_probe(&p.name, V::from_slice(&p.point));
     }
