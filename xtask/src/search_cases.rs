@@ -63,20 +63,25 @@ pub fn run(case: &str, root: &Path) -> Option<Result<CaseRow, String>> {
 /// (as the solver keeps its particles): fastest rebuild in seconds and list
 /// entries.
 fn time_rebuilds<V: Vector>(pos: &[V], radius: &[f64], skin: f64, levels: usize, reps: usize) -> (f64, usize) {
-    let mut s = VerletSearch::new(skin);
-    s.set_max_levels(levels);
-    s.rebuild(pos, radius);
-    let perm = s.grid().sorted_indices().to_vec();
-    let (mut p, mut r, mut sp, mut sr) = (pos.to_vec(), radius.to_vec(), Vec::new(), Vec::new());
-    apply_permutation(&perm, &mut p, &mut sp);
-    apply_permutation(&perm, &mut r, &mut sr);
-    let mut best = f64::INFINITY;
-    for _ in 0..reps.max(1) {
-        let t = Instant::now();
-        s.rebuild(&p, &r);
-        best = best.min(t.elapsed().as_secs_f64());
+    let (mut best, mut pairs) = (f64::INFINITY, 0);
+    // Fresh searches (fresh buffers) a few times: the fastest rebuild varies by up to 20 %
+    // from one set of allocations to another.
+    for _ in 0..4 {
+        let mut s = VerletSearch::new(skin);
+        s.set_max_levels(levels);
+        s.rebuild(pos, radius);
+        let perm = s.grid().sorted_indices().to_vec();
+        let (mut p, mut r, mut sp, mut sr) = (pos.to_vec(), radius.to_vec(), Vec::new(), Vec::new());
+        apply_permutation(&perm, &mut p, &mut sp);
+        apply_permutation(&perm, &mut r, &mut sr);
+        for _ in 0..reps.div_ceil(4).max(1) {
+            let t = Instant::now();
+            s.rebuild(&p, &r);
+            best = best.min(t.elapsed().as_secs_f64());
+        }
+        pairs = s.list().n_pairs();
     }
-    (best, s.list().n_pairs())
+    (best, pairs)
 }
 
 fn measure<V: Vector>(case: &str, spec: &Spec) -> CaseRow {
