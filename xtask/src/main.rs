@@ -44,12 +44,14 @@ fn main() -> ExitCode {
     };
     let mut rows: Vec<CaseRow> = Vec::new();
     let mut failed = false;
-    for name in cases::NAMES
+    // The search timings first, in a fresh process: after the heavy cases the same builds
+    // measured up to 1.5x slower (the allocator's state, not the search).
+    for name in search_cases::NAMES
         .iter()
+        .chain(cases::NAMES)
         .chain(fsi_cases::NAMES)
         .chain(ditching::ALL)
         .chain(fe_cases::NAMES)
-        .chain(search_cases::NAMES)
     {
         if only.as_deref().is_some_and(|o| o != *name) || !root.join("validation").join(name).is_dir() {
             continue;
