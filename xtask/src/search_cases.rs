@@ -35,7 +35,8 @@ struct Spec {
     radius: f64,
     ratio: f64,
     skin: f64,
-    /// Timed rebuilds per search (the fastest counts).
+    /// Timed rebuilds per cloud and search, over four fresh searches (rounded up to a
+    /// multiple of 4; the fastest counts).
     reps: usize,
 }
 
@@ -59,6 +60,9 @@ pub fn run(case: &str, root: &Path) -> Option<Result<CaseRow, String>> {
     Some(Ok(if dim == 2 { measure::<DVec2>(case, &spec) } else { measure::<DVec3>(case, &spec) }))
 }
 
+/// Fresh searches per timing.
+const SEARCHES: usize = 4;
+
 /// Rebuild timings of one cloud, renumbered in the search grid's cell order
 /// (as the solver keeps its particles): fastest rebuild in seconds and list
 /// entries.
@@ -66,7 +70,7 @@ fn time_rebuilds<V: Vector>(pos: &[V], radius: &[f64], skin: f64, levels: usize,
     let (mut best, mut pairs) = (f64::INFINITY, 0);
     // Fresh searches (fresh buffers) a few times: the fastest rebuild varies by up to 20 %
     // from one set of allocations to another.
-    for _ in 0..4 {
+    for _ in 0..SEARCHES {
         let mut s = VerletSearch::new(skin);
         s.set_max_levels(levels);
         s.rebuild(pos, radius);
@@ -74,7 +78,7 @@ fn time_rebuilds<V: Vector>(pos: &[V], radius: &[f64], skin: f64, levels: usize,
         let (mut p, mut r, mut sp, mut sr) = (pos.to_vec(), radius.to_vec(), Vec::new(), Vec::new());
         apply_permutation(&perm, &mut p, &mut sp);
         apply_permutation(&perm, &mut r, &mut sr);
-        for _ in 0..reps.div_ceil(4).max(1) {
+        for _ in 0..reps / SEARCHES {
             let t = Instant::now();
             s.rebuild(&p, &r);
             best = best.min(t.elapsed().as_secs_f64());
@@ -89,7 +93,7 @@ fn measure<V: Vector>(case: &str, spec: &Spec) -> CaseRow {
     let ((pos, radius), (uni, uni_r)) =
         two_scale::<V>(&spec.fine, &spec.coarse, &spec.uniform, spec.radius, spec.ratio);
 
-    let reps = spec.reps;
+    let reps = spec.reps.max(1).next_multiple_of(SEARCHES);
     let (t_uni, pairs_uni) = time_rebuilds(&uni, &uni_r, spec.skin, VerletSearch::<V>::MAX_LEVELS, reps);
     let (t_two, pairs) = time_rebuilds(&pos, &radius, spec.skin, VerletSearch::<V>::MAX_LEVELS, reps);
     let (t_one, _) = time_rebuilds(&pos, &radius, spec.skin, 1, reps);

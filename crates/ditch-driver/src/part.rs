@@ -38,7 +38,8 @@ pub struct FePart<V: Vector> {
     /// Subcycling (sliding contact only): within each scene step the structure takes as
     /// many steps of its own stable size as fit, the contact evaluated at each of them
     /// with the particles moved on at their velocities, instead of setting the scene's
-    /// step ([`FePart::subcycle_step`]).
+    /// step ([`FePart::subcycle_step`]). A tied part must not be subcycled: its step
+    /// panics (the case check refuses it with the field named).
     pub subcycle: bool,
     loaded: Vec<u32>,
     // the tied contact of an `Interface::Tied` part, made by the scene, and the lumped
@@ -222,11 +223,16 @@ impl<V: Vector> FePart<V> {
         step_force.resize(n, V::ZERO);
         let mut total = V::ZERO;
         for k in 0..m as u64 {
-            let tau = k as f64 * h;
-            pos.clear();
-            pos.extend(slaves.pos.iter().zip(slaves.vel).map(|(&x, &v)| x + v * tau));
+            let moved = if k == 0 {
+                slaves
+            } else {
+                let tau = k as f64 * h;
+                pos.clear();
+                pos.extend(slaves.pos.iter().zip(slaves.vel).map(|(&x, &v)| x + v * tau));
+                Slaves { pos, ..slaves }
+            };
             step_force.fill(V::ZERO);
-            contact.apply(Slaves { pos, ..slaves }, &mut self.surface, step_force);
+            contact.apply(moved, &mut self.surface, step_force);
             for (f, &fk) in force.iter_mut().zip(step_force.iter()) {
                 *f += fk * (h / dt);
             }

@@ -84,6 +84,16 @@ pub trait Observer<V: Vector, K: Kernel> {
 /// What can set a step's size, in the order of [`Scene::dt_limits`].
 pub const DT_LIMITS: [&str; 5] = ["fluid CFL/force", "tied contact", "structure", "contact", "dt_max"];
 
+/// The limit that set a step, named by [`DT_LIMITS`] in this order.
+#[derive(Clone, Copy)]
+enum Limit {
+    Fluid,
+    Tied,
+    Structure,
+    Contact,
+    DtMax,
+}
+
 /// Fluid, rigid bodies and their contact.
 pub struct Scene<V: Vector, K: Kernel> {
     /// The water.
@@ -168,7 +178,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         f.filter(self.t, self.step);
         f.compute_rates();
         let mut dt = f.stable_dt();
-        let mut by = 0;
+        let mut by = Limit::Fluid;
         let coupled = !self.bodies.is_empty() || !self.parts.is_empty();
         let n = f.parts.n_fluid;
         if coupled {
@@ -188,23 +198,23 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
                     continue; // its contact is evaluated within its own steps, below
                 }
                 match part.apply_ties(slaves, &p.id[..n], pf) {
-                    Some(dt_tie) if dt_tie < dt => (dt, by) = (dt_tie, 1),
+                    Some(dt_tie) if dt_tie < dt => (dt, by) = (dt_tie, Limit::Tied),
                     Some(_) => {}
                     None => self.contact.apply(slaves, &mut part.surface, pf),
                 }
                 part.load();
                 let dp = part.stable_dt();
                 if dp < dt {
-                    (dt, by) = (dp, 2);
+                    (dt, by) = (dp, Limit::Structure);
                 }
             }
             let dc = self.contact.stable_dt();
             if dc < dt {
-                (dt, by) = (dc, 3);
+                (dt, by) = (dc, Limit::Contact);
             }
         }
         if self.dt_max < dt {
-            (dt, by) = (self.dt_max, 4);
+            (dt, by) = (self.dt_max, Limit::DtMax);
         }
         // NaN fails both tests: a non-finite step stops the run too.
         if dt.is_nan() || dt < self.dt_floor || dt <= 0.0 {
@@ -213,7 +223,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
                 floor: self.dt_floor,
                 step: self.step,
                 t: self.t,
-                by: DT_LIMITS[by],
+                by: DT_LIMITS[by as usize],
             });
         }
         let (step, t) = (self.step, self.t);
@@ -266,7 +276,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         self.t += dt;
         self.step += 1;
         self.dt = dt;
-        self.dt_by[by] += 1;
+        self.dt_by[by as usize] += 1;
         self.fluid.check(self.step)?;
         Ok(dt)
     }

@@ -455,10 +455,9 @@ struct Ctx<'a, V> {
 impl<V: Vector> Ctx<'_, V> {
     /// Call `f(run, view)` for every run of candidate slots near particle `i`
     /// (`i`'s own slot included), on every level and, when periodic, around
-    /// every image of `x_i` that reaches into the box; `view.pass(k)` tells
-    /// whether slot `k` is a neighbour (within the cut-off of that image:
-    /// the box lengths exceed twice the cut-offs, so one image at most
-    /// passes).
+    /// every image of `x_i` that reaches into the box; [`Run::compress`] keeps
+    /// the slots within the cut-off of that image (the box lengths exceed
+    /// twice the cut-offs, so one image at most passes).
     #[inline]
     fn scan<const D: usize>(&self, i: usize, mut f: impl FnMut(&Run<'_, D>)) {
         let n = self.order.len();
