@@ -1,5 +1,5 @@
 //! The fe_ cases: structural verification of ditch-fe (issue 3). Each case has
-//! `cases/fe_NAME.ron` (parameters, parsed by `ditch_fe::cases` with
+//! `cases/fe_NAME.ron` (parameters, parsed by [`crate::fe_harness`] with
 //! `deny_unknown_fields`) and `validation/fe_NAME/README.md` (reference, source, limits).
 
 use std::path::Path;
@@ -8,7 +8,7 @@ use std::time::Instant;
 use crate::report::{CaseRow, Metric};
 
 /// Names of the fe_ cases.
-pub const NAMES: &[&str] = ditch_fe::cases::CASES;
+pub const NAMES: &[&str] = crate::fe_harness::CASES;
 
 /// Run an fe_ case; `None` when `case` is not one. `quick` shortens long runs.
 pub fn run(case: &str, quick: bool, root: &Path) -> Option<Result<CaseRow, String>> {
@@ -21,7 +21,7 @@ pub fn run(case: &str, quick: bool, root: &Path) -> Option<Result<CaseRow, Strin
         Err(e) => return Some(Err(format!("{}: {e}", path.display()))),
     };
     let t0 = Instant::now();
-    let outcome = ditch_fe::cases::run_case(case, &text, quick)?;
+    let outcome = crate::fe_harness::run_case(case, &text, quick)?;
     let wall = t0.elapsed().as_secs_f64();
     Some(outcome.map(|o| {
         let metrics = o

@@ -7,6 +7,7 @@
 mod cases;
 mod ditching;
 mod fe_cases;
+mod fe_harness;
 mod fsi_cases;
 mod gaps;
 mod report;

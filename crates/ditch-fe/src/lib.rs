@@ -25,8 +25,7 @@
 //! * [`mod@reference`]: assembled linear stiffness with faer's sparse Cholesky (static
 //!   checks) and a dense generalised eigen solve (modal checks) on the same mesh.
 //! * [`mesh`]: structured plate and box generators, rigid boxes (3D) and rectangles
-//!   (2D) with contact facets; [`gmsh`]: Gmsh 4 ASCII import;
-//!   [`cases`]: the fe_ verification cases (RON parameters) used by `cargo xtask validate`.
+//!   (2D) with contact facets; [`gmsh`]: Gmsh 4 ASCII import.
 //!
 //! Not for: implicit nonlinear analysis, composites, contact search (ditch-contact),
 //! output files (ditch-io).
@@ -69,7 +68,6 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod beam3d;
-pub mod cases;
 pub mod discrete;
 pub mod error;
 pub mod fields;

@@ -1,7 +1,6 @@
 //! Verification of ditch-fe against exact and analytic answers (issue 3).
 //! Heavy variants are `#[ignore]`d; run them with `cargo test -p ditch-fe -- --ignored`.
 
-use ditch_fe::cases::{self, CantileverCase, PlateCase, PlateSupport, VibrationCase};
 use ditch_fe::mesh::{BoxMesh, PlateMesh};
 use ditch_fe::{
     BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hardening, Hourglass, Material, Model, ModelBuilder,
@@ -181,128 +180,6 @@ fn rigid_rotation_90_degrees_gives_no_strain() {
 }
 
 #[test]
-fn one_element_uniaxial_tension_follows_hardening_curve() {
-    let hard =
-        Hardening::Piecewise { plastic_strain: vec![0.0, 0.01, 0.05, 0.2], stress: vec![300e6, 340e6, 400e6, 480e6] };
-    let res = cases::uniaxial_shell(Material::j2("al", 2780.0, 73.1e9, 0.33, hard.clone())).unwrap();
-    println!(
-        "uniaxial shell: max |s_xx - curve|/curve = {:e} (plastic), unloading slope error {:e}, reload yield error {:e}, max ep {}",
-        res.curve_error, res.unload_error, res.reload_error, res.max_plastic_strain
-    );
-    assert!(res.max_plastic_strain > 0.02);
-    assert!(res.curve_error < 1e-6);
-    assert!(res.unload_error < 1e-6);
-    assert!(res.reload_error < 1e-6);
-    // power law too
-    let res =
-        cases::uniaxial_shell(Material::j2("p", 2780.0, 73.1e9, 0.33, Hardening::power_from_yield(700e6, 0.15, 340e6)))
-            .unwrap();
-    assert!(res.curve_error < 1e-6 && res.unload_error < 1e-6 && res.reload_error < 1e-6, "{res:?}");
-}
-
-#[test]
-fn clamped_plate_16x16_dynamic_relaxation() {
-    let c = PlateCase { support: PlateSupport::Clamped, ..PlateCase::default() };
-    let r = cases::plate_static(&c).unwrap();
-    println!(
-        "clamped 16x16: w/(q a^4/D) = {:.6} vs 0.001265319 ({:+.3} %), faer static {:.6}, {} steps",
-        r.coeff,
-        100.0 * r.error,
-        r.reference_coeff,
-        r.steps
-    );
-    assert!(r.error.abs() < 0.02);
-    assert!((r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff, "DR vs implicit on the same mesh");
-}
-
-#[test]
-fn simply_supported_plate_16x16_dynamic_relaxation() {
-    let c = PlateCase { support: PlateSupport::Simple, ..PlateCase::default() };
-    let r = cases::plate_static(&c).unwrap();
-    println!(
-        "simply supported 16x16: w/(q a^4/D) = {:.6} vs 0.0040624 ({:+.3} %), faer static {:.6}",
-        r.coeff,
-        100.0 * r.error,
-        r.reference_coeff
-    );
-    assert!(r.error.abs() < 0.02);
-    assert!((r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff);
-}
-
-#[test]
-fn simply_supported_plate_first_frequency() {
-    let c = VibrationCase { periods: 6.0, ..VibrationCase::default() };
-    let r = cases::plate_vibration(&c).unwrap();
-    println!(
-        "SS plate 16x16: f1 = {:.3} Hz vs 48.41 ({:+.3} %); energy drift {:.2e}, hourglass/internal {:.2e}",
-        r.frequency,
-        100.0 * r.error,
-        r.energy_drift,
-        r.hourglass_ratio
-    );
-    assert!(r.error.abs() < 0.02);
-}
-
-#[test]
-fn plate_modal_reference_matches_explicit_frequency() {
-    // 8 x 8: explicit free vibration and the faer eigen solve on the same mesh
-    let c = VibrationCase { n: 8, periods: 4.0, ..VibrationCase::default() };
-    let r = cases::plate_vibration(&c).unwrap();
-    let f = cases::plate_modal(&c).unwrap();
-    println!("SS plate 8x8: explicit f1 = {:.3} Hz, faer eigen f1 = {:.3} Hz", r.frequency, f);
-    assert!((r.frequency - f).abs() < 0.005 * f);
-}
-
-#[test]
-fn energy_conservation_100_periods() {
-    // 8 x 8 mesh, 100 periods of the first mode (heavier 16 x 16 variant below)
-    let c = VibrationCase { n: 8, periods: 100.0, ..VibrationCase::default() };
-    let r = cases::plate_vibration(&c).unwrap();
-    println!("100 periods 8x8: energy drift {:.3e}, hourglass/internal {:.3e}", r.energy_drift, r.hourglass_ratio);
-    assert!(r.energy_drift < 0.01);
-    assert!(r.hourglass_ratio < 0.05);
-}
-
-#[test]
-#[ignore = "heavy: 16 x 16 plate for 100 periods (~200k steps)"]
-fn energy_conservation_100_periods_16x16() {
-    let c = VibrationCase { n: 16, periods: 100.0, ..VibrationCase::default() };
-    let r = cases::plate_vibration(&c).unwrap();
-    println!(
-        "100 periods 16x16: drift {:.3e}, hourglass/internal {:.3e}, f1 {:.3}",
-        r.energy_drift, r.hourglass_ratio, r.frequency
-    );
-    assert!(r.energy_drift < 0.01 && r.hourglass_ratio < 0.05);
-}
-
-#[test]
-fn cantilever_beam_2d() {
-    let c = CantileverCase::default();
-    let r = cases::cantilever_2d(&c).unwrap();
-    println!("2D cantilever: tip / (P L^3 / 3 E I) = {:.6} ({:+.4} %)", r.ratio, 100.0 * (r.ratio - 1.0));
-    assert!((r.ratio - 1.0).abs() < 0.01);
-    println!("2D cantilever: outer-fibre gauge at the root / beam theory = {:.6}", r.gauge_ratio);
-    println!("  faer static / theory {:.6}", r.reference_ratio);
-    assert!((r.ratio / r.reference_ratio - 1.0).abs() < 1e-3);
-    assert!((r.gauge_ratio - 1.0).abs() < 0.01);
-    let strip = CantileverCase { kind: BeamKind::PlateStrip, ..CantileverCase::default() };
-    let r = cases::cantilever_2d(&strip).unwrap();
-    println!("2D plate strip: tip / (P L^3 (1-nu^2) / 3 E I) = {:.6}", r.ratio);
-    assert!((r.ratio - 1.0).abs() < 0.01);
-}
-
-#[test]
-fn cantilever_shell_strip() {
-    let r = cases::cantilever_shell(&CantileverCase::default()).unwrap();
-    println!("shell cantilever strip: tip / (P L^3 / 3 E I) = {:.6} ({:+.3} %)", r.ratio, 100.0 * (r.ratio - 1.0));
-    assert!((r.ratio - 1.0).abs() < 0.02);
-    println!("shell strip: top-surface gauge at the root element / beam theory = {:.6}", r.gauge_ratio);
-    println!("  faer static / theory {:.6}", r.reference_ratio);
-    assert!((r.ratio / r.reference_ratio - 1.0).abs() < 1e-3);
-    assert!((r.gauge_ratio - 1.0).abs() < 0.01);
-}
-
-#[test]
 fn beam_elastic_plastic_collapse_moment() {
     // a strip bent by end moments beyond yield approaches the plastic moment M_p = s_y b t^2 / 4
     let mut b = Frame2dBuilder::new();
@@ -402,28 +279,6 @@ fn element_inverting_mid_run_reports_element_and_step() {
     assert!(matches!(e, FeError::ElementInverted { step, .. } if step > 0));
     // the model is left in the last configuration where every element was valid
     assert!((0..m.n_shells()).all(|e| m.shell_frame(e).is_some()));
-}
-
-#[test]
-fn case_files_parse() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    for name in cases::CASES {
-        let path = root.join("cases").join(format!("{name}.ron"));
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        cases::check_case(name, &text).unwrap();
-        assert!(root.join("validation").join(name).join("README.md").is_file(), "{name}: README");
-    }
-}
-
-#[test]
-fn uniaxial_case_file_runs() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let text = std::fs::read_to_string(root.join("cases/fe_uniaxial_hardening.ron")).unwrap();
-    let o = cases::run_case("fe_uniaxial_hardening", &text, true).unwrap().unwrap();
-    for m in &o.metrics {
-        println!("fe_uniaxial_hardening {} = {:e} (limit {:?})", m.name, m.value, m.limit);
-        assert!(m.value <= m.limit.unwrap());
-    }
 }
 
 fn box_model(material: Material, perturb: bool) -> (Model, BoxMesh) {
@@ -862,50 +717,6 @@ fn beam3d_cantilever_bending_torsion_and_rigid_rotation() {
 }
 
 #[test]
-fn clamped_plate_first_yield_load() {
-    let ratio = |n| cases::first_yield_ratio(&cases::FirstYieldCase { n, ..Default::default() }).unwrap().0;
-    let (r32, r64) = (ratio(32), ratio(64));
-    println!(
-        "clamped plate first yield load / plate theory: 32 x 32 {r32:.4}, 64 x 64 {r64:.4} (element centres, surface)"
-    );
-    assert!((r64 - 1.0).abs() < 0.10);
-}
-
-#[test]
-fn quarter_plate_with_symmetry_planes_matches_full_plate() {
-    // simply supported plate: quarter model (8 x 8 on 0.5 x 0.5) with symmetry planes
-    let full = cases::plate_static(&PlateCase { support: PlateSupport::Simple, ..PlateCase::default() }).unwrap();
-    let mesh = PlateMesh { nx: 8, ny: 8, lx: 0.5, ly: 0.5, origin: [0.0; 3] };
-    let mut b = ModelBuilder::new();
-    b.add_material(plate_material());
-    let s = b.add_shell_section(ShellSection {
-        thickness: 0.01,
-        integration_points: 3,
-        material: "plate".into(),
-        hourglass: Hourglass::Stiffness(0.05),
-    });
-    mesh.add_to(&mut b, s).unwrap();
-    let mut m = b.build().unwrap();
-    for n in 0..m.n_nodes() {
-        m.fix(n, dof::RZ);
-    }
-    for j in 0..=8 {
-        m.fix(mesh.node(0, j), dof::TRANS | dof::RX); // supported edge x = 0
-        m.fix_symmetry(mesh.node(8, j), 0); // x = a/2
-    }
-    for i in 0..=8 {
-        m.fix(mesh.node(i, 0), dof::TRANS | dof::RY); // supported edge y = 0
-        m.fix_symmetry(mesh.node(i, 8), 1); // y = a/2
-    }
-    m.set_pressure_all(50.0);
-    let u = reference::static_solve(&m).unwrap();
-    let d = 70e9 * 1e-6 / (12.0 * 0.91);
-    let coeff = u[mesh.node(8, 8)].0.z.abs() * d / 50.0;
-    println!("quarter plate with symmetry planes: {coeff:.7}, full plate {:.7}", full.reference_coeff);
-    assert!((coeff / full.reference_coeff - 1.0).abs() < 1e-9);
-}
-
-#[test]
 fn plastic_plate_under_pressure_pulse_keeps_energy_balance() {
     // 1 mm Al 2024-T3 plate, 0.5 m, clamped, a 200 kPa pressure for 2 ms then released:
     // large plastic deflection; the energy balance must hold (work of the follower
@@ -946,56 +757,6 @@ fn plastic_plate_under_pressure_pulse_keeps_energy_balance() {
     // the elastic stiffness-type hourglass control stiffens relative to the yielded
     // material: measured 6.2 % of the internal energy here (12 x 12, r = 0.05); bound 10 %
     assert!(e.hourglass.abs() < 0.10 * e.internal);
-}
-
-#[test]
-#[ignore = "heavy: explicit elastic-plastic 32 x 32 plate under a pressure ramp (~20k steps)"]
-fn clamped_plate_first_yield_explicit_ramp() {
-    // explicit J2 run with a slow pressure ramp (damped, quasi-static): the pressure at the
-    // first plastic point, against plate theory; the outer Gauss point sits at 0.906 h/2
-    let (n, a, h, nu, sy) = (32, 1.0, 0.05, 0.3, 345e6);
-    let mesh = PlateMesh { nx: n, ny: n, lx: a, ly: a, origin: [0.0; 3] };
-    let mut b = ModelBuilder::new();
-    b.add_material(Material::j2("al", 2700.0, 70e9, nu, Hardening::Linear { yield_stress: sy, modulus: 0.0 }));
-    let s = b.add_shell_section(ShellSection {
-        thickness: h,
-        integration_points: 5,
-        material: "al".into(),
-        hourglass: Hourglass::Stiffness(0.05),
-    });
-    mesh.add_to(&mut b, s).unwrap();
-    let mut m = b.build().unwrap();
-    for i in 0..m.n_nodes() {
-        m.fix(i, dof::RZ);
-    }
-    for i in mesh.edge_nodes() {
-        m.fix(i, dof::ALL);
-    }
-    let q_theory = sy * h * h / (6.0 * 0.0513 * a * a * (1.0 - nu + nu * nu).sqrt());
-    let d = 70e9 * h.powi(3) / (12.0 * (1.0 - nu * nu));
-    let w1 = 35.99 / (a * a) * (d / (2700.0 * h)).sqrt();
-    m.set_damping(w1);
-    let t_ramp = 0.1;
-    let rate = 1.5 * q_theory / t_ramp;
-    let dt = 0.9 * m.stable_dt();
-    let mut q_first = f64::NAN;
-    while m.time() < t_ramp {
-        let q = rate * m.time();
-        m.set_pressure_all(q);
-        m.step(dt).unwrap();
-        if (0..m.n_shells()).any(|e| m.shell_plastic_strain(e, 0) > 0.0 || m.shell_plastic_strain(e, 4) > 0.0) {
-            q_first = q;
-            break;
-        }
-    }
-    let lin = cases::first_yield_ratio(&cases::FirstYieldCase { n, ..Default::default() }).unwrap().0;
-    let z = 0.906_179_845_938_664;
-    println!(
-        "explicit ramp 32 x 32: first yield at q / q_theory = {:.4}; linear prediction at the outer Gauss point {:.4}",
-        q_first / q_theory,
-        lin / z
-    );
-    assert!((q_first / q_theory / (lin / z) - 1.0).abs() < 0.05);
 }
 
 #[test]

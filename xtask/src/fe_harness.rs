@@ -1,25 +1,22 @@
 //! The fe_ verification cases: parameters (RON, `deny_unknown_fields`), runners and
-//! results. Used by `tests/verification.rs` and by `cargo xtask validate` through
-//! [`run_case`].
+//! results, for `cargo xtask validate` through [`run_case`].
 //!
 //! Static cases are brought to equilibrium by dynamic relaxation: mass-proportional
 //! damping `alpha = 2 omega_1` (critical for the first mode, Underwood 1983,
 //! "Dynamic relaxation", in *Computational Methods for Transient Analysis*, Ch. 5),
 //! and compared with the analytic value and with the faer implicit solve of the
-//! same mesh ([`crate::reference`]).
+//! same mesh ([`ditch_fe::reference`]).
 
 use std::f64::consts::PI;
 
 use ditch_math::{DVec2, DVec3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::FeError;
-use crate::frame2d::{BeamKind, BeamSection2d, Frame2dBuilder, dof2};
-use crate::material::Material;
-use crate::mesh::PlateMesh;
-use crate::model::{Model, ModelBuilder, ShellSection, dof};
-use crate::reference;
-use crate::shell::Hourglass;
+use ditch_fe::mesh::PlateMesh;
+use ditch_fe::{
+    BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hourglass, Material, Model, ModelBuilder, ShellSection, dof,
+    dof2, reference,
+};
 
 /// Kirchhoff coefficient of the clamped square plate centre deflection, w = c q a^4 / D
 /// (Taylor & Govindjee 2004; `shared/reference/plate_benchmarks.csv`).
@@ -302,6 +299,7 @@ pub fn plate_vibration(c: &VibrationCase) -> Result<VibrationResult, FeError> {
 }
 
 /// First natural frequency of the same mesh from the faer eigen solve (Hz).
+#[cfg(test)]
 pub fn plate_modal(c: &VibrationCase) -> Result<f64, FeError> {
     let mat = Material::elastic("plate", c.density, c.young, c.poisson);
     let (m, _) = plate_model(c.n, c.side, c.thickness, &mat, c.integration_points, c.hourglass, PlateSupport::Simple)?;
@@ -405,7 +403,7 @@ pub fn cantilever_2d(c: &CantileverCase) -> Result<CantileverResult, FeError> {
     })?;
     let exact = c.load * c.length.powi(3) / (3.0 * e_eff * i);
     let le = c.length / c.elements as f64;
-    let z = 0.5 * c.thickness * crate::shell::gauss(c.integration_points).0[c.integration_points - 1];
+    let z = 0.5 * c.thickness * ditch_fe::shell::gauss(c.integration_points).0[c.integration_points - 1];
     let gauge = c.load * (c.length - 0.5 * le) * z / (e_eff * i);
     // the fibre strain eps = eps0 - z kappa: tension on top (z > 0) for a downward tip load
     let gauge_ratio = f.fibre_strain(0, c.integration_points - 1) / gauge;
@@ -535,7 +533,7 @@ pub fn first_yield_ratio(c: &FirstYieldCase) -> Result<(f64, usize), FeError> {
             let mut sig = [0.0; 3];
             let mut ep = 0.0;
             mat.plane_stress_update(&mut sig, &mut ep, m.shell_strain(e, z));
-            smax = smax.max(crate::material::von_mises_plane(sig));
+            smax = smax.max(ditch_fe::material::von_mises_plane(sig));
         }
     }
     let q_fe = sy * q / smax;
@@ -726,6 +724,7 @@ fn parse<T: for<'de> Deserialize<'de>>(name: &str, text: &str) -> Result<T, Stri
 }
 
 /// Parse (only) the RON text of an fe_ case: checks a case file without running it.
+#[cfg(test)]
 pub fn check_case(name: &str, text: &str) -> Result<(), String> {
     match name {
         "fe_clamped_plate" | "fe_simply_supported_plate" => parse::<PlateCase>(name, text).map(|_| ()),
@@ -864,6 +863,13 @@ fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, St
                     CaseMetric::at_most("curve_error", r.curve_error, 1e-6, "sigma/sigma_y", "input hardening curve"),
                     CaseMetric::at_most("unloading_error", r.unload_error, 1e-6, "sigma/sigma_y", "elastic slope E"),
                     CaseMetric::at_most("reloading_error", r.reload_error, 1e-6, "sigma/sigma_y", "elastic slope E"),
+                    CaseMetric::report(
+                        "lateral_stress",
+                        r.lateral_stress,
+                        "sigma/sigma_y",
+                        "s_yy, uniaxial by iteration",
+                    ),
+                    CaseMetric::report("max_plastic_strain", r.max_plastic_strain, "-", "at the end"),
                 ],
             })
         }
@@ -881,5 +887,252 @@ mod tests {
         assert_eq!(c.n, 8);
         assert!(parse::<PlateCase>("x", "(n: 8, colour: 3)").is_err());
         assert!(run_case("not_fe", "", true).is_none());
+    }
+
+    // The FE verification runs (moved from ditch-fe's tests with the harness).
+    use ditch_fe::Hardening;
+
+    fn plate_material() -> Material {
+        Material::elastic("plate", 2700.0, 70e9, 0.3)
+    }
+
+    #[test]
+    fn one_element_uniaxial_tension_follows_hardening_curve() {
+        let hard = Hardening::Piecewise {
+            plastic_strain: vec![0.0, 0.01, 0.05, 0.2],
+            stress: vec![300e6, 340e6, 400e6, 480e6],
+        };
+        let res = uniaxial_shell(Material::j2("al", 2780.0, 73.1e9, 0.33, hard.clone())).unwrap();
+        println!(
+            "uniaxial shell: max |s_xx - curve|/curve = {:e} (plastic), unloading slope error {:e}, reload yield error {:e}, max ep {}",
+            res.curve_error, res.unload_error, res.reload_error, res.max_plastic_strain
+        );
+        assert!(res.max_plastic_strain > 0.02);
+        assert!(res.curve_error < 1e-6);
+        assert!(res.unload_error < 1e-6);
+        assert!(res.reload_error < 1e-6);
+        // power law too
+        let res =
+            uniaxial_shell(Material::j2("p", 2780.0, 73.1e9, 0.33, Hardening::power_from_yield(700e6, 0.15, 340e6)))
+                .unwrap();
+        assert!(res.curve_error < 1e-6 && res.unload_error < 1e-6 && res.reload_error < 1e-6, "{res:?}");
+    }
+
+    #[test]
+    fn clamped_plate_16x16_dynamic_relaxation() {
+        let c = PlateCase { support: PlateSupport::Clamped, ..PlateCase::default() };
+        let r = plate_static(&c).unwrap();
+        println!(
+            "clamped 16x16: w/(q a^4/D) = {:.6} vs 0.001265319 ({:+.3} %), faer static {:.6}, {} steps",
+            r.coeff,
+            100.0 * r.error,
+            r.reference_coeff,
+            r.steps
+        );
+        assert!(r.error.abs() < 0.02);
+        assert!((r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff, "DR vs implicit on the same mesh");
+    }
+
+    #[test]
+    fn simply_supported_plate_16x16_dynamic_relaxation() {
+        let c = PlateCase { support: PlateSupport::Simple, ..PlateCase::default() };
+        let r = plate_static(&c).unwrap();
+        println!(
+            "simply supported 16x16: w/(q a^4/D) = {:.6} vs 0.0040624 ({:+.3} %), faer static {:.6}",
+            r.coeff,
+            100.0 * r.error,
+            r.reference_coeff
+        );
+        assert!(r.error.abs() < 0.02);
+        assert!((r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff);
+    }
+
+    #[test]
+    fn simply_supported_plate_first_frequency() {
+        let c = VibrationCase { periods: 6.0, ..VibrationCase::default() };
+        let r = plate_vibration(&c).unwrap();
+        println!(
+            "SS plate 16x16: f1 = {:.3} Hz vs 48.41 ({:+.3} %); energy drift {:.2e}, hourglass/internal {:.2e}",
+            r.frequency,
+            100.0 * r.error,
+            r.energy_drift,
+            r.hourglass_ratio
+        );
+        assert!(r.error.abs() < 0.02);
+    }
+
+    #[test]
+    fn plate_modal_reference_matches_explicit_frequency() {
+        // 8 x 8: explicit free vibration and the faer eigen solve on the same mesh
+        let c = VibrationCase { n: 8, periods: 4.0, ..VibrationCase::default() };
+        let r = plate_vibration(&c).unwrap();
+        let f = plate_modal(&c).unwrap();
+        println!("SS plate 8x8: explicit f1 = {:.3} Hz, faer eigen f1 = {:.3} Hz", r.frequency, f);
+        assert!((r.frequency - f).abs() < 0.005 * f);
+    }
+
+    #[test]
+    fn energy_conservation_100_periods() {
+        // 8 x 8 mesh, 100 periods of the first mode (heavier 16 x 16 variant below)
+        let c = VibrationCase { n: 8, periods: 100.0, ..VibrationCase::default() };
+        let r = plate_vibration(&c).unwrap();
+        println!("100 periods 8x8: energy drift {:.3e}, hourglass/internal {:.3e}", r.energy_drift, r.hourglass_ratio);
+        assert!(r.energy_drift < 0.01);
+        assert!(r.hourglass_ratio < 0.05);
+    }
+
+    #[test]
+    #[ignore = "heavy: 16 x 16 plate for 100 periods (~200k steps)"]
+    fn energy_conservation_100_periods_16x16() {
+        let c = VibrationCase { n: 16, periods: 100.0, ..VibrationCase::default() };
+        let r = plate_vibration(&c).unwrap();
+        println!(
+            "100 periods 16x16: drift {:.3e}, hourglass/internal {:.3e}, f1 {:.3}",
+            r.energy_drift, r.hourglass_ratio, r.frequency
+        );
+        assert!(r.energy_drift < 0.01 && r.hourglass_ratio < 0.05);
+    }
+
+    #[test]
+    fn cantilever_beam_2d() {
+        let c = CantileverCase::default();
+        let r = cantilever_2d(&c).unwrap();
+        println!("2D cantilever: tip / (P L^3 / 3 E I) = {:.6} ({:+.4} %)", r.ratio, 100.0 * (r.ratio - 1.0));
+        assert!((r.ratio - 1.0).abs() < 0.01);
+        println!("2D cantilever: outer-fibre gauge at the root / beam theory = {:.6}", r.gauge_ratio);
+        println!("  faer static / theory {:.6}", r.reference_ratio);
+        assert!((r.ratio / r.reference_ratio - 1.0).abs() < 1e-3);
+        assert!((r.gauge_ratio - 1.0).abs() < 0.01);
+        let strip = CantileverCase { kind: BeamKind::PlateStrip, ..CantileverCase::default() };
+        let r = cantilever_2d(&strip).unwrap();
+        println!("2D plate strip: tip / (P L^3 (1-nu^2) / 3 E I) = {:.6}", r.ratio);
+        assert!((r.ratio - 1.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn cantilever_shell_strip() {
+        let r = cantilever_shell(&CantileverCase::default()).unwrap();
+        println!("shell cantilever strip: tip / (P L^3 / 3 E I) = {:.6} ({:+.3} %)", r.ratio, 100.0 * (r.ratio - 1.0));
+        assert!((r.ratio - 1.0).abs() < 0.02);
+        println!("shell strip: top-surface gauge at the root element / beam theory = {:.6}", r.gauge_ratio);
+        println!("  faer static / theory {:.6}", r.reference_ratio);
+        assert!((r.ratio / r.reference_ratio - 1.0).abs() < 1e-3);
+        assert!((r.gauge_ratio - 1.0).abs() < 0.01);
+    }
+
+    #[test]
+    fn case_files_parse() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        for name in CASES {
+            let path = root.join("cases").join(format!("{name}.ron"));
+            let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            check_case(name, &text).unwrap();
+            assert!(root.join("validation").join(name).join("README.md").is_file(), "{name}: README");
+        }
+    }
+
+    #[test]
+    fn uniaxial_case_file_runs() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let text = std::fs::read_to_string(root.join("cases/fe_uniaxial_hardening.ron")).unwrap();
+        let o = run_case("fe_uniaxial_hardening", &text, true).unwrap().unwrap();
+        for m in &o.metrics {
+            println!("fe_uniaxial_hardening {} = {:e} (limit {:?})", m.name, m.value, m.limit);
+            assert!(m.value <= m.limit.unwrap());
+        }
+    }
+
+    #[test]
+    fn clamped_plate_first_yield_load() {
+        let ratio = |n| first_yield_ratio(&FirstYieldCase { n, ..Default::default() }).unwrap().0;
+        let (r32, r64) = (ratio(32), ratio(64));
+        println!(
+            "clamped plate first yield load / plate theory: 32 x 32 {r32:.4}, 64 x 64 {r64:.4} (element centres, surface)"
+        );
+        assert!((r64 - 1.0).abs() < 0.10);
+    }
+
+    #[test]
+    fn quarter_plate_with_symmetry_planes_matches_full_plate() {
+        // simply supported plate: quarter model (8 x 8 on 0.5 x 0.5) with symmetry planes
+        let full = plate_static(&PlateCase { support: PlateSupport::Simple, ..PlateCase::default() }).unwrap();
+        let mesh = PlateMesh { nx: 8, ny: 8, lx: 0.5, ly: 0.5, origin: [0.0; 3] };
+        let mut b = ModelBuilder::new();
+        b.add_material(plate_material());
+        let s = b.add_shell_section(ShellSection {
+            thickness: 0.01,
+            integration_points: 3,
+            material: "plate".into(),
+            hourglass: Hourglass::Stiffness(0.05),
+        });
+        mesh.add_to(&mut b, s).unwrap();
+        let mut m = b.build().unwrap();
+        for n in 0..m.n_nodes() {
+            m.fix(n, dof::RZ);
+        }
+        for j in 0..=8 {
+            m.fix(mesh.node(0, j), dof::TRANS | dof::RX); // supported edge x = 0
+            m.fix_symmetry(mesh.node(8, j), 0); // x = a/2
+        }
+        for i in 0..=8 {
+            m.fix(mesh.node(i, 0), dof::TRANS | dof::RY); // supported edge y = 0
+            m.fix_symmetry(mesh.node(i, 8), 1); // y = a/2
+        }
+        m.set_pressure_all(50.0);
+        let u = reference::static_solve(&m).unwrap();
+        let d = 70e9 * 1e-6 / (12.0 * 0.91);
+        let coeff = u[mesh.node(8, 8)].0.z.abs() * d / 50.0;
+        println!("quarter plate with symmetry planes: {coeff:.7}, full plate {:.7}", full.reference_coeff);
+        assert!((coeff / full.reference_coeff - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    #[ignore = "heavy: explicit elastic-plastic 32 x 32 plate under a pressure ramp (~20k steps)"]
+    fn clamped_plate_first_yield_explicit_ramp() {
+        // explicit J2 run with a slow pressure ramp (damped, quasi-static): the pressure at the
+        // first plastic point, against plate theory; the outer Gauss point sits at 0.906 h/2
+        let (n, a, h, nu, sy) = (32, 1.0, 0.05, 0.3, 345e6);
+        let mesh = PlateMesh { nx: n, ny: n, lx: a, ly: a, origin: [0.0; 3] };
+        let mut b = ModelBuilder::new();
+        b.add_material(Material::j2("al", 2700.0, 70e9, nu, Hardening::Linear { yield_stress: sy, modulus: 0.0 }));
+        let s = b.add_shell_section(ShellSection {
+            thickness: h,
+            integration_points: 5,
+            material: "al".into(),
+            hourglass: Hourglass::Stiffness(0.05),
+        });
+        mesh.add_to(&mut b, s).unwrap();
+        let mut m = b.build().unwrap();
+        for i in 0..m.n_nodes() {
+            m.fix(i, dof::RZ);
+        }
+        for i in mesh.edge_nodes() {
+            m.fix(i, dof::ALL);
+        }
+        let q_theory = sy * h * h / (6.0 * 0.0513 * a * a * (1.0 - nu + nu * nu).sqrt());
+        let d = 70e9 * h.powi(3) / (12.0 * (1.0 - nu * nu));
+        let w1 = 35.99 / (a * a) * (d / (2700.0 * h)).sqrt();
+        m.set_damping(w1);
+        let t_ramp = 0.1;
+        let rate = 1.5 * q_theory / t_ramp;
+        let dt = 0.9 * m.stable_dt();
+        let mut q_first = f64::NAN;
+        while m.time() < t_ramp {
+            let q = rate * m.time();
+            m.set_pressure_all(q);
+            m.step(dt).unwrap();
+            if (0..m.n_shells()).any(|e| m.shell_plastic_strain(e, 0) > 0.0 || m.shell_plastic_strain(e, 4) > 0.0) {
+                q_first = q;
+                break;
+            }
+        }
+        let lin = first_yield_ratio(&FirstYieldCase { n, ..Default::default() }).unwrap().0;
+        let z = 0.906_179_845_938_664;
+        println!(
+            "explicit ramp 32 x 32: first yield at q / q_theory = {:.4}; linear prediction at the outer Gauss point {:.4}",
+            q_first / q_theory,
+            lin / z
+        );
+        assert!((q_first / q_theory / (lin / z) - 1.0).abs() < 0.05);
     }
 }
