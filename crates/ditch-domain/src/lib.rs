@@ -111,7 +111,7 @@ impl<V: Vector> Domain<V> {
         let n = parts.n_fluid;
         let boxed = self.periodic_box();
         let (periodic, zones) = (&self.periodic, &self.zones);
-        let shifts: Vec<f64> = (0..3).map(|a| self.shift_of(a)).collect();
+        let shifts: [f64; 3] = std::array::from_fn(|a| self.shift_of(a));
         let (x0, v0, rho0, surface) = (&self.x0, &self.v0, &self.rho0, self.surface);
         let p = parts;
         let wrapped: u64 = (&mut p.pos[..n], &mut p.vel[..n], &mut p.vel_n[..n])

@@ -1,7 +1,13 @@
 //! Rigid surfaces: walls (at rest) and bodies with a prescribed velocity.
 
+use std::any::Any;
+
 use ditch_contact::MasterSurface;
+use ditch_fe::{CellNodes, FieldFrame};
 use ditch_math::{DVec2, DVec3, Face, Vector};
+
+use crate::part::{Coupling, Part, PartError, StepChoice};
+use crate::probe::{Row, Units};
 
 /// A rigid surface moving with a prescribed constant velocity (zero for a wall).
 #[derive(Clone, Debug)]
@@ -69,6 +75,68 @@ impl<V: Vector> RigidBody<V> {
         let d = self.velocity * dt;
         self.surface.nodes.iter_mut().for_each(|x| *x += d);
         self.displacement += d;
+    }
+}
+
+impl<V: Vector> Part<V> for RigidBody<V> {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn surface(&self) -> &MasterSurface<V> {
+        &self.surface
+    }
+
+    fn couple(&mut self, c: &mut Coupling<'_, V>, _choice: &mut StepChoice) {
+        c.contact.apply(c.water.slaves, &mut self.surface, c.force);
+        self.force = self.surface.total_force();
+    }
+
+    fn step(&mut self, dt: f64, _c: &mut Coupling<'_, V>) -> Result<(), PartError> {
+        self.advance(dt);
+        Ok(())
+    }
+
+    fn node_displacement(&self, _node: usize) -> V {
+        self.displacement
+    }
+
+    fn contact_pressure(&self, x: V, window: f64) -> Option<f64> {
+        Some(RigidBody::contact_pressure(self, x, window))
+    }
+
+    /// `{name}_F{axis}` and `{name}_wetted`.
+    fn record(&self, row: &mut Row) {
+        let u = Units::of::<V>();
+        u.put_vector(row, format_args!("{}_F", self.name), u.force, self.force);
+        row.put(format_args!("{}_wetted", self.name), u.wetted, self.wetted());
+    }
+
+    /// The faces (segments or triangles) and the nodal `contact_force`.
+    fn frame(&self) -> FieldFrame {
+        let s = &self.surface;
+        let line = <V::Face as Face<V>>::NV == 2;
+        let cells = s
+            .faces
+            .iter()
+            .map(|f| f.map(|k| k as usize))
+            .map(|[a, b, c]| if line { CellNodes::Line([a, b]) } else { CellNodes::Quad([a, b, c, c]) })
+            .collect();
+        let xyz = |v: &[V]| v.iter().map(|p| p.to_xyz()).collect::<Vec<_>>();
+        FieldFrame {
+            points: xyz(&s.nodes),
+            cells,
+            point_fields: vec![("contact_force", xyz(&s.node_force))],
+            cell_fields: Vec::new(),
+        }
+    }
+
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
     }
 }
 

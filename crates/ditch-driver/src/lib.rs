@@ -1,23 +1,28 @@
-//! The scene and its time loop: a fluid, rigid walls and bodies, and finite-element
-//! parts ([`FePart`], any `ditch_fe::Structure`) acting on it through penalty contact
-//! or a tied interface ([`Interface`]), gauges, all on one explicit clock.
+//! The scene and its time loop: a fluid and the parts that meet it through their faces
+//! (walls and bodies [`RigidBody`], finite-element structures [`FePart`], or any other
+//! [`Part`]), conditions on the fluid's domain ([`DomainCondition`]: periodic and
+//! translating axes, damping zones) and history probes ([`Probe`]: gauges, the fluid's
+//! totals), all on one explicit clock.
 //!
-//! A step: predict the full-step fluid state, refresh neighbours, apply the
-//! density filter when due, compute fluid rates, add contact forces on both
-//! sides, take dt = min(fluid CFL and force limits, contact limit, the
-//! structures' element limits, dt_max), advance the leap-frog, the bodies and
-//! the structures, then check the state. A scene pays only for the parts it
-//! has: no body, no contact search; no FE part, no structure. A structure steps
-//! with the scene's dt unless its part is subcycled ([`FePart::subcycle`]): then
-//! it takes its own stable steps within the scene's, with the contact evaluated
-//! at each (the particles moved on at their velocities) and the mean force on the
-//! particles handed to the fluid, so it no longer sets the scene's dt.
+//! A step: predict the full-step fluid state, refresh neighbours, apply the density
+//! filter when due, compute fluid rates; each part couples with the water (penalty
+//! contact or ties: forces on both sides) and offers the step it allows; dt = min(fluid
+//! CFL and force limits, the parts' limits, the contact's, dt_max); each part takes the
+//! step (a subcycled FE part takes its own stable steps within it, the contact
+//! evaluated at each, [`FePart::subcycle`]), the fluid takes it with the parts' forces,
+//! the domain conditions act, then the state is checked. A scene pays only for what it
+//! has: no part, no contact search; no condition, no wrap.
 //!
-//! Not for: reading case files or writing output (ditch-io); observers see the
-//! scene after each step through [`Observer`].
+//! The scene knows its parts only through [`Part`], with dynamic dispatch once per part
+//! and step; the loops over particles inside (contact, rates) are static. Histories are
+//! built from what the parts and probes say ([`Scene::record`] fills a [`Row`] with each
+//! column's name, unit and value together), frames from [`Part::frame`].
+//!
+//! Not for: reading case files or writing output (ditch-case, ditch-io); observers see
+//! the scene after each step through [`Observer`].
 //!
 //! ```
-//! use ditch_driver::{Scene, RigidBody};
+//! use ditch_driver::{RigidBody, Row, Scene};
 //! use ditch_kernels::{Tait, Wendland};
 //! use ditch_math::DVec2;
 //! use ditch_particles::Particles;
@@ -29,18 +34,28 @@
 //!     parts.push(x, DVec2::ZERO, 1000.0, 0.1, 1.3 * dx);
 //! }
 //! let fluid = Fluid::<_, Wendland, _>::new(parts, Tait::water(20.0), FluidParams::default(), DVec2::new(0.0, -9.81), vec![]);
-//! let floor = RigidBody::polyline("floor", &[DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0)], DVec2::ZERO);
-//! let mut scene = Scene::new(fluid, vec![floor], Default::default(), dx);
+//! let mut scene = Scene::new(fluid, Default::default(), dx);
+//! scene.add_part(Box::new(RigidBody::polyline("floor", &[DVec2::new(-1.0, 0.0), DVec2::new(1.0, 0.0)], DVec2::ZERO)));
 //! for _ in 0..20 {
 //!     scene.step().unwrap();
 //! }
-//! assert!(scene.bodies[0].force.y < 0.0); // the water pushes the floor down
+//! let floor: &RigidBody<DVec2> = scene.part(0).unwrap();
+//! assert!(floor.force.y < 0.0); // the water pushes the floor down
+//! let mut row = Row::with_header();
+//! scene.record(&mut row);
+//! assert_eq!(row.header().unwrap()[2].0, "floor_Fx");
 //! ```
 
 mod body;
+mod domain;
+mod fe_part;
 mod part;
+mod probe;
 mod scene;
 
 pub use body::RigidBody;
-pub use part::{FePart, Interface, Probe};
-pub use scene::{Follow, Gauge, Observer, RunError, Scene, SceneError};
+pub use domain::{DomainCondition, Follow};
+pub use fe_part::{FePart, FeProbe, Interface};
+pub use part::{Coupling, DT_LIMITS, Limit, Part, PartError, Scratch, StepChoice, Water};
+pub use probe::{FluidTotals, Gauge, Probe, Row, Units};
+pub use scene::{Exchange, Observer, RunError, Scene, SceneError};

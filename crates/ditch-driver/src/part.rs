@@ -1,289 +1,146 @@
-//! Deformable (or rigid) FE parts in the scene: a [`Structure`] whose outer faces are
-//! contact masters, synchronised with it every step. A part meets the water through
-//! sliding penalty contact ([`Interface::Contact`]) or, for elastic-fluid solids that
-//! carry on the water beyond the particles, through a tied interface ([`Interface::Tied`]).
+//! What a scene part is: anything with state on the scene's clock that meets the water
+//! through a contact surface ([`Part`]), and what it sees of a step ([`Coupling`]).
 
-use ditch_contact::{Contact, MasterSurface, Slaves, TiedContact, TiedParams};
-use ditch_fe::{FeError, Structure};
+use std::any::Any;
+
+use ditch_contact::{Contact, MasterSurface, Slaves};
+use ditch_fe::FieldFrame;
 use ditch_math::Vector;
-use serde::Deserialize;
 
-/// A structure on the scene's clock. Its facets become contact faces (a 3D quad as two
-/// triangles), its nodes are the surface's nodes one to one, and the contact's nodal
-/// reactions become its external forces.
-pub struct FePart<V: Vector> {
-    /// Name, used in history headers.
-    pub name: String,
-    /// The finite-element model.
-    pub structure: Box<dyn Structure<V = V> + Send + Sync>,
-    /// Its facets as a contact master surface (nodes = the structure's nodes).
-    pub surface: MasterSurface<V>,
-    /// Contact force of the fluid on the part at the last step [N] (per unit width in 2D).
-    pub force: V,
-    /// Impulse of the contact on the part since the start [N s].
-    pub impulse: V,
-    /// Impulse of the same contact on the fluid since the start [N s].
-    pub fluid_impulse: V,
-    /// Work of the contact forces on the part since the start [J].
-    pub work: f64,
-    /// Work of the same contact on the fluid since the start [J]; `-(work + fluid_work)`
-    /// is the energy the penalty layer stored or dissipated.
-    pub fluid_work: f64,
-    /// Safety factor on the structure's stable step.
-    pub safety: f64,
-    /// Recorded points.
-    pub probes: Vec<Probe>,
-    /// How the part meets the water (set before [`crate::Scene::add_part`]).
-    pub interface: Interface,
-    /// Subcycling (sliding contact only): within each scene step the structure takes as
-    /// many steps of its own stable size as fit, the contact evaluated at each of them
-    /// with the particles moved on at their velocities, instead of setting the scene's
-    /// step ([`FePart::subcycle_step`]). A tied part must not be subcycled: its step
-    /// panics (the case check refuses it with the field named).
-    pub subcycle: bool,
-    loaded: Vec<u32>,
-    // the tied contact of an `Interface::Tied` part, made by the scene, and the lumped
-    // mass of each node for its stable step
-    tied: Option<Tied<V>>,
-}
+use crate::probe::Row;
 
-/// How an FE part meets the water (as a case file states it, too).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
-pub enum Interface {
-    /// Sliding penalty contact of the scene ([`ditch_contact::Contact`]): the water pushes
-    /// on the faces and leaves them freely.
-    #[default]
+/// What can set a step's size, in the order of [`crate::Scene::dt_limits`].
+pub const DT_LIMITS: [&str; 5] = ["fluid CFL/force", "tied contact", "structure", "contact", "dt_max"];
+
+/// The limit that set a step, named by [`DT_LIMITS`] in this order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limit {
+    /// The fluid's CFL and force criteria.
+    Fluid,
+    /// A tied interface's springs.
+    Tied,
+    /// A structure's elements.
+    Structure,
+    /// The sliding contact's springs.
     Contact,
-    /// Tied contact ([`ditch_contact::TiedContact`]): the particles within `distance` [m] of
-    /// the faces at the first step are held to them in tension and compression, so the
-    /// part's elastic-fluid elements carry on the water below the particles (Groenenboom
-    /// & Siemann 2015, section 2.2). A tie thickness of 0 becomes the scene's contact
-    /// thickness. Faces must stay where the water is contiguous: a tied part has no
-    /// sliding contact.
-    Tied {
-        /// Tie numerics (default: those of [`TiedParams::default`]).
-        #[serde(default)]
-        params: TiedParams,
-        /// Reach of the ties at the first step [m].
-        distance: f64,
-    },
+    /// The scene's largest step.
+    DtMax,
 }
 
-struct Tied<V> {
-    contact: TiedContact<V>,
-    distance: f64,
-    node_mass: Vec<f64>,
-    started: bool,
+impl Limit {
+    /// Its name in [`DT_LIMITS`].
+    pub fn name(self) -> &'static str {
+        DT_LIMITS[self as usize]
+    }
 }
 
-/// A recorded point of a part: its nearest node (displacement) and the nearest element
-/// (gauge strains at the outer and inner surfaces), chosen in the initial configuration.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Probe {
-    /// Name, used in history headers.
-    pub name: String,
-    /// Node id.
-    pub node: usize,
-    /// Element id (a cell of `Structure::fields`).
-    pub element: usize,
+/// The step being chosen: the smallest size offered so far and what offered it (the
+/// first of equal offers keeps it).
+#[derive(Clone, Copy, Debug)]
+pub struct StepChoice {
+    /// The step [s].
+    pub dt: f64,
+    /// What set it.
+    pub by: Limit,
 }
 
-/// Contact faces of a structure's facets: a 2D segment `[a, b]` as `[a, b, a]`, a 3D
-/// quad `[a, b, c, d]` as triangles `[a, b, c]`, `[a, c, d]` (one if `c == d`), each
-/// with the facet's half thickness.
-fn faces_of<V: Vector>(facets: &[Vec<usize>], half: &[f64]) -> (Vec<[u32; 3]>, Vec<f64>) {
-    let (mut faces, mut ht) = (Vec::new(), Vec::new());
-    for (f, &h) in facets.iter().zip(half) {
-        let n: Vec<u32> = f.iter().map(|&i| i as u32).collect();
-        if V::DIM == 2 {
-            faces.push([n[0], n[1], n[0]]);
-            ht.push(h);
-        } else {
-            faces.push([n[0], n[1], n[2]]);
-            ht.push(h);
-            if n.len() == 4 && n[3] != n[2] {
-                faces.push([n[0], n[2], n[3]]);
-                ht.push(h);
-            }
+impl StepChoice {
+    /// A choice that starts at `dt`, set by `by`.
+    pub fn new(dt: f64, by: Limit) -> Self {
+        Self { dt, by }
+    }
+
+    /// Take `dt` if it is smaller than the step chosen so far.
+    pub fn offer(&mut self, dt: f64, by: Limit) {
+        if dt < self.dt {
+            (self.dt, self.by) = (dt, by);
         }
     }
-    (faces, ht)
 }
 
-impl<V: Vector> FePart<V> {
-    /// A part from a built structure.
-    pub fn new(name: &str, structure: Box<dyn Structure<V = V> + Send + Sync>) -> Self {
-        let facets = structure.surface();
-        let (faces, half) = faces_of::<V>(&facets, &structure.surface_half_thickness());
-        let nodes = (0..structure.n_nodes()).map(|i| structure.node_position(i)).collect();
-        let mut loaded: Vec<u32> = faces.iter().flatten().copied().collect();
-        loaded.sort_unstable();
-        loaded.dedup();
-        let mut part = Self {
-            name: name.into(),
-            structure,
-            surface: MasterSurface::new(nodes, faces).with_half_thickness(half),
-            force: V::ZERO,
-            impulse: V::ZERO,
-            fluid_impulse: V::ZERO,
-            work: 0.0,
-            fluid_work: 0.0,
-            safety: 0.9,
-            probes: Vec::new(),
-            interface: Interface::Contact,
-            subcycle: false,
-            loaded,
-            tied: None,
-        };
-        part.sync();
-        part
-    }
+/// The fluid particles as a part sees them: the contact's slaves and their stable ids.
+#[derive(Clone, Copy)]
+pub struct Water<'a, V> {
+    /// Positions, velocities and masses of the fluid particles (ghosts excluded).
+    pub slaves: Slaves<'a, V>,
+    /// Stable particle ids, for ties that must survive a re-sort.
+    pub ids: &'a [u32],
+}
 
-    /// Record the point nearest `x`: its node and element.
-    pub fn add_probe(&mut self, name: &str, x: V) {
-        let node = self.nearest_node(x);
-        let s = &self.structure;
-        let d2 = |p: V| (p - x).norm2();
-        let fr = s.fields();
-        let centre = |c: &ditch_fe::CellNodes| {
-            let ids: &[usize] = match c {
-                ditch_fe::CellNodes::Line(n) => n,
-                ditch_fe::CellNodes::Quad(n) => n,
-                ditch_fe::CellNodes::Hex(n) => n,
-            };
-            ids.iter().fold(V::ZERO, |a, &i| a + s.node_position(i)) / ids.len() as f64
-        };
-        let element =
-            (0..fr.cells.len()).min_by(|&a, &b| d2(centre(&fr.cells[a])).total_cmp(&d2(centre(&fr.cells[b]))));
-        self.probes.push(Probe { name: name.into(), node, element: element.unwrap_or(0) });
-    }
+/// Scratch a part may use within a step (kept by the scene, so nothing is allocated
+/// in the time loop).
+#[derive(Default)]
+pub struct Scratch<V> {
+    /// One vector per particle.
+    pub pos: Vec<V>,
+    /// One vector per particle.
+    pub force: Vec<V>,
+}
 
-    /// The node nearest `x` now.
-    pub fn nearest_node(&self, x: V) -> usize {
-        let s = &self.structure;
-        let d2 = |i: &usize| (s.node_position(*i) - x).norm2();
-        (0..s.n_nodes()).min_by(|a, b| d2(a).total_cmp(&d2(b))).unwrap_or(0)
-    }
+/// One part's share of a step: the water, the scene's sliding contact (its search grid
+/// and hits are shared by all parts), and the part's own force on each particle
+/// (zeroed by the scene before [`Part::couple`], added to the fluid's after [`Part::step`]).
+pub struct Coupling<'a, V: Vector> {
+    /// The fluid particles.
+    pub water: Water<'a, V>,
+    /// The scene's sliding penalty contact.
+    pub contact: &'a mut Contact<V>,
+    /// This part's force on each fluid particle [N] (per unit width in 2D).
+    pub force: &'a mut [V],
+    /// Scratch for the step.
+    pub scratch: &'a mut Scratch<V>,
+}
 
-    /// Copy the structure's positions and velocities into the contact surface.
-    pub fn sync(&mut self) {
-        for &i in &self.loaded {
-            let i = i as usize;
-            self.surface.nodes[i] = self.structure.node_position(i);
-            self.surface.node_vel[i] = self.structure.node_velocity(i);
-        }
-    }
+/// Why a part stopped the run.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum PartError {
+    /// An FE structure's own diagnosis (an element inverted, its step below its floor).
+    #[error(transparent)]
+    Fe(#[from] ditch_fe::FeError),
+    /// A part of another kind and its diagnosis.
+    #[error("{0}")]
+    Other(String),
+}
 
-    /// Make the tied contact of an [`Interface::Tied`] part, with sound speed `c_ref` and
-    /// `thickness` for a tie thickness left at 0 (the scene does this when it adds the part).
-    pub(crate) fn make_ties(&mut self, c_ref: f64, thickness: f64) {
-        let Interface::Tied { mut params, distance } = self.interface else {
-            self.tied = None;
-            return;
-        };
-        if params.thickness <= 0.0 {
-            params.thickness = thickness;
-        }
-        let node_mass = (0..self.structure.n_nodes()).map(|i| self.structure.node_mass(i)).collect();
-        self.tied = Some(Tied { contact: TiedContact::new(params, c_ref), distance, node_mass, started: false });
+/// A part of the scene: a wall, a body, a structure; anything on the scene's clock that
+/// meets the water through a contact surface. The scene drives every part the same way
+/// and builds histories and frames from what the parts say of themselves, so a new kind
+/// of part is one implementation of this trait and one [`crate::Scene::add_part`].
+///
+/// Per step, with the fluid's rates of the step known: [`Part::couple`] (forces between
+/// the part and the water at the start of the step, the step sizes the part allows),
+/// then, once the step `dt` is chosen, [`Part::step`] (before the fluid moves, so that a
+/// subcycled part can still hand the water the force of its substeps).
+pub trait Part<V: Vector>: Any + Send + Sync {
+    /// Name, used in history headers and frame files.
+    fn name(&self) -> &str;
+    /// The faces the water meets (their nodes carry the contact forces of the last step).
+    fn surface(&self) -> &MasterSurface<V>;
+    /// Forces between the part and the water at the start of the step: those on the
+    /// particles added into `c.force`, the reactions on the part's faces; offer the step
+    /// sizes the part allows to `choice`.
+    fn couple(&mut self, c: &mut Coupling<'_, V>, choice: &mut StepChoice);
+    /// Take the scene's step `dt`.
+    fn step(&mut self, dt: f64, c: &mut Coupling<'_, V>) -> Result<(), PartError>;
+    /// Displacement of node `node` of the surface since the start [m].
+    fn node_displacement(&self, node: usize) -> V;
+    /// The node of the surface nearest `x` now.
+    fn nearest_node(&self, x: V) -> usize {
+        let s = self.surface();
+        let d2 = |i: &usize| (s.nodes[*i] - x).norm2();
+        (0..s.nodes.len()).min_by(|a, b| d2(a).total_cmp(&d2(b))).unwrap_or(0)
     }
-
-    /// The tied contact's forces on the particles into `force` and on the faces into the
-    /// surface (tying the particles within reach at the first call); returns its stable
-    /// step, or `None` for a part in sliding contact.
-    pub(crate) fn apply_ties(&mut self, slaves: Slaves<'_, V>, ids: &[u32], force: &mut [V]) -> Option<f64> {
-        let t = self.tied.as_mut()?;
-        if !t.started {
-            t.contact.tie(slaves, ids, &self.surface, t.distance);
-            t.started = true;
-        }
-        t.contact.apply(slaves, ids, &mut self.surface, force);
-        Some(t.contact.stable_dt().min(t.contact.stable_dt_nodes(&t.node_mass)))
+    /// What a flush pressure transducer of size `window` at `x` reads on the part, if it
+    /// can say (`None`: gauges interpolate the fluid instead).
+    fn contact_pressure(&self, _x: V, _window: f64) -> Option<f64> {
+        None
     }
-
-    /// One scene step `dt` of a subcycled part: `m` structure steps h = dt / m of at most
-    /// its stable step. Before each, the contact is evaluated on `slaves` moved on to
-    /// x + v tau (tau = k h, the fluid's velocities held over the scene step) and the faces
-    /// where the structure is; the structure steps under it, and `force` receives the
-    /// forces on the particles averaged over the scene step, so the impulse the water
-    /// gets is exactly minus the structure's. `pos` and `step_force` are scratch.
-    pub(crate) fn subcycle_step(
-        &mut self,
-        contact: &mut Contact<V>,
-        slaves: Slaves<'_, V>,
-        dt: f64,
-        force: &mut [V],
-        pos: &mut Vec<V>,
-        step_force: &mut Vec<V>,
-    ) -> Result<(), FeError> {
-        assert!(self.tied.is_none(), "part {}: subcycling needs sliding contact", self.name);
-        let m = (dt / self.stable_dt()).ceil().max(1.0);
-        let h = dt / m;
-        let n = slaves.pos.len();
-        step_force.resize(n, V::ZERO);
-        let mut total = V::ZERO;
-        for k in 0..m as u64 {
-            let moved = if k == 0 {
-                slaves
-            } else {
-                let tau = k as f64 * h;
-                pos.clear();
-                pos.extend(slaves.pos.iter().zip(slaves.vel).map(|(&x, &v)| x + v * tau));
-                Slaves { pos, ..slaves }
-            };
-            step_force.fill(V::ZERO);
-            contact.apply(moved, &mut self.surface, step_force);
-            for (f, &fk) in force.iter_mut().zip(step_force.iter()) {
-                *f += fk * (h / dt);
-            }
-            self.load();
-            total += self.force;
-            self.advance(h)?;
-        }
-        // `advance` booked each step's impulse; `force` is the scene step's mean
-        self.force = total / m;
-        Ok(())
-    }
-
-    /// Number of particles tied to the part (0 in sliding contact).
-    pub fn n_tied(&self) -> usize {
-        self.tied.as_ref().map_or(0, |t| t.contact.n_tied())
-    }
-
-    /// Hand the contact's nodal reactions to the structure as its external forces.
-    pub fn load(&mut self) {
-        self.structure.clear_forces();
-        let mut total = V::ZERO;
-        for &i in &self.loaded {
-            let f = self.surface.node_force[i as usize];
-            total += f;
-            self.structure.add_node_force(i as usize, f);
-        }
-        self.force = total;
-    }
-
-    /// Linear momentum of the structure, sum of m v over its nodes [N s].
-    pub fn momentum(&self) -> V {
-        let s = &self.structure;
-        (0..s.n_nodes()).fold(V::ZERO, |p, i| p + s.node_velocity(i) * s.node_mass(i))
-    }
-
-    /// The stable step of the structure with the safety factor.
-    pub fn stable_dt(&self) -> f64 {
-        self.safety * self.structure.stable_dt()
-    }
-
-    /// Advance the structure by `dt` and book the contact's work on it, central
-    /// differences: W += F(n) . (v(n-1/2) + v(n+1/2)) / 2 dt (the surface still holds v(n-1/2)).
-    pub fn advance(&mut self, dt: f64) -> Result<(), FeError> {
-        self.structure.step(dt)?;
-        for &i in &self.loaded {
-            let i = i as usize;
-            let v = (self.surface.node_vel[i] + self.structure.node_velocity(i)) * 0.5;
-            self.work += self.surface.node_force[i].dot(v) * dt;
-        }
-        self.impulse += self.force * dt;
-        self.sync();
-        Ok(())
-    }
+    /// The part's history columns: name, unit and value of each, together.
+    fn record(&self, row: &mut Row);
+    /// Mesh and fields for a frame.
+    fn frame(&self) -> FieldFrame;
+    /// The part as `Any`, to reach its own type ([`crate::Scene::part`]).
+    fn as_any(&self) -> &dyn Any;
+    /// The same, mutably.
+    fn as_any_mut(&mut self) -> &mut dyn Any;
 }

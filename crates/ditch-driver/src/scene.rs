@@ -1,13 +1,15 @@
-//! The scene: fluid, bodies, contact and gauges on one clock.
+//! The scene: the fluid, its parts, the conditions on its domain and its probes, on
+//! one clock.
 
 use ditch_contact::{Contact, ContactParams, Slaves};
-use ditch_domain::Domain;
 use ditch_kernels::{Kernel, Tait};
 use ditch_math::Vector;
 use ditch_sph::{Fluid, FluidError};
 
-use crate::body::RigidBody;
-use crate::part::FePart;
+use crate::domain::{DomainCondition, Follow};
+use crate::fe_part::FePart;
+use crate::part::{Coupling, DT_LIMITS, Limit, Part, PartError, Scratch, StepChoice, Water};
+use crate::probe::{Probe, Row, Units};
 
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
@@ -15,17 +17,17 @@ pub enum SceneError {
     /// The fluid went wrong (which particle, where, what).
     #[error(transparent)]
     Fluid(#[from] FluidError),
-    /// A structure went wrong (an element inverted, its step fell below its floor).
+    /// A part went wrong (an element inverted, its step fell below its floor).
     #[error("part `{part}` at step {step}, t = {t:.6} s: {error}")]
-    Structure {
+    Part {
         /// Part name.
         part: String,
         /// Step number.
         step: u64,
         /// Time.
         t: f64,
-        /// The structure's diagnosis.
-        error: ditch_fe::FeError,
+        /// The part's diagnosis.
+        error: PartError,
     },
     /// The stable step fell below the floor.
     #[error("time step {dt:.3e} s fell below the floor {floor:.3e} s at step {step}, t = {t:.6} s (limited by {by})")]
@@ -43,69 +45,35 @@ pub enum SceneError {
     },
 }
 
-/// A pressure gauge at a point, fixed or riding on a body. It interpolates the
-/// fluid pressure (Shepard) at its point; a body gauge with a `window` > 0 reads
-/// instead the contact pressure on the body's surface over that face size (see
-/// [`RigidBody::contact_pressure`]).
-#[derive(Clone, Debug)]
-pub struct Gauge<V> {
-    /// Name, used in history headers.
-    pub name: String,
-    /// Position [m].
-    pub point: V,
-    /// Body the gauge rides on.
-    pub body: Option<usize>,
-    /// Or the FE part and node it rides on (it moves with the node).
-    pub part: Option<(usize, usize)>,
-    /// Face size of a contact-pressure body gauge [m] (diameter in 3D); 0 interpolates.
-    pub window: f64,
-}
-
-/// A reference whose displacement the translating periodic faces follow.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Follow {
-    /// A rigid body.
-    Body(usize),
-    /// A node of an FE part.
-    Node {
-        /// Part index.
-        part: usize,
-        /// Node id.
-        node: usize,
-    },
-}
-
 /// Sees the scene after every step (output, histories, validation probes).
 pub trait Observer<V: Vector, K: Kernel> {
+    /// Why the observer stops a run (an output that cannot be written, say).
+    type Error: std::error::Error;
     /// Called after each completed step; an error stops the run.
-    fn after_step(&mut self, scene: &Scene<V, K>) -> Result<(), String>;
+    fn after_step(&mut self, scene: &Scene<V, K>) -> Result<(), Self::Error>;
 }
 
-/// What can set a step's size, in the order of [`Scene::dt_limits`].
-pub const DT_LIMITS: [&str; 5] = ["fluid CFL/force", "tied contact", "structure", "contact", "dt_max"];
-
-/// The limit that set a step, named by [`DT_LIMITS`] in this order.
-#[derive(Clone, Copy)]
-enum Limit {
-    Fluid,
-    Tied,
-    Structure,
-    Contact,
-    DtMax,
+/// What the contact of one part gave the water since the start, summed over the
+/// particles: the scene's own account, beside the part's of what it received.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Exchange<V> {
+    /// Impulse of the part's contact forces on the fluid [N s].
+    pub impulse: V,
+    /// Their work on the fluid, central differences as on the structures [J];
+    /// `-(work on the part + this)` is what the penalty layer stored or dissipated.
+    pub work: f64,
 }
 
-/// Fluid, rigid bodies and their contact.
+/// The fluid and its parts on one clock.
 pub struct Scene<V: Vector, K: Kernel> {
     /// The water.
     pub fluid: Fluid<V, K, Tait>,
-    /// Walls and bodies made of faces.
-    pub bodies: Vec<RigidBody<V>>,
-    /// Finite-element parts, in contact with the fluid through their outer faces.
-    pub parts: Vec<FePart<V>>,
-    /// Pressure gauges.
-    pub gauges: Vec<Gauge<V>>,
-    /// Periodic axes and damping zones of the fluid domain.
-    pub domain: Option<Domain<V>>,
+    /// Walls, bodies and structures, in contact with the fluid through their faces.
+    pub parts: Vec<Box<dyn Part<V>>>,
+    /// History probes of the whole scene (gauges, the fluid's totals).
+    pub probes: Vec<Box<dyn Probe<V, K>>>,
+    /// Conditions on the fluid's domain (periodic axes, damping zones).
+    pub conditions: Vec<Box<dyn DomainCondition<V>>>,
     /// What the translating periodic faces follow.
     pub follow: Option<Follow>,
     /// Time [s].
@@ -120,28 +88,27 @@ pub struct Scene<V: Vector, K: Kernel> {
     pub dt_floor: f64,
     contact: Contact<V>,
     slave_force: Vec<V>,
-    // the contact force of each FE part on the fluid (for its work and impulse)
+    // the contact force of each part on the fluid, and what it gave the fluid so far
     part_force: Vec<Vec<V>>,
+    exchange: Vec<Exchange<V>>,
     // steps whose size each of DT_LIMITS set
     dt_by: [u64; DT_LIMITS.len()],
-    // scratch of subcycled parts: predicted particle positions and one step's contact forces
-    sub_pos: Vec<V>,
-    sub_force: Vec<V>,
+    scratch: Scratch<V>,
 }
 
 impl<V: Vector, K: Kernel> Scene<V, K> {
-    /// A scene; a contact thickness of 0 becomes half the particle spacing `dx`.
-    pub fn new(fluid: Fluid<V, K, Tait>, bodies: Vec<RigidBody<V>>, mut contact: ContactParams, dx: f64) -> Self {
+    /// A scene of `fluid` alone; a contact thickness of 0 becomes half the particle
+    /// spacing `dx`.
+    pub fn new(fluid: Fluid<V, K, Tait>, mut contact: ContactParams, dx: f64) -> Self {
         if contact.thickness <= 0.0 {
             contact.thickness = 0.5 * dx;
         }
         let c0 = fluid.eos.c0;
         Self {
             fluid,
-            bodies,
             parts: Vec::new(),
-            gauges: Vec::new(),
-            domain: None,
+            probes: Vec::new(),
+            conditions: Vec::new(),
             follow: None,
             t: 0.0,
             step: 0,
@@ -151,18 +118,45 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             contact: Contact::new(contact, c0),
             slave_force: Vec::new(),
             part_force: Vec::new(),
+            exchange: Vec::new(),
             dt_by: [0; DT_LIMITS.len()],
-            sub_pos: Vec::new(),
-            sub_force: Vec::new(),
+            scratch: Scratch::default(),
         }
+    }
+
+    /// Add a part of any kind; returns its index.
+    pub fn add_part(&mut self, part: Box<dyn Part<V>>) -> usize {
+        self.parts.push(part);
+        self.exchange.push(Exchange::default());
+        self.parts.len() - 1
     }
 
     /// Add an FE part; it feels the scene's gravity from now on. A tied part
     /// ([`crate::Interface::Tied`]) ties the particles within reach at the next step.
-    pub fn add_part(&mut self, mut part: FePart<V>) {
+    pub fn add_fe_part(&mut self, mut part: FePart<V>) -> usize {
         part.structure.set_gravity(self.fluid.gravity);
         part.make_ties(self.fluid.eos.c0, self.contact.params.thickness);
-        self.parts.push(part);
+        self.add_part(Box::new(part))
+    }
+
+    /// Part `k` as its own type, if it is one.
+    pub fn part<P: Part<V>>(&self, k: usize) -> Option<&P> {
+        self.parts.get(k)?.as_any().downcast_ref()
+    }
+
+    /// Part `k` as its own type, mutably, if it is one.
+    pub fn part_mut<P: Part<V>>(&mut self, k: usize) -> Option<&mut P> {
+        self.parts.get_mut(k)?.as_any_mut().downcast_mut()
+    }
+
+    /// The part called `name`, if there is one.
+    pub fn part_index(&self, name: &str) -> Option<usize> {
+        self.parts.iter().position(|p| p.name() == name)
+    }
+
+    /// What part `k`'s contact gave the fluid so far.
+    pub fn exchange(&self, k: usize) -> Exchange<V> {
+        self.exchange[k]
     }
 
     /// The contact numerics in use.
@@ -172,113 +166,109 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
 
     /// One explicit step; returns its size.
     pub fn step(&mut self) -> Result<f64, SceneError> {
-        let f = &mut self.fluid;
-        f.predict();
-        f.refresh_neighbours(false);
-        f.filter(self.t, self.step);
-        f.compute_rates();
-        let mut dt = f.stable_dt();
-        let mut by = Limit::Fluid;
-        let coupled = !self.bodies.is_empty() || !self.parts.is_empty();
-        let n = f.parts.n_fluid;
-        if coupled {
-            self.slave_force.clear();
-            self.slave_force.resize(n, V::ZERO);
-            self.part_force.resize_with(self.parts.len(), Vec::new);
-            let p = &f.parts;
-            let slaves = Slaves { pos: &p.pos[..n], vel: &p.vel_n[..n], mass: &p.mass[..n] };
-            for b in &mut self.bodies {
-                self.contact.apply(slaves, &mut b.surface, &mut self.slave_force);
-                b.force = b.surface.total_force();
-            }
-            for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
-                pf.clear();
-                pf.resize(n, V::ZERO);
-                if part.subcycle {
-                    continue; // its contact is evaluated within its own steps, below
-                }
-                match part.apply_ties(slaves, &p.id[..n], pf) {
-                    Some(dt_tie) if dt_tie < dt => (dt, by) = (dt_tie, Limit::Tied),
-                    Some(_) => {}
-                    None => self.contact.apply(slaves, &mut part.surface, pf),
-                }
-                part.load();
-                let dp = part.stable_dt();
-                if dp < dt {
-                    (dt, by) = (dp, Limit::Structure);
-                }
-            }
-            let dc = self.contact.stable_dt();
-            if dc < dt {
-                (dt, by) = (dc, Limit::Contact);
-            }
-        }
-        if self.dt_max < dt {
-            (dt, by) = (self.dt_max, Limit::DtMax);
-        }
+        let choice = self.choose_step(None);
+        let dt = choice.dt;
         // NaN fails both tests: a non-finite step stops the run too.
         if dt.is_nan() || dt < self.dt_floor || dt <= 0.0 {
-            return Err(SceneError::TimeStep {
-                dt,
-                floor: self.dt_floor,
-                step: self.step,
-                t: self.t,
-                by: DT_LIMITS[by as usize],
-            });
+            let (floor, step, t, by) = (self.dt_floor, self.step, self.t, choice.by.name());
+            return Err(SceneError::TimeStep { dt, floor, step, t, by });
         }
-        let (step, t) = (self.step, self.t);
-        if coupled {
-            let p = &f.parts;
-            let slaves = Slaves { pos: &p.pos[..n], vel: &p.vel_n[..n], mass: &p.mass[..n] };
-            for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
-                if part.subcycle {
-                    part.subcycle_step(&mut self.contact, slaves, dt, pf, &mut self.sub_pos, &mut self.sub_force)
-                        .map_err(|error| SceneError::Structure { part: part.name.clone(), step, t, error })?;
-                }
-                for (s, &fi) in self.slave_force.iter_mut().zip(pf.iter()) {
-                    *s += fi;
-                }
-            }
-            let p = &mut f.parts;
-            for i in 0..n {
-                p.acc[i] += self.slave_force[i] / p.mass[i];
-            }
+        if !self.parts.is_empty() {
+            self.step_parts(dt)?;
         }
-        // the contact's work on the fluid, central differences as on the structures
-        let power = |pf: &[V], vel: &[V]| pf.iter().zip(vel).fold(0.0, |w, (fi, vi)| w + fi.dot(*vi));
-        for (part, pf) in self.parts.iter_mut().zip(&self.part_force) {
-            part.fluid_work += 0.5 * dt * power(pf, &f.parts.vel);
-        }
-        f.advance(dt);
-        for b in &mut self.bodies {
-            b.advance(dt);
-        }
-        for (part, pf) in self.parts.iter_mut().zip(&self.part_force) {
-            if !part.subcycle {
-                part.advance(dt).map_err(|error| SceneError::Structure { part: part.name.clone(), step, t, error })?;
-            }
-            part.fluid_work += 0.5 * dt * power(pf, &f.parts.vel);
-            part.fluid_impulse += pf.iter().fold(V::ZERO, |a, &fi| a + fi) * dt;
-        }
-        if let Some(d) = &mut self.domain {
-            if let Some(follow) = self.follow {
-                let axis = d.periodic.iter().find(|a| a.translating).map_or(0, |a| a.axis);
-                let u = match follow {
-                    Follow::Body(b) => self.bodies[b].displacement,
-                    Follow::Node { part, node } => self.parts[part].structure.node_displacement(node),
-                };
-                d.translate(u[axis] - d.shift());
-            }
-            d.apply(&mut f.parts, dt);
+        self.advance_fluid(dt);
+        let f = &mut self.fluid;
+        let follow = self.follow.map(|w| self.parts[w.part].node_displacement(w.node));
+        for c in &mut self.conditions {
+            c.apply(&mut f.parts, dt, follow);
         }
         // last: it may re-sort the particles, which the contact bookkeeping above indexes
         f.regularize(self.step + 1);
         self.t += dt;
         self.step += 1;
         self.dt = dt;
-        self.dt_by[by as usize] += 1;
+        self.dt_by[choice.by as usize] += 1;
         self.fluid.check(self.step)?;
         Ok(dt)
+    }
+
+    /// The fluid's rates of the step and every part's contact, and the step they allow;
+    /// with `speed`, the fluid's limit as if the water moved that fast.
+    fn choose_step(&mut self, speed: Option<f64>) -> StepChoice {
+        let f = &mut self.fluid;
+        f.predict();
+        f.refresh_neighbours(false);
+        f.filter(self.t, self.step);
+        f.compute_rates();
+        let dt = speed.map_or_else(|| f.stable_dt(), |v| f.stable_dt_at_speed(v));
+        let mut choice = StepChoice::new(dt, Limit::Fluid);
+        if !self.parts.is_empty() {
+            self.couple(&mut choice);
+        }
+        choice.offer(self.dt_max, Limit::DtMax);
+        choice
+    }
+
+    /// The step the scene would take now were the water moving at `speed` [m/s], and
+    /// what would set it, from the same code as [`Scene::step`]: an estimate of a run's
+    /// cost. It evaluates the rates and the contact of a step (ties are made) and takes
+    /// no step.
+    pub fn estimate_step(&mut self, speed: f64) -> StepChoice {
+        self.choose_step(Some(speed))
+    }
+
+    /// Every part's contact at the start of the step, and the step sizes they allow.
+    fn couple(&mut self, choice: &mut StepChoice) {
+        let p = &self.fluid.parts;
+        let n = p.n_fluid;
+        self.part_force.resize_with(self.parts.len(), Vec::new);
+        let slaves = Slaves { pos: &p.pos[..n], vel: &p.vel_n[..n], mass: &p.mass[..n] };
+        let water = Water { slaves, ids: &p.id[..n] };
+        for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
+            pf.clear();
+            pf.resize(n, V::ZERO);
+            let c = &mut Coupling { water, contact: &mut self.contact, force: pf, scratch: &mut self.scratch };
+            part.couple(c, choice);
+        }
+        choice.offer(self.contact.stable_dt(), Limit::Contact);
+    }
+
+    /// Every part's step `dt`, then their forces on the fluid's accelerations.
+    fn step_parts(&mut self, dt: f64) -> Result<(), SceneError> {
+        let (step, t) = (self.step, self.t);
+        let p = &self.fluid.parts;
+        let n = p.n_fluid;
+        let slaves = Slaves { pos: &p.pos[..n], vel: &p.vel_n[..n], mass: &p.mass[..n] };
+        let water = Water { slaves, ids: &p.id[..n] };
+        self.slave_force.clear();
+        self.slave_force.resize(n, V::ZERO);
+        for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
+            let c = &mut Coupling { water, contact: &mut self.contact, force: pf, scratch: &mut self.scratch };
+            part.step(dt, c).map_err(|error| SceneError::Part { part: part.name().into(), step, t, error })?;
+            for (s, &fi) in self.slave_force.iter_mut().zip(pf.iter()) {
+                *s += fi;
+            }
+        }
+        let p = &mut self.fluid.parts;
+        for i in 0..n {
+            p.acc[i] += self.slave_force[i] / p.mass[i];
+        }
+        Ok(())
+    }
+
+    /// The fluid's leap-frog step, with what each part's contact gave it: the work by
+    /// central differences over the step, the impulse.
+    fn advance_fluid(&mut self, dt: f64) {
+        let power = |pf: &[V], vel: &[V]| pf.iter().zip(vel).fold(0.0, |w, (fi, vi)| w + fi.dot(*vi));
+        let f = &mut self.fluid;
+        for (ex, pf) in self.exchange.iter_mut().zip(&self.part_force) {
+            ex.work += 0.5 * dt * power(pf, &f.parts.vel);
+        }
+        f.advance(dt);
+        for (ex, pf) in self.exchange.iter_mut().zip(&self.part_force) {
+            ex.work += 0.5 * dt * power(pf, &f.parts.vel);
+            ex.impulse += pf.iter().fold(V::ZERO, |a, &fi| a + fi) * dt;
+        }
     }
 
     /// Steps whose size each of [`DT_LIMITS`] set, in that order: what to refine or
@@ -288,7 +278,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
     }
 
     /// Step until `t_end`, calling the observer after each step.
-    pub fn run(&mut self, t_end: f64, obs: &mut impl Observer<V, K>) -> Result<(), RunError> {
+    pub fn run<O: Observer<V, K>>(&mut self, t_end: f64, obs: &mut O) -> Result<(), RunError<O::Error>> {
         while self.t < t_end {
             self.step()?;
             obs.after_step(self).map_err(RunError::Observer)?;
@@ -296,34 +286,35 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         Ok(())
     }
 
-    /// Current position of gauge `k`.
-    pub fn gauge_point(&self, k: usize) -> V {
-        let g = &self.gauges[k];
-        match (g.body, g.part) {
-            (Some(b), _) => g.point + self.bodies[b].displacement,
-            (None, Some((p, n))) => g.point + self.parts[p].structure.node_displacement(n),
-            (None, None) => g.point,
+    /// Every history column of the scene now: `t`, `dt`, then each part's own columns
+    /// and what its contact gave the fluid (`{name}_fluid_impulse_{axis}`,
+    /// `{name}_fluid_work`), the domain conditions', then the probes'.
+    pub fn record(&self, row: &mut Row) {
+        let u = Units::of::<V>();
+        row.put(format_args!("t"), "s", self.t);
+        row.put(format_args!("dt"), "s", self.dt);
+        for (part, ex) in self.parts.iter().zip(&self.exchange) {
+            part.record(row);
+            let n = part.name();
+            u.put_vector(row, format_args!("{n}_fluid_impulse_"), u.impulse, ex.impulse);
+            row.put(format_args!("{n}_fluid_work"), u.energy, ex.work);
         }
-    }
-
-    /// Pressure at gauge `k`: the Shepard-interpolated fluid pressure at its point
-    /// (0 where dry), or the contact pressure on its body when it has a window.
-    pub fn gauge_pressure(&self, k: usize) -> f64 {
-        let g = &self.gauges[k];
-        match g.body {
-            Some(b) if g.window > 0.0 => self.bodies[b].contact_pressure(self.gauge_point(k), g.window),
-            _ => self.fluid.sample(self.gauge_point(k), 0.1).map_or(0.0, |s| s.p),
+        for c in &self.conditions {
+            c.record(row);
+        }
+        for p in &self.probes {
+            p.record(self, row);
         }
     }
 }
 
 /// A run stopped by the physics or by its observer.
 #[derive(Debug, thiserror::Error)]
-pub enum RunError {
+pub enum RunError<E: std::error::Error> {
     /// The scene went wrong.
     #[error(transparent)]
     Scene(#[from] SceneError),
     /// The observer (output) failed.
     #[error("output: {0}")]
-    Observer(String),
+    Observer(#[source] E),
 }

@@ -20,7 +20,19 @@ fn scene(v: f64, c0: f64) -> Scene<DVec2, Wendland> {
     let planes = vec![MirrorPlane { axis: 1, position: 0.0, side: 1.0 }];
     let fluid = Fluid::new(parts, Tait::water(c0), FluidParams::default(), DVec2::new(0.0, -9.81), planes);
     let plate = [DVec2::new(0.15, 0.1), DVec2::new(0.05, 0.1)];
-    Scene::new(fluid, vec![RigidBody::polyline("plate", &plate, DVec2::new(0.0, -v))], Default::default(), dx)
+    let mut s = Scene::new(fluid, Default::default(), dx);
+    s.add_part(Box::new(RigidBody::polyline("plate", &plate, DVec2::new(0.0, -v))));
+    s
+}
+
+/// Part 0 of `s` as a rigid body.
+fn body(s: &Scene<DVec2, Wendland>) -> &RigidBody<DVec2> {
+    s.part(0).expect("part 0 is a rigid body")
+}
+
+/// Part `k` of `s` as an FE part.
+fn fe(s: &Scene<DVec2, Wendland>, k: usize) -> &FePart<DVec2> {
+    s.part(k).expect("an FE part")
 }
 
 #[test]
@@ -31,7 +43,7 @@ fn contact_scene_is_bit_identical_on_1_and_2_threads() {
             let mut forces = Vec::new();
             for _ in 0..300 {
                 s.step().unwrap();
-                forces.push(s.bodies[0].force.y.to_bits());
+                forces.push(body(&s).force.y.to_bits());
             }
             let bits: Vec<u64> = s.fluid.parts.pos.iter().flat_map(|x| [x.x.to_bits(), x.y.to_bits()]).collect();
             (bits, forces)
@@ -53,7 +65,7 @@ fn a_blow_up_names_the_particle_and_the_step() {
             assert!(msg.starts_with("particle ") && msg.contains(" at step "), "{msg}");
         }
         SceneError::TimeStep { .. } => {}
-        SceneError::Structure { .. } => panic!("no structure in this scene"),
+        SceneError::Part { .. } => panic!("no structure in this scene"),
     }
 }
 
@@ -72,7 +84,7 @@ fn a_time_step_below_the_floor_stops_the_run() {
 fn contact_pressure_is_force_over_tributary_length() {
     let mut s = scene(0.0, 40.0);
     s.step().unwrap();
-    let plate = &mut s.bodies[0];
+    let plate: &mut RigidBody<DVec2> = s.part_mut(0).unwrap();
     plate.surface.node_force = vec![DVec2::new(0.0, -3.0), DVec2::new(0.0, -1.0)];
     // The plate's face normal points down, to the water; water pushing it carries a +z force
     // on its nodes. These nodes carry -z forces, a pull: the pressure is negative.
@@ -103,8 +115,8 @@ fn al_strip(vz: f64) -> Frame2d {
 /// The pool of `scene` with the strip falling onto it at 2 m/s.
 fn strip_scene() -> Scene<DVec2, Wendland> {
     let mut s = scene(0.0, 40.0);
-    s.bodies.clear();
-    s.add_part(FePart::new("strip", Box::new(al_strip(-2.0))));
+    s.parts.clear();
+    s.add_fe_part(FePart::new("strip", Box::new(al_strip(-2.0))));
     s
 }
 
@@ -122,15 +134,15 @@ fn coupling_is_deterministic_and_exchanges_momentum(subcycle: bool) {
     let run = |threads| {
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
             let mut s = strip_scene();
-            s.parts[0].subcycle = subcycle;
+            s.part_mut::<FePart<DVec2>>(0).unwrap().subcycle = subcycle;
             let mut forces = Vec::new();
             for _ in 0..400 {
                 s.step().unwrap();
-                forces.push(s.parts[0].force.y.to_bits());
+                forces.push(fe(&s, 0).force.y.to_bits());
             }
-            let p = &s.parts[0];
+            let p = fe(&s, 0);
             assert!(p.impulse.y > 0.0, "the water pushes the strip up");
-            assert!((p.impulse + p.fluid_impulse).length() <= 1e-12 * p.impulse.length());
+            assert!((p.impulse + s.exchange(0).impulse).length() <= 1e-12 * p.impulse.length());
             let e = p.structure.energies();
             let de = e.kinetic - e.initial_kinetic + e.internal + e.hourglass - e.external_work;
             assert!(de.abs() < 1e-4 * e.initial_kinetic, "the strip's energy balance: {de}");
@@ -162,9 +174,9 @@ fn a_structure_error_names_the_part_and_the_step() {
     b.add_line(DVec2::new(0.05, 0.3), DVec2::new(0.15, 0.3), 4, sec);
     let mut f = b.build().unwrap();
     f.set_dt_floor(1.0);
-    s.add_part(FePart::new("bar", Box::new(f)));
+    s.add_fe_part(FePart::new("bar", Box::new(f)));
     let e = s.step().unwrap_err();
-    assert!(matches!(e, SceneError::Structure { ref part, step: 0, .. } if part == "bar"), "{e}");
+    assert!(matches!(e, SceneError::Part { ref part, step: 0, .. } if part == "bar"), "{e}");
     assert!(e.to_string().starts_with("part `bar` at step 0"), "{e}");
 }
 
@@ -176,21 +188,104 @@ fn a_tied_part_pulls_its_particles_and_exchanges_momentum() {
     let run = |threads| {
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
             let mut s = scene(0.0, 40.0);
-            s.bodies.clear();
+            s.parts.clear();
             let mut part = FePart::new("lid", Box::new(al_strip(0.5)));
             part.interface = Interface::Tied { params: TiedParams::default(), distance: 0.01 };
-            s.add_part(part);
+            s.add_fe_part(part);
             let mut forces = Vec::new();
             for _ in 0..200 {
                 s.step().unwrap();
-                forces.push(s.parts[0].force.y.to_bits());
+                forces.push(fe(&s, 0).force.y.to_bits());
             }
-            let p = &s.parts[0];
+            let p = fe(&s, 0);
             assert!(p.n_tied() > 0);
             assert!(p.impulse.y < 0.0, "the tied water holds the strip back: {}", p.impulse.y);
-            assert!((p.impulse + p.fluid_impulse).length() <= 1e-12 * p.impulse.length());
+            assert!((p.impulse + s.exchange(0).impulse).length() <= 1e-12 * p.impulse.length());
             forces
         })
     };
     assert_eq!(run(1), run(2));
+}
+
+/// A new kind of part, written outside the driver: a flat piston face that oscillates
+/// vertically, w(t) = a sin(omega t), and records the load the water puts on it and its
+/// stroke. Nothing of the
+/// scene changes to take it: its own `Part` implementation and one `add_part`.
+struct Piston {
+    face: ditch_contact::MasterSurface<DVec2>,
+    amplitude: f64,
+    omega: f64,
+    t: f64,
+    load: f64,
+}
+
+impl ditch_driver::Part<DVec2> for Piston {
+    fn name(&self) -> &str {
+        "piston"
+    }
+    fn surface(&self) -> &ditch_contact::MasterSurface<DVec2> {
+        &self.face
+    }
+    fn couple(&mut self, c: &mut ditch_driver::Coupling<'_, DVec2>, _choice: &mut ditch_driver::StepChoice) {
+        c.contact.apply(c.water.slaves, &mut self.face, c.force);
+        self.load = -self.face.total_force().y;
+    }
+    fn step(&mut self, dt: f64, _c: &mut ditch_driver::Coupling<'_, DVec2>) -> Result<(), ditch_driver::PartError> {
+        let w = |t: f64| self.amplitude * (self.omega * t).sin();
+        let (dz, v) = (w(self.t + dt) - w(self.t), self.amplitude * self.omega * (self.omega * (self.t + dt)).cos());
+        self.face.nodes.iter_mut().for_each(|x| x.y += dz);
+        self.face.node_vel.iter_mut().for_each(|u| u.y = v);
+        self.t += dt;
+        Ok(())
+    }
+    fn node_displacement(&self, _node: usize) -> DVec2 {
+        DVec2::new(0.0, self.amplitude * (self.omega * self.t).sin())
+    }
+    fn record(&self, row: &mut ditch_driver::Row) {
+        row.put(format_args!("piston_load"), "N/m", self.load);
+        row.put(format_args!("piston_stroke"), "m", self.node_displacement(0).y);
+    }
+    fn frame(&self) -> ditch_fe::FieldFrame {
+        ditch_fe::FieldFrame {
+            points: self.face.nodes.iter().map(|x| [x.x, 0.0, x.y]).collect(),
+            cells: vec![ditch_fe::CellNodes::Line([0, 1])],
+            ..Default::default()
+        }
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+    fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+        self
+    }
+}
+
+/// The piston under the pool lifts the water; its columns join the
+/// scene's history with the other parts' and probes', names and values together.
+#[test]
+fn a_new_kind_of_part_needs_only_its_trait_and_one_registration() {
+    let mut s = scene(0.0, 40.0);
+    s.parts.clear();
+    // a face at the floor under the whole pool, normal up (to the left of its direction)
+    let face = ditch_contact::MasterSurface::new(vec![DVec2::new(-0.05, 0.0), DVec2::new(0.25, 0.0)], vec![[0, 1, 0]]);
+    s.add_part(Box::new(Piston { face, amplitude: 0.002, omega: 200.0, t: 0.0, load: 0.0 }));
+    s.probes.push(Box::new(ditch_driver::FluidTotals));
+    let mut header = ditch_driver::Row::with_header();
+    s.record(&mut header);
+    let names: Vec<&str> = header.header().unwrap().iter().map(|c| c.0.as_str()).collect();
+    assert_eq!(&names[..4], ["t", "dt", "piston_load", "piston_stroke"]);
+    assert!(names.contains(&"piston_fluid_impulse_z") && names.contains(&"z_max"), "{names:?}");
+    let mut row = ditch_driver::Row::values_only();
+    let mut load = 0.0f64;
+    for _ in 0..300 {
+        s.step().unwrap();
+        row.clear();
+        s.record(&mut row);
+        assert_eq!(row.values().len(), names.len());
+        load = load.max(row.values()[2]);
+    }
+    // raised off the mirrored floor, the piston carries the pool: 0.2 x 0.1 m of water
+    let weight = 1000.0 * 9.81 * 0.2 * 0.1;
+    assert!(load > 0.5 * weight, "load {load} against the weight {weight}");
+    assert_eq!(s.parts[0].frame().cells.len(), 1);
 }

@@ -164,7 +164,7 @@ impl Model {
         }
         for h in 0..nh {
             cells.push(CellNodes::Hex(self.hex_nodes(h)));
-            f[10].1[ns + h] = crate::Structure::cell_pressure(self, ns + h);
+            f[10].1[ns + h] = crate::Output::cell_pressure(self, ns + h);
         }
         for b in 0..nb {
             cells.push(CellNodes::Line(self.beam_nodes_of(b)));

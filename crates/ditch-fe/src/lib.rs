@@ -3,7 +3,8 @@
 //! What it is for: thin aluminium and steel structures hit by water, on the same
 //! explicit clock as a leap-frog fluid. It stands alone (no SPH inside): a driver
 //! adds external nodal forces (contact) each step and reads node positions and
-//! velocities back, through [`Structure`] or the concrete types.
+//! velocities back, through [`Structure`] (stepping [`Dynamics`], [`ContactFaces`] and
+//! [`Output`]) or the concrete types.
 //!
 //! * [`Model`] (3D, nodes with 6 DOF: velocity and angular velocity, lumped mass and
 //!   scaled rotary inertia): Belytschko-Tsay 4-node shells and 3-node shells
@@ -36,13 +37,13 @@
 //! computes the internal forces at x(n+1); one integrator serves both dimensions.
 //! Serial loops with a fixed order: results do not depend on the thread count.
 //!
-//! Contact facets ([`Structure::surface`], [`Structure::surface_half_thickness`]):
+//! Contact facets ([`ContactFaces::surface`], [`ContactFaces::surface_half_thickness`]):
 //! shells, 2D beams and plate strips are mid-surfaces with their half thickness
 //! (two-sided); hex faces and rigid-body facets are one-sided outer faces (half
 //! thickness 0, normal out of the solid).
 //!
 //! ```
-//! use ditch_fe::{mesh::PlateMesh, dof, Structure};
+//! use ditch_fe::{mesh::PlateMesh, dof, ContactFaces};
 //! use ditch_math::DVec3;
 //! // 4 x 4 aluminium plate, 1 m x 1 m, 2 mm, clamped edges, a point load at the centre
 //! let mesh = PlateMesh { nx: 4, ny: 4, lx: 1.0, ly: 1.0, ..Default::default() };
@@ -90,4 +91,4 @@ pub use frame2d::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder, RigidBody2dS
 pub use material::{Hardening, Material, MaterialModel};
 pub use model::{Energies, Model, ModelBuilder, ShellSection, dof};
 pub use shell::Hourglass;
-pub use structure::Structure;
+pub use structure::{ContactFaces, Dynamics, Output, Structure};

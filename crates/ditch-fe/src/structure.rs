@@ -1,5 +1,6 @@
-//! The common face of the 2D and 3D structures for a driver and a contact: nodes,
-//! external forces, the step, energies and outer surfaces as plain geometry.
+//! The common face of the 2D and 3D structures for a driver, in three small traits:
+//! [`Dynamics`] (nodes, external forces, the step, energies), [`ContactFaces`] (outer
+//! surfaces as node ids) and [`Output`] (frames, gauges); [`Structure`] is all three.
 
 use ditch_math::{DVec2, DVec3, Segment, Vector};
 
@@ -8,11 +9,12 @@ use crate::fields::FieldFrame;
 use crate::frame2d::Frame2d;
 use crate::model::{Energies, Model};
 
-/// A structure on the explicit clock, generic over the dimension (`DVec2` (x, z) or `DVec3`).
+/// A structure on the explicit clock, generic over the dimension (`DVec2` (x, z) or
+/// `DVec3`): its nodes, the external forces on them, the step and the energies.
 ///
-/// Per step: [`Structure::clear_forces`], [`Structure::add_node_force`] for the contact
-/// forces, then [`Structure::step`] with `dt <= safety * stable_dt()`.
-pub trait Structure {
+/// Per step: [`Dynamics::clear_forces`], [`Dynamics::add_node_force`] for the contact
+/// forces, then [`Dynamics::step`] with `dt <= safety * stable_dt()`.
+pub trait Dynamics {
     /// Vector type of the positions.
     type V: Vector;
     /// Node count.
@@ -23,10 +25,15 @@ pub trait Structure {
     fn node_velocity(&self, i: usize) -> Self::V;
     /// Lumped mass of node i.
     fn node_mass(&self, i: usize) -> f64;
+    /// Displacement of node i from its initial position.
+    fn node_displacement(&self, i: usize) -> Self::V;
     /// Zero the external forces.
     fn clear_forces(&mut self);
     /// Add an external force to node i.
     fn add_node_force(&mut self, i: usize, f: Self::V);
+    /// Uniform acceleration of gravity (m/s^2): a body force m g on every node and
+    /// rigid body, counted in the external work.
+    fn set_gravity(&mut self, g: Self::V);
     /// Smallest element stable step (no safety factor).
     fn stable_dt(&self) -> f64;
     /// Advance by dt.
@@ -35,10 +42,14 @@ pub trait Structure {
     fn energies(&self) -> Energies;
     /// Simulated time.
     fn time(&self) -> f64;
+}
+
+/// The outer faces of a structure a contact pushes on, as node ids.
+pub trait ContactFaces {
     /// Outer surface for contact: node ids of each facet (2 for a segment in 2D; 4 for a
     /// quad in 3D, a triangle repeats its last node).
     fn surface(&self) -> Vec<Vec<usize>>;
-    /// Half thickness of each facet of [`Structure::surface`], same order.
+    /// Half thickness of each facet of [`ContactFaces::surface`], same order.
     ///
     /// `h > 0`: the facet is a mid-surface (a shell, a 2D beam or plate strip: half the
     /// shell thickness or section depth); its material lies on both sides, so a contact
@@ -47,23 +58,28 @@ pub trait Structure {
     /// segment [`Segment::normal`] (to the left of a -> b), for a quad
     /// `(x3 - x1) x (x4 - x2)` (counter-clockwise seen from outside).
     fn surface_half_thickness(&self) -> Vec<f64>;
-    /// Uniform acceleration of gravity (m/s^2): a body force m g on every node and
-    /// rigid body, counted in the external work.
-    fn set_gravity(&mut self, g: Self::V);
-    /// Displacement of node i from its initial position.
-    fn node_displacement(&self, i: usize) -> Self::V;
+}
+
+/// What a structure shows of itself: frames and gauges.
+pub trait Output {
     /// Mesh and results for output ([`FieldFrame`]).
     fn fields(&self) -> FieldFrame;
     /// What strain gauges bonded on the outer and inner surfaces of element `cell` (a cell
-    /// of [`Structure::fields`]) read along its first axis (the beam axis in 2D, the
+    /// of [`Output::fields`]) read along its first axis (the beam axis in 2D, the
     /// element frame's x in 3D); 0 for cells without surfaces (hexes, rigid facets).
     fn gauge_strains(&self, cell: usize) -> [f64; 2];
-    /// Mean pressure -tr(sigma)/3 of solid element `cell` (a cell of [`Structure::fields`]):
+    /// Mean pressure -tr(sigma)/3 of solid element `cell` (a cell of [`Output::fields`]):
     /// what a pressure transducer in an elastic-fluid block reads; 0 for other cells.
     fn cell_pressure(&self, cell: usize) -> f64;
 }
 
-impl Structure for Model {
+/// A whole structure for a driver: stepping, contact faces and output, as one trait
+/// object (`Box<dyn Structure<V = DVec3>>`).
+pub trait Structure: Dynamics + ContactFaces + Output {}
+
+impl<T: Dynamics + ContactFaces + Output> Structure for T {}
+
+impl Dynamics for Model {
     type V = DVec3;
     fn n_nodes(&self) -> usize {
         Model::n_nodes(self)
@@ -77,11 +93,17 @@ impl Structure for Model {
     fn node_mass(&self, i: usize) -> f64 {
         self.mass(i)
     }
+    fn node_displacement(&self, i: usize) -> DVec3 {
+        self.displacement(i)
+    }
     fn clear_forces(&mut self) {
         Model::clear_forces(self)
     }
     fn add_node_force(&mut self, i: usize, f: DVec3) {
         self.add_force(i, f)
+    }
+    fn set_gravity(&mut self, g: DVec3) {
+        Model::set_gravity(self, g)
     }
     fn stable_dt(&self) -> f64 {
         Model::stable_dt(self)
@@ -95,18 +117,18 @@ impl Structure for Model {
     fn time(&self) -> f64 {
         Model::time(self)
     }
+}
+
+impl ContactFaces for Model {
     fn surface(&self) -> Vec<Vec<usize>> {
         self.outer_faces().into_iter().map(|f| f.to_vec()).collect()
     }
     fn surface_half_thickness(&self) -> Vec<f64> {
         self.outer_faces_half_thickness()
     }
-    fn set_gravity(&mut self, g: DVec3) {
-        Model::set_gravity(self, g)
-    }
-    fn node_displacement(&self, i: usize) -> DVec3 {
-        self.displacement(i)
-    }
+}
+
+impl Output for Model {
     fn fields(&self) -> FieldFrame {
         Model::fields(self)
     }
@@ -129,7 +151,7 @@ impl Structure for Model {
     }
 }
 
-impl Structure for Frame2d {
+impl Dynamics for Frame2d {
     type V = DVec2;
     fn n_nodes(&self) -> usize {
         Frame2d::n_nodes(self)
@@ -143,11 +165,17 @@ impl Structure for Frame2d {
     fn node_mass(&self, i: usize) -> f64 {
         self.mass(i)
     }
+    fn node_displacement(&self, i: usize) -> DVec2 {
+        self.displacement(i)
+    }
     fn clear_forces(&mut self) {
         Frame2d::clear_forces(self)
     }
     fn add_node_force(&mut self, i: usize, f: DVec2) {
         self.add_force(i, f)
+    }
+    fn set_gravity(&mut self, g: DVec2) {
+        Frame2d::set_gravity(self, g)
     }
     fn stable_dt(&self) -> f64 {
         Frame2d::stable_dt(self)
@@ -161,18 +189,18 @@ impl Structure for Frame2d {
     fn time(&self) -> f64 {
         Frame2d::time(self)
     }
+}
+
+impl ContactFaces for Frame2d {
     fn surface(&self) -> Vec<Vec<usize>> {
         self.segments().into_iter().map(|s| s.to_vec()).collect()
     }
     fn surface_half_thickness(&self) -> Vec<f64> {
         self.segments_half_thickness()
     }
-    fn set_gravity(&mut self, g: DVec2) {
-        Frame2d::set_gravity(self, g)
-    }
-    fn node_displacement(&self, i: usize) -> DVec2 {
-        self.displacement(i)
-    }
+}
+
+impl Output for Frame2d {
     fn fields(&self) -> FieldFrame {
         Frame2d::fields(self)
     }

@@ -3,7 +3,7 @@
 //! thickness 0) and the Structure trait's surface.
 
 use ditch_fe::mesh::{PlateMesh, RigidBoxMesh, RigidRectangleMesh};
-use ditch_fe::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder, Model, ModelBuilder, Structure, dof2};
+use ditch_fe::{BeamKind, BeamSection2d, ContactFaces, Frame2d, Frame2dBuilder, Model, ModelBuilder, dof2};
 use ditch_math::{DVec2, DVec3, Segment};
 
 const G: f64 = -9.81;
@@ -31,7 +31,7 @@ fn free_rigid_rectangle_falls_at_g_2d() {
     assert!((f.rigid_body_inertia(0) / (3.0 * (0.36 + 0.04) / 12.0) - 1.0).abs() < 1e-12);
     let total: f64 = ids.iter().map(|&n| f.mass(n)).sum();
     assert!((total - 3.0).abs() < 1e-12, "node masses are shares of the body's: {total}");
-    Structure::set_gravity(&mut f, DVec2::new(0.0, G));
+    ditch_fe::Dynamics::set_gravity(&mut f, DVec2::new(0.0, G));
     let (c0, dt, n) = (f.rigid_body_centre(0), 1e-3, 500);
     for _ in 0..n {
         f.clear_forces();
@@ -197,7 +197,7 @@ fn free_rigid_box_falls_at_g_3d() {
     assert!((c0 - DVec3::new(0.2, 0.3, 1.1)).length() < 1e-15);
     let total: f64 = ids.iter().map(|&n| m.mass(n)).sum();
     assert!((total - 4.0).abs() < 1e-12 && (m.total_mass() - 4.0).abs() < 1e-12);
-    Structure::set_gravity(&mut m, DVec3::new(0.0, 0.0, G));
+    ditch_fe::Dynamics::set_gravity(&mut m, DVec3::new(0.0, 0.0, G));
     let dt = 1e-3;
     for _ in 0..500 {
         m.clear_forces();
@@ -258,7 +258,7 @@ fn rigid_box_faces_point_outwards_3d() {
     let mut b = PlateMesh { nx: 2, ny: 2, ..Default::default() }.builder(0.01, 3, "steel").unwrap();
     RigidBoxMesh { origin: [0.0, 0.0, 2.0], ..Default::default() }.add_to(&mut b).unwrap();
     let m = b.build().unwrap();
-    let h = Structure::surface_half_thickness(&m);
+    let h = ContactFaces::surface_half_thickness(&m);
     assert_eq!((h.len(), m.surface().len()), (4 + 96, 4 + 96));
     assert!(h[..4].iter().all(|&x| x == 0.005) && h[4..].iter().all(|&x| x == 0.0));
     // a facet must use nodes of its body

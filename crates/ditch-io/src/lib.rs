@@ -1,11 +1,13 @@
-//! Output of the ditch SPH-FE solver: VTU frames, PVD time series, CSV
-//! histories and PNG plots, in a run folder.
+//! The file formats of the ditch SPH-FE solver: VTU frames, PVD time series,
+//! CSV histories and PNG plots, in a run folder.
 //!
 //! For: writing what a run produces in formats ParaView, spreadsheets and
-//! people read, and reading CSV histories and reference data back.
-//! Not for: knowing particles, elements or the solver: every function takes
-//! plain data (`[f64; 3]` points, named `f64` slices), so this crate depends on
-//! `ditch-math` alone and the driver maps its parts onto it.
+//! people read, and reading CSV histories and reference data back; usable by
+//! any program that has points, meshes and time series to write.
+//! Not for: knowing particles, elements, case files or the solver: every
+//! function takes plain data (`[f64; 3]` points, named `f64` slices), so this
+//! crate depends on `ditch-math` alone; the application crate (`ditch-case`)
+//! maps the scene's parts onto it.
 //!
 //! - [`vtu`]: point clouds (vertex cells) and meshes (lines, triangles, quads)
 //!   with named scalar, vector and integer arrays, as VTK XML `.vtu`.
@@ -53,16 +55,11 @@
 //! # Ok::<(), ditch_io::Error>(())
 //! ```
 
-pub mod build;
-pub mod case;
 pub mod error;
-pub mod fill;
 pub mod history;
 pub mod output;
 pub mod plot;
 pub mod pvd;
-pub mod run;
-pub mod structure;
 pub mod vtu;
 
 mod atomic;

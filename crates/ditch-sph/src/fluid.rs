@@ -303,16 +303,28 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
     /// cfl_force sqrt(h / |a|), minimised over the fluid particles.
     pub fn stable_dt(&self) -> f64 {
         let p = &self.parts;
-        let (cfl, cf) = (self.params.cfl, self.params.cfl_force);
         (0..p.n_fluid)
             .into_par_iter()
-            .map(|i| {
-                let h = p.h[i];
-                let a = p.acc[i].norm();
-                let dt_c = cfl * h / (p.c[i] + p.vel_n[i].norm());
-                if a > 0.0 { dt_c.min(cf * (h / a).sqrt()) } else { dt_c }
-            })
+            .map(|i| self.particle_dt(i, p.vel_n[i].norm()))
             .reduce(|| f64::INFINITY, f64::min)
+    }
+
+    /// [`Fluid::stable_dt`] as it will be once the water moves at `speed` [m/s] (a
+    /// particle moving faster keeps its own speed): an estimate of a run's step.
+    pub fn stable_dt_at_speed(&self, speed: f64) -> f64 {
+        let p = &self.parts;
+        let dt = |i: usize| self.particle_dt(i, p.vel_n[i].norm().max(speed));
+        (0..p.n_fluid).into_par_iter().map(dt).reduce(|| f64::INFINITY, f64::min)
+    }
+
+    /// The stable step of particle `i` moving at `speed`.
+    fn particle_dt(&self, i: usize, speed: f64) -> f64 {
+        let p = &self.parts;
+        let (cfl, cf) = (self.params.cfl, self.params.cfl_force);
+        let h = p.h[i];
+        let a = p.acc[i].norm();
+        let dt_c = cfl * h / (p.c[i] + speed);
+        if a > 0.0 { dt_c.min(cf * (h / a).sqrt()) } else { dt_c }
     }
 
     /// The lowest density continuity may reach: the EOS cut-off density with

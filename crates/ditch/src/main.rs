@@ -10,11 +10,11 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use ditch_case::estimate::estimate;
+use ditch_case::{Case, RunOptions, run_case};
 use ditch_io::OutputDir;
-use ditch_io::case::Case;
 use ditch_io::history::read_csv;
 use ditch_io::plot::{Series, plot_series};
-use ditch_io::run::{RunOptions, run_case};
 
 #[derive(Parser)]
 #[command(name = "ditch", version, about = "SPH-FE solver for violent water impact")]
@@ -96,26 +96,15 @@ fn free_folder(base: &Path) -> PathBuf {
     p
 }
 
-/// Particles, dt and steps without running: the count of the blocks' lattices and the
-/// fills (as the filler counts them) and the CFL step at c0.
-fn estimate(case: &Case) -> Result<(usize, f64, f64), String> {
-    let n = ditch_io::fill::case_particles(case)?;
-    let dt = case.fluid.cfl * case.h_factor * case.dx / (case.water.c0 * 1.05);
-    Ok((n, dt, case.t_end / dt))
-}
-
 fn check(path: &Path) -> Result<(), String> {
     let case = Case::load(path).map_err(|e| e.to_string())?;
-    let (n, dt, steps) = estimate(&case)?;
-    // Measured on this project's 2-core reference machine: about 3 MIPPS in 2D, 1 in 3D.
-    let mipps = if case.dim == 2 { 3.0 } else { 1.0 };
-    let bytes = n as f64 * (if case.dim == 2 { 400.0 } else { 900.0 });
+    let e = estimate(&case).map_err(|e| e.to_string())?;
     println!("{}: valid {}D case", path.display(), case.dim);
-    println!("  particles      {n}");
-    println!("  dt (estimate)  {dt:.3e} s (CFL {} at c0 = {} m/s)", case.fluid.cfl, case.water.c0);
-    println!("  steps          {steps:.0} to t_end = {} s", case.t_end);
-    println!("  memory         {:.0} MB (estimate)", bytes / 1e6);
-    println!("  run time       {:.0} s (estimate at {mipps} MIPPS)", n as f64 * steps / (mipps * 1e6));
+    println!("  particles      {}", e.particles);
+    println!("  dt (estimate)  {:.3e} s, set by {} (the water at up to {:.1} m/s)", e.dt, e.limit, e.speed);
+    println!("  steps          {:.0} to t_end = {} s", e.steps, case.t_end);
+    println!("  memory         {:.0} MB (estimate)", e.memory / 1e6);
+    println!("  run time       {:.0} s (estimate at {} MIPPS)", e.run_s, e.mipps);
     Ok(())
 }
 
@@ -125,7 +114,7 @@ fn fill(path: &Path, out: &Path) -> Result<(), String> {
         return Err(format!("{}: the case has no `fills`", path.display()));
     }
     let dir = OutputDir::create(out, false).map_err(|e| e.to_string())?;
-    for (k, q) in ditch_io::fill::fill_case(&case, &dir)?.iter().enumerate() {
+    for (k, q) in ditch_case::fill::fill_case(&case, &dir).map_err(|e| e.to_string())?.iter().enumerate() {
         println!(
             "fill {k}: {} particles, colour RMS {:.4} (interior {:.4}), volume error {:.1e}, min distance {:.2} local dx",
             q.particles, q.colour_rms, q.colour_rms_interior, q.volume_error, q.min_distance
@@ -141,10 +130,9 @@ fn run(path: &Path, out: &Path, threads: Option<usize>, force: bool) -> Result<(
         rayon::ThreadPoolBuilder::new().num_threads(t).build_global().map_err(|e| e.to_string())?;
     }
     let dir = OutputDir::create(out, force).map_err(|e| e.to_string())?;
-    let (n, _, steps) = estimate(&case)?;
-    eprintln!("ditch: {} ({n} particles, about {steps:.0} steps) -> {}", path.display(), out.display());
+    eprintln!("ditch: {} -> {}", path.display(), out.display());
     let opts = RunOptions { out: Some(dir.clone()), progress: true, ..Default::default() };
-    let outcome = run_case(&case, opts)?;
+    let outcome = run_case(&case, opts).map_err(|e| e.to_string())?;
     let t = outcome.column("t").unwrap_or_default();
     let mut plots = Vec::new();
     for (name, unit) in outcome.columns.iter().filter(|(n, _)| n.ends_with("_Fz") || n.ends_with("_p")) {

@@ -395,13 +395,17 @@ fn check_prints_the_estimates_and_writes_nothing() {
     assert!(out.starts_with("case.ron: valid 2D case"), "{out}");
     // 20 x 10 particles.
     assert_eq!(field("particles"), "200", "{out}");
-    // dt = cfl h / (1.05 c0) = 0.25 * 0.015 / 21 (h = 1.5 dx by default).
+    // dt = cfl h / (c + v) = 0.25 * 0.015 / (20.139 + 1.981) (h = 1.5 dx by default): the
+    // sound speed of the deepest particle (Tait, 0.095 m down) and the speed the water
+    // is taken to reach, the front of the column 2 sqrt(g H) with H = 0.1 m
     let dt = field("dt (estimate)");
     let dt_val: f64 = dt.split_whitespace().next().unwrap().parse().unwrap();
-    assert!((dt_val - 0.25 * 0.015 / 21.0).abs() < 1e-7, "{out}");
-    assert!(dt.contains(" s "), "{out}");
-    // t_end / dt = 28.
-    assert!(field("steps").starts_with("28 "), "{out}");
+    let expected = 0.25 * 0.015 / (20.139 + 2.0 * (9.81f64 * 0.1).sqrt());
+    assert!((dt_val / expected - 1.0).abs() < 1e-3, "{out}");
+    assert!(dt.contains(" s, set by fluid CFL/force"), "{out}");
+    // t_end / dt
+    let steps: f64 = field("steps").split_whitespace().next().unwrap().parse().unwrap();
+    assert!((steps - 0.005 / dt_val).abs() <= 0.51, "{out}");
     assert!(field("memory").contains("MB"), "{out}");
     let rt = field("run time");
     assert!(rt.contains(" s ") && rt.contains("estimate"), "{out}");

@@ -1,24 +1,23 @@
 //! The multilevel_search cases (issue 4): the multi-level Verlet build on a
 //! two-scale cloud (radius ratio 4) against a uniform cloud of as many pairs
 //! and against a single grid sized by the largest radius. Parameters in
-//! `cases/NAME.ron`; reference and limits in `validation/NAME/README.md`.
+//! `cases/NAME.ron`; limits in `validation/NAME/limits.ron` (the two timing figures
+//! gate `cargo xtask bench` only), the reasoning in its README.
 
-use std::path::Path;
 use std::time::Instant;
 
+use anyhow::{Context, bail};
 use ditch_math::{DVec2, DVec3, Vector};
 use ditch_neighbours::{VerletSearch, apply_permutation};
 use serde::Deserialize;
 
-use crate::report::{CaseRow, Metric};
+use crate::report::CaseRow;
+use crate::suite::{Ctx, Output};
 
 /// The benchmarks' clouds.
-#[path = "../../crates/ditch-neighbours/benches/support/clouds.rs"]
+#[path = "../../../crates/ditch-neighbours/benches/support/clouds.rs"]
 mod clouds;
 use clouds::two_scale;
-
-/// Names of the search cases.
-pub const NAMES: &[&str] = &["multilevel_search_2d", "multilevel_search_3d"];
 
 /// A case file: lattice blocks (counts per axis, spacing 1 for fine and
 /// uniform, `ratio` for coarse), each point jittered by up to ±0.2 spacing
@@ -40,24 +39,15 @@ struct Spec {
     reps: usize,
 }
 
-/// Run a search case; `None` when `case` is not one.
-pub fn run(case: &str, root: &Path) -> Option<Result<CaseRow, String>> {
-    if !NAMES.contains(&case) {
-        return None;
-    }
-    let path = root.join("cases").join(format!("{case}.ron"));
-    let spec: Spec = match std::fs::read_to_string(&path)
-        .map_err(|e| e.to_string())
-        .and_then(|t| ron::from_str(&t).map_err(|e| e.to_string()))
-    {
-        Ok(s) => s,
-        Err(e) => return Some(Err(format!("{}: {e}", path.display()))),
-    };
-    let dim = if case.ends_with("3d") { 3 } else { 2 };
+/// Run a search case (`cases/NAME.ron` holds the clouds and the search).
+pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
+    let spec: Spec = ron::from_str(&ctx.text()?).with_context(|| ctx.case_path(ctx.name).display().to_string())?;
+    let dim = if ctx.name.ends_with("3d") { 3 } else { 2 };
     if [&spec.fine, &spec.coarse, &spec.uniform].iter().any(|d| d.len() != dim) {
-        return Some(Err(format!("{}: fine, coarse and uniform need {dim} counts each", path.display())));
+        bail!("{}: fine, coarse and uniform need {dim} counts each", ctx.case_path(ctx.name).display());
     }
-    Some(Ok(if dim == 2 { measure::<DVec2>(case, &spec) } else { measure::<DVec3>(case, &spec) }))
+    let row = if dim == 2 { measure::<DVec2>(ctx, &spec) } else { measure::<DVec3>(ctx, &spec) }?;
+    Ok(row.into())
 }
 
 /// Fresh searches per timing.
@@ -88,7 +78,7 @@ fn time_rebuilds<V: Vector>(pos: &[V], radius: &[f64], skin: f64, levels: usize,
     (best, pairs)
 }
 
-fn measure<V: Vector>(case: &str, spec: &Spec) -> CaseRow {
+fn measure<V: Vector>(ctx: &mut Ctx, spec: &Spec) -> anyhow::Result<CaseRow> {
     let t0 = Instant::now();
     let ((pos, radius), (uni, uni_r)) =
         two_scale::<V>(&spec.fine, &spec.coarse, &spec.uniform, spec.radius, spec.ratio);
@@ -105,16 +95,15 @@ fn measure<V: Vector>(case: &str, spec: &Spec) -> CaseRow {
     one.rebuild(&pos, &radius);
     let same = two.list() == one.list() && two.grid().n_levels() == 2;
     let ms = |t: f64| 1e3 * t;
-    let metrics = vec![
-        Metric::at_most("per_pair_cost_vs_uniform", per_pair, 1.5, "-", "issue 4: within 1.5x of a uniform cloud"),
-        Metric::at_least("speedup_vs_single_grid", t_one / t_two, 5.0, "-", "issue 4: at least 5x a single grid"),
-        Metric::at_least("two_level_equals_single_grid", f64::from(u8::from(same)), 1.0, "-", "same list, 2 levels"),
-        Metric::report("rebuild_two_level", ms(t_two), "ms", "fastest of reps, cell-sorted"),
-        Metric::report("rebuild_single_grid", ms(t_one), "ms", "fastest of reps, cell-sorted"),
-        Metric::report("rebuild_uniform", ms(t_uni), "ms", "fastest of reps, cell-sorted"),
-        Metric::report("entries_per_particle", pairs as f64 / pos.len() as f64, "-", "two-scale cloud"),
-    ];
+    let c = &mut ctx.checks;
+    c.metric("per_pair_cost_vs_uniform", per_pair, "-", "issue 4: within its limit of a uniform cloud");
+    c.metric("speedup_vs_single_grid", t_one / t_two, "-", "issue 4: against a single grid");
+    c.metric("two_level_equals_single_grid", f64::from(u8::from(same)), "-", "same list, 2 levels");
+    c.metric("rebuild_two_level", ms(t_two), "ms", "fastest of reps, cell-sorted");
+    c.metric("rebuild_single_grid", ms(t_one), "ms", "fastest of reps, cell-sorted");
+    c.metric("rebuild_uniform", ms(t_uni), "ms", "fastest of reps, cell-sorted");
+    c.metric("entries_per_particle", pairs as f64 / pos.len() as f64, "-", "two-scale cloud");
     // MIPPS here: particle-rebuilds per second of the two-level search.
-    eprintln!("   {case}: built and timed in {:.1} s", t0.elapsed().as_secs_f64());
-    CaseRow::new(case, V::DIM, pos.len(), reps, t_two * reps as f64, metrics)
+    eprintln!("   {}: built and timed in {:.1} s", ctx.name, t0.elapsed().as_secs_f64());
+    ctx.row(V::DIM, pos.len(), reps, t_two * reps as f64)
 }

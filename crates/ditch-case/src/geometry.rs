@@ -1,14 +1,13 @@
-//! From a checked [`Case`] to a runnable [`Scene`].
+//! Case geometry as contact faces: 2D outlines (plates, wedges, polylines, boxes)
+//! as segments, 3D boxes and plates as triangles, tanks as the named walls, each face
+//! at most a given size.
 
-use ditch_domain::Domain;
-use ditch_driver::{Gauge, RigidBody, Scene};
-use ditch_kernels::{EquationOfState, Kernel};
+use ditch_driver::RigidBody;
 use ditch_math::{DVec2, DVec3, Vector};
-use ditch_particles::Particles;
-use ditch_sph::{Fluid, MirrorPlane};
 
-use crate::case::{Case, Follow, Shape, WallKind, tank_walls};
-use crate::structure::StructureGeometry;
+use crate::case::Shape;
+use crate::error::BuildError;
+use crate::fe_parts::StructureGeometry;
 
 /// What a dimension needs to turn case geometry into faces, FE parts and filled water.
 pub trait Geometry: Vector + StructureGeometry + ditch_filler::FillDim {
@@ -16,7 +15,7 @@ pub trait Geometry: Vector + StructureGeometry + ditch_filler::FillDim {
     /// toward the water inside.
     fn tank_body(min: Self, max: Self, face: f64, walls: &[&str]) -> RigidBody<Self>;
     /// A body's faces.
-    fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String>;
+    fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, BuildError>;
 }
 
 /// Points from `a` to `b` (inclusive) at most `face` apart.
@@ -41,7 +40,7 @@ pub(crate) fn subdivided(corners: &[DVec2], face: f64) -> Vec<DVec2> {
 
 /// The corners of a 2D shape, drawn clockwise around the solid (normals out); a closed
 /// outline repeats its first corner at the end.
-pub(crate) fn outline(name: &str, shape: &Shape) -> Result<Vec<DVec2>, String> {
+pub(crate) fn outline(name: &str, shape: &Shape) -> Result<Vec<DVec2>, BuildError> {
     Ok(match shape {
         Shape::Plate { centre, width, thickness, .. } => {
             let c = DVec2::from_slice(centre);
@@ -61,7 +60,7 @@ pub(crate) fn outline(name: &str, shape: &Shape) -> Result<Vec<DVec2>, String> {
             let (lo, hi) = (DVec2::from_slice(min), DVec2::from_slice(max));
             vec![DVec2::new(lo.x, hi.y), hi, DVec2::new(hi.x, lo.y), lo, DVec2::new(lo.x, hi.y)]
         }
-        Shape::Triangles { .. } => return Err(format!("`{name}`: a triangle list is a 3D shape")),
+        Shape::Triangles { .. } => return Err(BuildError::part(name, "a triangle list is a 3D shape")),
     })
 }
 
@@ -80,7 +79,7 @@ impl Geometry for DVec2 {
         RigidBody::new("tank", nodes, faces, DVec2::ZERO)
     }
 
-    fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String> {
+    fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, BuildError> {
         Ok(RigidBody::polyline(name, &subdivided(&outline(name, shape)?, face), velocity))
     }
 }
@@ -134,7 +133,7 @@ impl Geometry for DVec3 {
         RigidBody::triangles("tank", nodes, tris, DVec3::ZERO)
     }
 
-    fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, String> {
+    fn body(name: &str, shape: &Shape, velocity: Self, face: f64) -> Result<RigidBody<Self>, BuildError> {
         let (nodes, tris) = match shape {
             Shape::Plate { centre, width, thickness, depth } => {
                 let c = DVec3::from_slice(centre);
@@ -145,111 +144,10 @@ impl Geometry for DVec3 {
             Shape::Triangles { nodes, triangles } => {
                 (nodes.iter().map(|p| DVec3::from_slice(p)).collect(), triangles.clone())
             }
-            _ => return Err(format!("body `{name}`: wedges and polylines are 2D shapes")),
+            _ => return Err(BuildError::part(name, "wedges and polylines are 2D shapes")),
         };
         Ok(RigidBody::triangles(name, nodes, tris, velocity))
     }
-}
-
-/// Build the scene of a case in dimension `V` with kernel `K`.
-pub fn build<V: Geometry, K: Kernel>(case: &Case) -> Result<Scene<V, K>, String> {
-    let dx = case.dx;
-    let h = case.h_factor * dx;
-    let eos = case.water;
-    let g = case.gravity;
-    let mut parts = Particles::<V>::default();
-    for b in &case.blocks {
-        let (lo, hi) = (V::from_slice(&b.min), V::from_slice(&b.max));
-        let v0 = b.velocity.as_deref().map_or(V::ZERO, V::from_slice);
-        let n: Vec<usize> = (0..V::DIM).map(|a| ((hi[a] - lo[a]) / dx).round().max(1.0) as usize).collect();
-        let total: usize = n.iter().product();
-        for k in 0..total {
-            let (mut x, mut r) = (V::ZERO, k);
-            for a in 0..V::DIM {
-                x[a] = lo[a] + (r % n[a]) as f64 * dx + 0.5 * dx;
-                r /= n[a];
-            }
-            let rho = if b.hydrostatic { eos.density(eos.rho0 * g * (hi.vertical() - x.vertical())) } else { eos.rho0 };
-            parts.push(x, v0, rho, rho * dx.powi(V::DIM as i32), h);
-        }
-    }
-    for f in &case.fills {
-        let filled = ditch_filler::fill::<V>(&f.spec).map_err(|e| format!("fill: {e}"))?;
-        let v0 = f.velocity.as_deref().map_or(V::ZERO, V::from_slice);
-        for i in 0..filled.pos.len() {
-            let x = filled.pos[i];
-            let rho = f.surface.map_or(eos.rho0, |s| eos.density(eos.rho0 * g * (s - x.vertical())));
-            parts.push(x, v0, rho, rho * filled.volume[i], filled.h[i]);
-        }
-    }
-    let mut planes: Vec<MirrorPlane> =
-        case.symmetry.iter().map(|s| MirrorPlane { axis: s.axis, position: s.position, side: s.side }).collect();
-    let face = |f: f64| if f > 0.0 { f } else { 0.5 * dx };
-    let mut bodies = Vec::new();
-    if let Some(t) = &case.tank {
-        let (lo, hi) = (V::from_slice(&t.min), V::from_slice(&t.max));
-        // Walls in tank_walls order: per axis the low side, then the high one but for the open top.
-        let mut contact = Vec::new();
-        for (k, &name) in tank_walls(V::DIM).iter().enumerate() {
-            let (axis, high) = (k / 2, k % 2 == 1);
-            match t.wall(name) {
-                WallKind::Ghost if high => planes.push(MirrorPlane { axis, position: hi[axis], side: -1.0 }),
-                WallKind::Ghost => planes.push(MirrorPlane { axis, position: lo[axis], side: 1.0 }),
-                WallKind::Contact => contact.push(name),
-            }
-        }
-        if !contact.is_empty() {
-            bodies.push(V::tank_body(lo, hi, face(0.0), &contact));
-        }
-    }
-    if planes.len() > 8 {
-        return Err(format!("{} mirror planes: at most 8", planes.len()));
-    }
-    let bodies_before = bodies.len();
-    for b in &case.bodies {
-        let v = b.velocity.as_deref().map_or(V::ZERO, V::from_slice);
-        bodies.push(V::body(&b.name, &b.shape, v, face(b.face_size))?);
-    }
-    let gravity = V::unit(V::DIM - 1) * -g;
-    let fluid = Fluid::<V, K, _>::new(parts, eos, case.fluid.clone(), gravity, planes);
-    let mut scene = Scene::new(fluid, bodies, case.contact, dx);
-    scene.dt_floor = case.dt_floor;
-    for st in &case.structures {
-        scene.add_part(V::fe_part(st, &case.dir, face(0.0), g)?);
-    }
-    if let Some(d) = &case.domain {
-        let domain = Domain::new(d.periodic.clone(), d.zones.clone(), &scene.fluid.parts);
-        if let Some(b) = domain.periodic_box() {
-            scene.fluid.set_periodic(Some(b));
-        }
-        scene.domain = Some(domain);
-        scene.follow = match &d.follow {
-            None => None,
-            Some(Follow::Body(name)) => {
-                let b = case.bodies.iter().position(|b| &b.name == name).expect("checked");
-                Some(ditch_driver::Follow::Body(b + bodies_before))
-            }
-            Some(Follow::Node { part, point }) => {
-                let p = case.structures.iter().position(|s| &s.name == part).expect("checked");
-                let node = scene.parts[p].nearest_node(V::from_slice(point));
-                Some(ditch_driver::Follow::Node { part: p, node })
-            }
-        };
-    }
-    for gs in &case.gauges {
-        let body = gs.body.as_ref().and_then(|n| case.bodies.iter().position(|b| &b.name == n));
-        let part = gs.body.as_ref().and_then(|n| case.structures.iter().position(|s| &s.name == n));
-        let part = part.map(|p| (p, scene.parts[p].nearest_node(V::from_slice(&gs.point))));
-        // Case body k is scene body k + 1 when the tank has contact walls.
-        scene.gauges.push(Gauge {
-            name: gs.name.clone(),
-            point: V::from_slice(&gs.point),
-            body: body.map(|b| b + bodies_before),
-            part,
-            window: gs.window,
-        });
-    }
-    Ok(scene)
 }
 
 #[cfg(test)]
@@ -274,23 +172,6 @@ mod tests {
             }
             assert!((total - area).abs() < 1e-12, "area {total}");
         }
-    }
-
-    #[test]
-    fn walls_are_chosen_per_wall() {
-        let text = r#"(dim: 2, dx: 0.02, t_end: 0.01,
-            water: (rho0: 1000.0, c0: 20.0, gamma: 7.0, p0: 0.0, p_min: -1e4),
-            blocks: [(min: [0.0, 0.0], max: [0.2, 0.1])],
-            tank: Some((min: [0.0, 0.0], max: [0.4, 0.3], per_wall: [("z_min", Contact)])),
-            gauges: [(name: "g", point: [0.1, 0.0])])"#;
-        let case = Case::parse(std::path::Path::new("t.ron"), text).unwrap();
-        let scene = build::<DVec2, ditch_kernels::Wendland>(&case).unwrap();
-        assert_eq!(scene.fluid.planes.iter().map(|p| (p.axis, p.side)).collect::<Vec<_>>(), vec![(0, 1.0), (0, -1.0)]);
-        let floor = &scene.bodies[0].surface;
-        assert!((0..floor.faces.len()).all(|k| floor.face(k).normal() == DVec2::Y && floor.face(k).a.y == 0.0));
-        let bad = text.replace("\"z_min\"", "\"roof\"");
-        let e = Case::parse(std::path::Path::new("t.ron"), &bad).unwrap_err().to_string();
-        assert!(e.contains("per_wall") && e.contains("roof"), "{e}");
     }
 
     #[test]

@@ -1,5 +1,6 @@
-//! The fe_ verification cases: parameters (RON, `deny_unknown_fields`), runners and
-//! results, for `cargo xtask validate` through [`run_case`].
+//! The fe_ verification runs: the parameters of each case file (RON,
+//! `deny_unknown_fields`) and the explicit runs that measure them. The references they
+//! are compared with are in `validation/fe_*/`; [`crate::cases::fe`] does the comparing.
 //!
 //! Static cases are brought to equilibrium by dynamic relaxation: mass-proportional
 //! damping `alpha = 2 omega_1` (critical for the first mode, Underwood 1983,
@@ -14,15 +15,16 @@ use serde::{Deserialize, Serialize};
 
 use ditch_fe::mesh::PlateMesh;
 use ditch_fe::{
-    BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hourglass, Material, Model, ModelBuilder, ShellSection, dof,
-    dof2, reference,
+    BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hardening, Hourglass, Material, Model, ModelBuilder,
+    ShellSection, dof, dof2, reference,
 };
 
-/// Kirchhoff coefficient of the clamped square plate centre deflection, w = c q a^4 / D
-/// (Taylor & Govindjee 2004; `shared/reference/plate_benchmarks.csv`).
-pub const CLAMPED_COEFF: f64 = 0.001265319;
-/// Same, simply supported (Timoshenko & Woinowsky-Krieger 1959, Table 8).
-pub const SIMPLE_COEFF: f64 = 0.0040624;
+/// The first natural frequency factor omega_1 a^2 / sqrt(D / (rho h)) of a clamped
+/// square plate (Leissa 1969, Table 4.23), for the damping of dynamic relaxation (the
+/// simply supported one is 2 pi^2).
+const CLAMPED_LAMBDA: f64 = 35.99;
+/// The first cantilever mode factor omega_1 L^2 / sqrt(E I / (rho A)) (1.875^2).
+const CANTILEVER_LAMBDA: f64 = 3.516;
 
 /// Plate edge support.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -89,8 +91,6 @@ pub struct PlateResult {
     pub coeff: f64,
     /// The same from the implicit faer solve of the same mesh.
     pub reference_coeff: f64,
-    /// coeff / analytic - 1.
-    pub error: f64,
     /// Steps run.
     pub steps: usize,
     /// Elements.
@@ -147,7 +147,7 @@ pub fn plate_static(c: &PlateCase) -> Result<PlateResult, FeError> {
     let (mut m, mesh) = plate_model(c.n, c.side, c.thickness, &mat, c.integration_points, c.hourglass, c.support)?;
     let d = c.young * c.thickness.powi(3) / (12.0 * (1.0 - c.poisson * c.poisson));
     let lam = match c.support {
-        PlateSupport::Clamped => 35.99,
+        PlateSupport::Clamped => CLAMPED_LAMBDA,
         PlateSupport::Simple => 2.0 * PI * PI,
     };
     let w1 = lam / (c.side * c.side) * (d / (c.density * c.thickness)).sqrt();
@@ -175,11 +175,7 @@ pub fn plate_static(c: &PlateCase) -> Result<PlateResult, FeError> {
     m0.set_pressure_all(c.pressure);
     let u = reference::static_solve(&m0)?;
     let reference_coeff = u[centre].0.z.abs() * scale;
-    let exact = match c.support {
-        PlateSupport::Clamped => CLAMPED_COEFF,
-        PlateSupport::Simple => SIMPLE_COEFF,
-    };
-    Ok(PlateResult { coeff, reference_coeff, error: coeff / exact - 1.0, steps, elements: m.n_shells() })
+    Ok(PlateResult { coeff, reference_coeff, steps, elements: m.n_shells() })
 }
 
 /// Simply supported square plate in free vibration (first mode).
@@ -226,7 +222,7 @@ impl Default for VibrationCase {
 }
 
 impl VibrationCase {
-    /// Kirchhoff f(1,1) = pi/a^2 sqrt(D / (rho h)) (Hz); 48.41 Hz for the defaults.
+    /// Kirchhoff f(1,1) = pi/a^2 sqrt(D / (rho h)) (Hz).
     pub fn analytic_frequency(&self) -> f64 {
         let d = self.young * self.thickness.powi(3) / (12.0 * (1.0 - self.poisson * self.poisson));
         PI / (self.side * self.side) * (d / (self.density * self.thickness)).sqrt()
@@ -392,7 +388,7 @@ pub fn cantilever_2d(c: &CantileverCase) -> Result<CantileverResult, FeError> {
     };
     let i = c.width * c.thickness.powi(3) / 12.0;
     let area = c.width * c.thickness;
-    let w1 = 3.516 / (c.length * c.length) * (e_eff * i / (c.density * area)).sqrt();
+    let w1 = CANTILEVER_LAMBDA / (c.length * c.length) * (e_eff * i / (c.density * area)).sqrt();
     f.set_damping(2.0 * w1);
     f.add_force(tip, DVec2::new(0.0, -c.load));
     let u_ref = reference::static_solve_2d(&f)?[tip].0.y;
@@ -458,7 +454,7 @@ pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError>
     }
     let i = c.shell_width * c.thickness.powi(3) / 12.0;
     let area = c.shell_width * c.thickness;
-    let w1 = 3.516 / (c.length * c.length) * (c.young * i / (c.density * area)).sqrt();
+    let w1 = CANTILEVER_LAMBDA / (c.length * c.length) * (c.young * i / (c.density * area)).sqrt();
     m.set_damping(2.0 * w1);
     let u_ref = reference::static_solve(&m)?;
     let w_ref: f64 = tips.iter().map(|&n| u_ref[n].0.z).sum::<f64>() / 3.0;
@@ -485,39 +481,54 @@ pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError>
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FirstYieldCase {
-    /// Elements per side.
+    /// Elements per side of the linear solve.
     pub n: usize,
+    /// Elements per side of the explicit run.
+    pub explicit_n: usize,
+    /// Gauss points through the thickness of the explicit run.
+    pub integration_points: usize,
+    /// Duration of the explicit run's pressure ramp to 1.5 times the expected load [s].
+    pub ramp_time: f64,
     /// Side (m).
     pub side: f64,
     /// Thickness (m).
     pub thickness: f64,
     /// Young's modulus (Pa).
     pub young: f64,
-    /// Poisson's ratio (the 0.0513 moment coefficient is for 0.3).
+    /// Poisson's ratio.
     pub poisson: f64,
+    /// Density (kg/m^3).
+    pub density: f64,
     /// Initial yield stress (Pa).
     pub yield_stress: f64,
 }
 
 impl Default for FirstYieldCase {
     fn default() -> Self {
-        Self { n: 64, side: 1.0, thickness: 0.05, young: 70e9, poisson: 0.3, yield_stress: 345e6 }
+        Self {
+            n: 64,
+            explicit_n: 32,
+            integration_points: 5,
+            ramp_time: 0.1,
+            side: 1.0,
+            thickness: 0.05,
+            young: 70e9,
+            poisson: 0.3,
+            density: 2700.0,
+            yield_stress: 345e6,
+        }
     }
 }
 
-/// First-yield load of a clamped plate over plate theory.
+/// The linear first-yield load of a clamped plate [Pa] and its element count.
 ///
 /// Before yield the response is linear, so the first-yield load is `sigma_y` over the
 /// largest von Mises stress per unit pressure of the elastic solution: the faer
-/// static solve of the shell mesh, surface strains at the element centres. Plate
-/// theory: `|M| = 0.0513 q a^2` at the middle of the edges (Timoshenko &
-/// Woinowsky-Krieger 1959, Table 35, nu = 0.3), `s_x = 6 M / h^2`, `s_y = nu s_x`
-/// (eps_y = 0 along a clamped edge), so
-/// `q_y = sigma_y h^2 / (6 * 0.0513 a^2 sqrt(1 - nu + nu^2))`. The element centres sit
-/// half an element from the edge, so the ratio converges from above as O(h).
-pub fn first_yield_ratio(c: &FirstYieldCase) -> Result<(f64, usize), FeError> {
+/// static solve of the shell mesh, surface strains at the element centres. The centres
+/// sit half an element from the edge, so the load converges from above as O(h).
+pub fn first_yield_linear(c: &FirstYieldCase) -> Result<(f64, usize), FeError> {
     let (a, h, nu, sy) = (c.side, c.thickness, c.poisson, c.yield_stress);
-    let mat = Material::elastic("plate", 2700.0, c.young, nu);
+    let mat = Material::elastic("plate", c.density, c.young, nu);
     let (mut m, _) = plate_model(c.n, a, h, &mat, 3, Hourglass::Stiffness(0.05), PlateSupport::Clamped)?;
     let q = 1.0;
     m.set_pressure_all(q);
@@ -536,15 +547,59 @@ pub fn first_yield_ratio(c: &FirstYieldCase) -> Result<(f64, usize), FeError> {
             smax = smax.max(ditch_fe::material::von_mises_plane(sig));
         }
     }
-    let q_fe = sy * q / smax;
-    let q_theory = sy * h * h / (6.0 * 0.0513 * a * a * (1.0 - nu + nu * nu).sqrt());
-    Ok((q_fe / q_theory, m.n_shells()))
+    Ok((sy * q / smax, m.n_shells()))
+}
+
+/// What the explicit first-yield run found.
+#[derive(Clone, Copy, Debug)]
+pub struct ExplicitYield {
+    /// The pressure when the first integration point yielded [Pa] (NaN: none did).
+    pub load: f64,
+    /// The depth of the outermost integration point over h / 2, where yield starts.
+    pub depth: f64,
+    /// Steps.
+    pub steps: usize,
+    /// Elements.
+    pub elements: usize,
+}
+
+/// First yield of the clamped plate in the explicit J2 solver (perfectly plastic):
+/// a pressure ramp from 0 to 1.5 `q_expected` over the case's ramp time, damped
+/// at the first mode's frequency so that it stays quasi-static; the load at the step
+/// the first integration point turns plastic.
+pub fn first_yield_explicit(c: &FirstYieldCase, q_expected: f64) -> Result<ExplicitYield, FeError> {
+    let (n, a, h, nu, nip) = (c.explicit_n, c.side, c.thickness, c.poisson, c.integration_points);
+    let hard = Hardening::Linear { yield_stress: c.yield_stress, modulus: 0.0 };
+    let mat = Material::j2("plate", c.density, c.young, nu, hard);
+    let (mut m, _) = plate_model(n, a, h, &mat, nip, Hourglass::Stiffness(0.05), PlateSupport::Clamped)?;
+    let d = c.young * h.powi(3) / (12.0 * (1.0 - nu * nu));
+    m.set_damping(CLAMPED_LAMBDA / (a * a) * (d / (c.density * h)).sqrt());
+    let rate = 1.5 * q_expected / c.ramp_time;
+    let dt = 0.9 * m.stable_dt();
+    let (mut load, mut steps) = (f64::NAN, 0);
+    let outer = [0, nip - 1];
+    while m.time() < c.ramp_time {
+        let q = rate * m.time();
+        m.set_pressure_all(q);
+        m.step(dt)?;
+        steps += 1;
+        if (0..m.n_shells()).any(|e| outer.iter().any(|&k| m.shell_plastic_strain(e, k) > 0.0)) {
+            load = q;
+            break;
+        }
+    }
+    let depth = ditch_fe::shell::gauss(nip).0[nip - 1];
+    Ok(ExplicitYield { load, depth, steps, elements: m.n_shells() })
 }
 
 /// Result of [`uniaxial_shell`].
 #[derive(Clone, Debug)]
 pub struct UniaxialResult {
-    /// max |s_xx - sigma_y(eps_p)| / sigma_y over the plastic steps.
+    /// max |s_xx - s(eps)| / sigma_y over every step, s(eps) the uniaxial stress of the
+    /// imposed total strain history by the hardening curve ([`UniaxialCurve`]).
+    pub stress_error: f64,
+    /// max |s_xx - sigma_y(eps_p)| / sigma_y over the plastic steps, eps_p the element's
+    /// own plastic strain (the return map's consistency).
     pub curve_error: f64,
     /// max |d s_xx - E d eps_xx| / sigma_y over the elastic unloading steps.
     pub unload_error: f64,
@@ -558,11 +613,44 @@ pub struct UniaxialResult {
     pub steps: usize,
 }
 
+/// The uniaxial stress of a total strain history by a hardening curve, found
+/// independently of any element: elastic `s = E (eps - eps_p)` while `s` stays below
+/// `sigma_y(eps_p)`, else the plastic strain that solves `E (eps - eps_p) = sigma_y(eps_p)`
+/// (by bisection: the left side falls and the curve rises with eps_p). Loading in tension.
+pub struct UniaxialCurve<'a> {
+    hardening: &'a Hardening,
+    young: f64,
+    /// The plastic strain so far.
+    pub plastic: f64,
+}
+
+impl<'a> UniaxialCurve<'a> {
+    /// The curve of `hardening` with modulus `young`, from the virgin state.
+    pub fn new(hardening: &'a Hardening, young: f64) -> Self {
+        Self { hardening, young, plastic: 0.0 }
+    }
+
+    /// The stress at total strain `eps`, the next point of the history.
+    pub fn stress(&mut self, eps: f64) -> f64 {
+        let f = |ep: f64| self.young * (eps - ep) - self.hardening.eval(ep).0;
+        if f(self.plastic) > 0.0 {
+            let (mut lo, mut hi) = (self.plastic, eps);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if f(mid) > 0.0 { lo = mid } else { hi = mid }
+            }
+            self.plastic = 0.5 * (lo + hi);
+        }
+        self.young * (eps - self.plastic)
+    }
+}
+
 /// One shell element (10 x 10 mm, 1 mm) in uniaxial tension to eps_xx = 0.04,
 /// elastic unloading by 0.004, reloading to 0.08. All DOFs are prescribed: x by the
 /// loading, y (contraction) solved each step by a secant iteration so that
-/// s_yy = 0, which makes the test quasi-static and exact.
-pub fn uniaxial_shell(mat: Material) -> Result<UniaxialResult, FeError> {
+/// s_yy = 0, which makes the test quasi-static and exact. The stress is held to the
+/// uniaxial curve of `reference` (the material's own hardening, in the case).
+pub fn uniaxial_shell(mat: Material, reference: &Hardening) -> Result<UniaxialResult, FeError> {
     let l = 0.01;
     let mesh = PlateMesh { nx: 1, ny: 1, lx: l, ly: l, origin: [0.0; 3] };
     let mut b = ModelBuilder::new();
@@ -572,6 +660,8 @@ pub fn uniaxial_shell(mat: Material) -> Result<UniaxialResult, FeError> {
         .cloned()
         .ok_or_else(|| FeError::BadMaterial { name: name.clone(), why: "uniaxial test needs J2".into() })?;
     let young = mat.young;
+    let mut analytic = UniaxialCurve::new(reference, young);
+    let mut stress_error: f64 = 0.0;
     b.add_material(mat);
     let s = b.add_shell_section(ShellSection {
         thickness: 0.001,
@@ -637,6 +727,7 @@ pub fn uniaxial_shell(mat: Material) -> Result<UniaxialResult, FeError> {
             steps += 1;
             eps += d;
             let (sy, _) = hard.eval(ep);
+            stress_error = stress_error.max((sig[0] - analytic.stress(eps)).abs() / sy);
             lateral = lateral.max(sig[1].abs() / sy);
             if ep > ep_prev {
                 curve = curve.max((sig[0] - sy).abs() / sy);
@@ -653,6 +744,7 @@ pub fn uniaxial_shell(mat: Material) -> Result<UniaxialResult, FeError> {
         }
     }
     Ok(UniaxialResult {
+        stress_error,
         curve_error: curve,
         unload_error: unload,
         reload_error: reload,
@@ -662,235 +754,29 @@ pub fn uniaxial_shell(mat: Material) -> Result<UniaxialResult, FeError> {
     })
 }
 
-/// A metric produced by [`run_case`] (xtask maps it onto its report type).
-#[derive(Clone, Debug, PartialEq)]
-pub struct CaseMetric {
-    /// Name.
-    pub name: String,
-    /// Measured value.
-    pub value: f64,
-    /// Limit (`None`: report only).
-    pub limit: Option<f64>,
-    /// true: pass when value <= limit; false: value >= limit.
-    pub at_most: bool,
-    /// Unit.
-    pub unit: String,
-    /// Reference.
-    pub reference: String,
-}
-
-impl CaseMetric {
-    fn at_most(name: &str, value: f64, limit: f64, unit: &str, reference: &str) -> Self {
-        Self {
-            name: name.into(),
-            value,
-            limit: Some(limit),
-            at_most: true,
-            unit: unit.into(),
-            reference: reference.into(),
-        }
-    }
-    fn report(name: &str, value: f64, unit: &str, reference: &str) -> Self {
-        Self { name: name.into(), value, limit: None, at_most: true, unit: unit.into(), reference: reference.into() }
-    }
-}
-
-/// Outcome of a case: dimension, element count, steps, metrics.
-#[derive(Clone, Debug)]
-pub struct CaseOutcome {
-    /// 2 or 3.
-    pub dim: usize,
-    /// Elements.
-    pub elements: usize,
-    /// Steps.
-    pub steps: usize,
-    /// Metrics.
-    pub metrics: Vec<CaseMetric>,
-}
-
-/// Names of the fe_ cases (files `cases/NAME.ron`).
-pub const CASES: &[&str] = &[
-    "fe_clamped_plate",
-    "fe_simply_supported_plate",
-    "fe_plate_frequency",
-    "fe_cantilever_beam",
-    "fe_cantilever_shell",
-    "fe_uniaxial_hardening",
-    "fe_clamped_plate_first_yield",
-];
-
-fn parse<T: for<'de> Deserialize<'de>>(name: &str, text: &str) -> Result<T, String> {
-    ron::from_str(text).map_err(|e| format!("cases/{name}.ron: {e}"))
-}
-
-/// Parse (only) the RON text of an fe_ case: checks a case file without running it.
-#[cfg(test)]
-pub fn check_case(name: &str, text: &str) -> Result<(), String> {
-    match name {
-        "fe_clamped_plate" | "fe_simply_supported_plate" => parse::<PlateCase>(name, text).map(|_| ()),
-        "fe_plate_frequency" => parse::<VibrationCase>(name, text).map(|_| ()),
-        "fe_cantilever_beam" | "fe_cantilever_shell" => parse::<CantileverCase>(name, text).map(|_| ()),
-        "fe_uniaxial_hardening" => parse::<Material>(name, text).and_then(|m| m.validate().map_err(|e| e.to_string())),
-        "fe_clamped_plate_first_yield" => parse::<FirstYieldCase>(name, text).map(|_| ()),
-        _ => Err(format!("not an fe case: {name}")),
-    }
-}
-
-/// Run an fe_ case from its RON text. `quick` shortens long runs (fewer periods).
-/// `None` if `name` is not an fe_ case.
-pub fn run_case(name: &str, ron_text: &str, quick: bool) -> Option<Result<CaseOutcome, String>> {
-    if !CASES.contains(&name) {
-        return None;
-    }
-    Some(run_case_inner(name, ron_text, quick))
-}
-
-fn cantilever_metrics(r: &CantileverResult, limit: f64, src: &str) -> Vec<CaseMetric> {
-    vec![
-        CaseMetric::at_most("tip_deflection_error", (r.ratio - 1.0).abs(), limit, "-", src),
-        CaseMetric::at_most(
-            "dr_vs_implicit_same_mesh",
-            (r.ratio / r.reference_ratio - 1.0).abs(),
-            1e-3,
-            "-",
-            "faer sparse Cholesky, same mesh",
-        ),
-        CaseMetric::at_most(
-            "root_gauge_error",
-            (r.gauge_ratio - 1.0).abs(),
-            0.01,
-            "-",
-            "M(x) z / (E I) at the gauge depth",
-        ),
-    ]
-}
-
-fn run_case_inner(name: &str, text: &str, quick: bool) -> Result<CaseOutcome, String> {
-    let e2s = |e: FeError| e.to_string();
-    match name {
-        "fe_clamped_plate" | "fe_simply_supported_plate" => {
-            let c: PlateCase = parse(name, text)?;
-            let r = plate_static(&c).map_err(e2s)?;
-            let (exact, src) = match c.support {
-                PlateSupport::Clamped => (CLAMPED_COEFF, "Taylor & Govindjee 2004: 0.001265319 q a^4/D"),
-                PlateSupport::Simple => (SIMPLE_COEFF, "Timoshenko & Woinowsky-Krieger 1959: 0.0040624 q a^4/D"),
-            };
-            Ok(CaseOutcome {
-                dim: 3,
-                elements: r.elements,
-                steps: r.steps,
-                metrics: vec![
-                    CaseMetric::at_most("centre_deflection_error", r.error.abs(), 0.02, "-", src),
-                    CaseMetric::at_most(
-                        "dr_vs_implicit_same_mesh",
-                        (r.coeff / r.reference_coeff - 1.0).abs(),
-                        1e-3,
-                        "-",
-                        "faer sparse Cholesky, same mesh",
-                    ),
-                    CaseMetric::report("centre_coefficient", r.coeff, "q a^4/D", &format!("analytic {exact}")),
-                ],
-            })
-        }
-        "fe_plate_frequency" => {
-            let mut c: VibrationCase = parse(name, text)?;
-            if quick {
-                c.periods = c.periods.min(10.0);
-            }
-            let r = plate_vibration(&c).map_err(e2s)?;
-            Ok(CaseOutcome {
-                dim: 3,
-                elements: r.elements,
-                steps: r.steps,
-                metrics: vec![
-                    CaseMetric::at_most(
-                        "first_frequency_error",
-                        r.error.abs(),
-                        0.02,
-                        "-",
-                        "Kirchhoff f11 = 48.41 Hz (plate_benchmarks.csv)",
-                    ),
-                    CaseMetric::at_most("energy_drift", r.energy_drift, 0.01, "E/E0", "energy balance, issue 3"),
-                    CaseMetric::at_most("hourglass_over_internal", r.hourglass_ratio, 0.05, "-", "issue 3"),
-                    CaseMetric::report("first_frequency", r.frequency, "Hz", "48.41 Hz"),
-                ],
-            })
-        }
-        "fe_cantilever_beam" => {
-            let c: CantileverCase = parse(name, text)?;
-            let r = cantilever_2d(&c).map_err(e2s)?;
-            Ok(CaseOutcome {
-                dim: 2,
-                elements: r.elements,
-                steps: r.steps,
-                metrics: cantilever_metrics(&r, 0.01, "P L^3 / (3 E I)"),
-            })
-        }
-        "fe_cantilever_shell" => {
-            let c: CantileverCase = parse(name, text)?;
-            let r = cantilever_shell(&c).map_err(e2s)?;
-            Ok(CaseOutcome {
-                dim: 3,
-                elements: r.elements,
-                steps: r.steps,
-                metrics: cantilever_metrics(&r, 0.02, "P L^3 / (3 E I), nu = 0"),
-            })
-        }
-        "fe_clamped_plate_first_yield" => {
-            let c: FirstYieldCase = parse(name, text)?;
-            let (r, ne) = first_yield_ratio(&c).map_err(e2s)?;
-            Ok(CaseOutcome {
-                dim: 3,
-                elements: ne,
-                steps: 0,
-                metrics: vec![CaseMetric::at_most(
-                    "first_yield_load_error",
-                    (r - 1.0).abs(),
-                    0.10,
-                    "-",
-                    "q_y = s_y h^2 / (6 0.0513 a^2 sqrt(1 - nu + nu^2)), Timoshenko & Woinowsky-Krieger Table 35",
-                )],
-            })
-        }
-        "fe_uniaxial_hardening" => {
-            let m: Material = parse(name, text)?;
-            let r = uniaxial_shell(m).map_err(e2s)?;
-            Ok(CaseOutcome {
-                dim: 3,
-                elements: 1,
-                steps: r.steps,
-                metrics: vec![
-                    CaseMetric::at_most("curve_error", r.curve_error, 1e-6, "sigma/sigma_y", "input hardening curve"),
-                    CaseMetric::at_most("unloading_error", r.unload_error, 1e-6, "sigma/sigma_y", "elastic slope E"),
-                    CaseMetric::at_most("reloading_error", r.reload_error, 1e-6, "sigma/sigma_y", "elastic slope E"),
-                    CaseMetric::report(
-                        "lateral_stress",
-                        r.lateral_stress,
-                        "sigma/sigma_y",
-                        "s_yy, uniaxial by iteration",
-                    ),
-                    CaseMetric::report("max_plastic_strain", r.max_plastic_strain, "-", "at the end"),
-                ],
-            })
-        }
-        _ => Err(format!("unknown fe case {name}")),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn ron_rejects_unknown_fields_and_accepts_defaults() {
-        let c: PlateCase = parse("x", "(n: 8, support: Simple)").unwrap();
+        let c: PlateCase = ron::from_str("(n: 8, support: Simple)").unwrap();
         assert_eq!(c.n, 8);
-        assert!(parse::<PlateCase>("x", "(n: 8, colour: 3)").is_err());
-        assert!(run_case("not_fe", "", true).is_none());
+        assert!(ron::from_str::<PlateCase>("(n: 8, colour: 3)").is_err());
+    }
+
+    /// The Kirchhoff coefficients of validation/fe_clamped_plate's reference table.
+    fn exact(support: PlateSupport) -> f64 {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let t = ditch_io::history::read_csv(&root.join("validation/fe_clamped_plate/plate_benchmarks.csv")).unwrap();
+        let name = match support {
+            PlateSupport::Clamped => "clamped_centre_deflection",
+            PlateSupport::Simple => "simply_supported_centre_deflection",
+        };
+        t.require(name).unwrap()[0]
     }
 
     // The FE verification runs (moved from ditch-fe's tests with the harness).
-    use ditch_fe::Hardening;
 
     fn plate_material() -> Material {
         Material::elastic("plate", 2700.0, 70e9, 0.3)
@@ -902,34 +788,43 @@ mod tests {
             plastic_strain: vec![0.0, 0.01, 0.05, 0.2],
             stress: vec![300e6, 340e6, 400e6, 480e6],
         };
-        let res = uniaxial_shell(Material::j2("al", 2780.0, 73.1e9, 0.33, hard.clone())).unwrap();
+        let res = uniaxial_shell(Material::j2("al", 2780.0, 73.1e9, 0.33, hard.clone()), &hard).unwrap();
         println!(
             "uniaxial shell: max |s_xx - curve|/curve = {:e} (plastic), unloading slope error {:e}, reload yield error {:e}, max ep {}",
             res.curve_error, res.unload_error, res.reload_error, res.max_plastic_strain
         );
         assert!(res.max_plastic_strain > 0.02);
-        assert!(res.curve_error < 1e-6);
+        assert!(res.stress_error < 1e-6 && res.curve_error < 1e-6);
         assert!(res.unload_error < 1e-6);
         assert!(res.reload_error < 1e-6);
         // power law too
-        let res =
-            uniaxial_shell(Material::j2("p", 2780.0, 73.1e9, 0.33, Hardening::power_from_yield(700e6, 0.15, 340e6)))
-                .unwrap();
-        assert!(res.curve_error < 1e-6 && res.unload_error < 1e-6 && res.reload_error < 1e-6, "{res:?}");
+        let power = Hardening::power_from_yield(700e6, 0.15, 340e6);
+        let res = uniaxial_shell(Material::j2("p", 2780.0, 73.1e9, 0.33, power.clone()), &power).unwrap();
+        assert!(res.stress_error < 1e-6 && res.unload_error < 1e-6 && res.reload_error < 1e-6, "{res:?}");
+        // against a curve 1 % above the material's, the stress check fails and the return
+        // map's own consistency does not
+        let Hardening::Piecewise { plastic_strain, stress } = &hard else { unreachable!() };
+        let off = Hardening::Piecewise {
+            plastic_strain: plastic_strain.clone(),
+            stress: stress.iter().map(|s| 1.01 * s).collect(),
+        };
+        let res = uniaxial_shell(Material::j2("al", 2780.0, 73.1e9, 0.33, hard.clone()), &off).unwrap();
+        assert!(res.stress_error > 0.009 && res.curve_error < 1e-6, "{res:?}");
     }
 
     #[test]
     fn clamped_plate_16x16_dynamic_relaxation() {
         let c = PlateCase { support: PlateSupport::Clamped, ..PlateCase::default() };
         let r = plate_static(&c).unwrap();
+        let error = r.coeff / exact(c.support) - 1.0;
         println!(
-            "clamped 16x16: w/(q a^4/D) = {:.6} vs 0.001265319 ({:+.3} %), faer static {:.6}, {} steps",
+            "clamped 16x16: w/(q a^4/D) = {:.6} ({:+.3} %), faer static {:.6}, {} steps",
             r.coeff,
-            100.0 * r.error,
+            100.0 * error,
             r.reference_coeff,
             r.steps
         );
-        assert!(r.error.abs() < 0.02);
+        assert!(error.abs() < 0.02);
         assert!((r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff, "DR vs implicit on the same mesh");
     }
 
@@ -937,13 +832,14 @@ mod tests {
     fn simply_supported_plate_16x16_dynamic_relaxation() {
         let c = PlateCase { support: PlateSupport::Simple, ..PlateCase::default() };
         let r = plate_static(&c).unwrap();
+        let error = r.coeff / exact(c.support) - 1.0;
         println!(
-            "simply supported 16x16: w/(q a^4/D) = {:.6} vs 0.0040624 ({:+.3} %), faer static {:.6}",
+            "simply supported 16x16: w/(q a^4/D) = {:.6} ({:+.3} %), faer static {:.6}",
             r.coeff,
-            100.0 * r.error,
+            100.0 * error,
             r.reference_coeff
         );
-        assert!(r.error.abs() < 0.02);
+        assert!(error.abs() < 0.02);
         assert!((r.coeff - r.reference_coeff).abs() < 1e-3 * r.coeff);
     }
 
@@ -952,7 +848,7 @@ mod tests {
         let c = VibrationCase { periods: 6.0, ..VibrationCase::default() };
         let r = plate_vibration(&c).unwrap();
         println!(
-            "SS plate 16x16: f1 = {:.3} Hz vs 48.41 ({:+.3} %); energy drift {:.2e}, hourglass/internal {:.2e}",
+            "SS plate 16x16: f1 = {:.3} Hz ({:+.3} %); energy drift {:.2e}, hourglass/internal {:.2e}",
             r.frequency,
             100.0 * r.error,
             r.energy_drift,
@@ -1021,38 +917,6 @@ mod tests {
     }
 
     #[test]
-    fn case_files_parse() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        for name in CASES {
-            let path = root.join("cases").join(format!("{name}.ron"));
-            let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            check_case(name, &text).unwrap();
-            assert!(root.join("validation").join(name).join("README.md").is_file(), "{name}: README");
-        }
-    }
-
-    #[test]
-    fn uniaxial_case_file_runs() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-        let text = std::fs::read_to_string(root.join("cases/fe_uniaxial_hardening.ron")).unwrap();
-        let o = run_case("fe_uniaxial_hardening", &text, true).unwrap().unwrap();
-        for m in &o.metrics {
-            println!("fe_uniaxial_hardening {} = {:e} (limit {:?})", m.name, m.value, m.limit);
-            assert!(m.value <= m.limit.unwrap());
-        }
-    }
-
-    #[test]
-    fn clamped_plate_first_yield_load() {
-        let ratio = |n| first_yield_ratio(&FirstYieldCase { n, ..Default::default() }).unwrap().0;
-        let (r32, r64) = (ratio(32), ratio(64));
-        println!(
-            "clamped plate first yield load / plate theory: 32 x 32 {r32:.4}, 64 x 64 {r64:.4} (element centres, surface)"
-        );
-        assert!((r64 - 1.0).abs() < 0.10);
-    }
-
-    #[test]
     fn quarter_plate_with_symmetry_planes_matches_full_plate() {
         // simply supported plate: quarter model (8 x 8 on 0.5 x 0.5) with symmetry planes
         let full = plate_static(&PlateCase { support: PlateSupport::Simple, ..PlateCase::default() }).unwrap();
@@ -1084,55 +948,5 @@ mod tests {
         let coeff = u[mesh.node(8, 8)].0.z.abs() * d / 50.0;
         println!("quarter plate with symmetry planes: {coeff:.7}, full plate {:.7}", full.reference_coeff);
         assert!((coeff / full.reference_coeff - 1.0).abs() < 1e-9);
-    }
-
-    #[test]
-    #[ignore = "heavy: explicit elastic-plastic 32 x 32 plate under a pressure ramp (~20k steps)"]
-    fn clamped_plate_first_yield_explicit_ramp() {
-        // explicit J2 run with a slow pressure ramp (damped, quasi-static): the pressure at the
-        // first plastic point, against plate theory; the outer Gauss point sits at 0.906 h/2
-        let (n, a, h, nu, sy) = (32, 1.0, 0.05, 0.3, 345e6);
-        let mesh = PlateMesh { nx: n, ny: n, lx: a, ly: a, origin: [0.0; 3] };
-        let mut b = ModelBuilder::new();
-        b.add_material(Material::j2("al", 2700.0, 70e9, nu, Hardening::Linear { yield_stress: sy, modulus: 0.0 }));
-        let s = b.add_shell_section(ShellSection {
-            thickness: h,
-            integration_points: 5,
-            material: "al".into(),
-            hourglass: Hourglass::Stiffness(0.05),
-        });
-        mesh.add_to(&mut b, s).unwrap();
-        let mut m = b.build().unwrap();
-        for i in 0..m.n_nodes() {
-            m.fix(i, dof::RZ);
-        }
-        for i in mesh.edge_nodes() {
-            m.fix(i, dof::ALL);
-        }
-        let q_theory = sy * h * h / (6.0 * 0.0513 * a * a * (1.0 - nu + nu * nu).sqrt());
-        let d = 70e9 * h.powi(3) / (12.0 * (1.0 - nu * nu));
-        let w1 = 35.99 / (a * a) * (d / (2700.0 * h)).sqrt();
-        m.set_damping(w1);
-        let t_ramp = 0.1;
-        let rate = 1.5 * q_theory / t_ramp;
-        let dt = 0.9 * m.stable_dt();
-        let mut q_first = f64::NAN;
-        while m.time() < t_ramp {
-            let q = rate * m.time();
-            m.set_pressure_all(q);
-            m.step(dt).unwrap();
-            if (0..m.n_shells()).any(|e| m.shell_plastic_strain(e, 0) > 0.0 || m.shell_plastic_strain(e, 4) > 0.0) {
-                q_first = q;
-                break;
-            }
-        }
-        let lin = first_yield_ratio(&FirstYieldCase { n, ..Default::default() }).unwrap().0;
-        let z = 0.906_179_845_938_664;
-        println!(
-            "explicit ramp 32 x 32: first yield at q / q_theory = {:.4}; linear prediction at the outer Gauss point {:.4}",
-            q_first / q_theory,
-            lin / z
-        );
-        assert!((q_first / q_theory / (lin / z) - 1.0).abs() < 0.05);
     }
 }

@@ -1,0 +1,425 @@
+//! The checks of a parsed case, before anything is built: every value that would
+//! make the scene unsound is refused with the field, the value as written and the
+//! line of the field in the file. One named step per section of the case.
+
+use std::path::Path;
+
+use ditch_driver::Interface;
+
+use crate::case::{Block, Body, Case, DomainSpec, Follow, GaugeSpec, Shape, Tank, tank_walls};
+use crate::error::CaseError;
+use crate::structure::{ModelSpec, StructureSpec};
+
+/// The checks of one case text; `path` and `text` locate the fields in messages.
+pub(crate) struct Checker<'a> {
+    case: &'a Case,
+    path: &'a Path,
+    text: &'a str,
+}
+
+type Checked = Result<(), CaseError>;
+
+fn positive(x: f64) -> bool {
+    x > 0.0 && x.is_finite()
+}
+
+// `!(x > y)` on purpose throughout: a NaN fails the checks too.
+#[allow(clippy::neg_cmp_op_on_partial_ord)]
+impl<'a> Checker<'a> {
+    pub(crate) fn new(case: &'a Case, path: &'a Path, text: &'a str) -> Self {
+        Self { case, path, text }
+    }
+
+    /// Every check, in the order of the case's sections.
+    pub(crate) fn run(&self) -> Checked {
+        self.scalars()?;
+        self.water()?;
+        if let Some(t) = &self.case.tank {
+            self.tank(t)?;
+        }
+        self.symmetry()?;
+        self.case.bodies.iter().try_for_each(|b| self.body(b))?;
+        self.structures()?;
+        if let Some(d) = &self.case.domain {
+            self.domain(d)?;
+        }
+        self.case.gauges.iter().try_for_each(|g| self.gauge(g))
+    }
+
+    /// The error for `field` (first mentioned at or after `section`) holding `value`.
+    fn err_in(&self, section: &str, field: &str, value: String, msg: &str) -> CaseError {
+        CaseError::Value {
+            path: self.path.into(),
+            line: line_of_in(self.text, section, field),
+            field: field.into(),
+            value,
+            msg: msg.into(),
+        }
+    }
+
+    fn err(&self, field: &str, value: String, msg: &str) -> CaseError {
+        self.err_in("", field, value, msg)
+    }
+
+    /// A point or vector of the case's dimension with finite components.
+    fn vec_in(&self, section: &str, field: &str, v: &[f64]) -> Checked {
+        if v.len() != self.case.dim || v.iter().any(|x| !x.is_finite()) {
+            Err(self.err_in(section, field, format!("{v:?}"), &format!("needs {} finite components", self.case.dim)))
+        } else {
+            Ok(())
+        }
+    }
+
+    fn scalars(&self) -> Checked {
+        let c = self.case;
+        if c.dim != 2 && c.dim != 3 {
+            return Err(self.err("dim", c.dim.to_string(), "must be 2 or 3"));
+        }
+        let scalars = [
+            ("dx", c.dx),
+            ("h_factor", c.h_factor),
+            ("t_end", c.t_end),
+            ("rho0", c.water.rho0),
+            ("c0", c.water.c0),
+            ("gamma", c.water.gamma),
+        ];
+        match scalars.iter().find(|(_, v)| !positive(*v)) {
+            Some((f, v)) => Err(self.err(f, v.to_string(), "must be positive and finite")),
+            None => Ok(()),
+        }
+    }
+
+    fn water(&self) -> Checked {
+        let c = self.case;
+        if c.blocks.is_empty() && c.fills.is_empty() {
+            return Err(self.err("blocks", "[]".into(), "a case needs at least one block or fill of water"));
+        }
+        c.blocks.iter().try_for_each(|b| self.block(b))?;
+        for f in &c.fills {
+            if let Some(v) = &f.velocity {
+                self.vec_in("fills", "velocity", v)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn block(&self, b: &Block) -> Checked {
+        self.vec_in("", "min", &b.min)?;
+        self.vec_in("", "max", &b.max)?;
+        if let Some(v) = &b.velocity {
+            self.vec_in("", "velocity", v)?;
+        }
+        if (0..self.case.dim).any(|a| b.max[a] - b.min[a] < self.case.dx) {
+            return Err(self.err("max", format!("{:?}", b.max), "a block must be at least dx wide on every axis"));
+        }
+        Ok(())
+    }
+
+    fn tank(&self, t: &Tank) -> Checked {
+        let dim = self.case.dim;
+        self.vec_in("tank", "min", &t.min)?;
+        self.vec_in("tank", "max", &t.max)?;
+        if let Some((n, _)) = t.per_wall.iter().find(|(n, _)| !tank_walls(dim).contains(&n.as_str())) {
+            return Err(self.err_in("tank", "per_wall", format!("{n:?}"), &format!("walls are {:?}", tank_walls(dim))));
+        }
+        for b in &self.case.blocks {
+            if (0..dim).any(|a| b.min[a] < t.min[a] - 1e-12 || b.max[a] > t.max[a] + 1e-12) {
+                return Err(self.err(
+                    "blocks",
+                    format!("{:?}..{:?}", b.min, b.max),
+                    &format!("particles outside the tank {:?}..{:?}", t.min, t.max),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn symmetry(&self) -> Checked {
+        match self.case.symmetry.iter().find(|s| s.axis >= self.case.dim || s.side.abs() != 1.0) {
+            Some(s) => {
+                Err(self.err("symmetry", format!("axis {} side {}", s.axis, s.side), "axis < dim, side +1 or -1"))
+            }
+            None => Ok(()),
+        }
+    }
+
+    fn body(&self, b: &Body) -> Checked {
+        if let Some(v) = &b.velocity {
+            self.vec_in("bodies", "velocity", v)?;
+        }
+        self.shape(&b.shape)
+    }
+
+    fn shape(&self, shape: &Shape) -> Checked {
+        let dim = self.case.dim;
+        match shape {
+            Shape::Plate { centre, width, thickness, depth } => {
+                self.vec_in("", "centre", centre)?;
+                if !(*width > 0.0 && *thickness > 0.0 && (dim == 2 || *depth > 0.0)) {
+                    let sizes = format!("{width} x {thickness} x {depth}");
+                    return Err(self.err("width", sizes, "plate sizes must be positive"));
+                }
+            }
+            Shape::Wedge { apex, deadrise_deg, half_width, .. } => {
+                self.vec_in("", "apex", apex)?;
+                if dim != 2 || !(*deadrise_deg > 0.0 && *deadrise_deg < 90.0 && *half_width > 0.0) {
+                    return Err(self.err(
+                        "deadrise_deg",
+                        deadrise_deg.to_string(),
+                        "a 2D wedge needs 0 < deadrise < 90 and half_width > 0",
+                    ));
+                }
+            }
+            Shape::Polyline { points } => {
+                if dim != 2 || points.len() < 2 {
+                    let n = format!("{} points", points.len());
+                    return Err(self.err("points", n, "a 2D polyline needs 2 or more points"));
+                }
+                points.iter().try_for_each(|p| self.vec_in("", "points", p))?;
+            }
+            Shape::Box { min, max } => {
+                self.vec_in("bodies", "min", min)?;
+                self.vec_in("bodies", "max", max)?;
+                if (0..dim).any(|a| max[a] <= min[a]) {
+                    return Err(self.err_in(
+                        "bodies",
+                        "max",
+                        format!("{max:?}"),
+                        "a box needs max > min on every axis",
+                    ));
+                }
+            }
+            Shape::Triangles { nodes, triangles } => {
+                if dim != 3 || triangles.is_empty() {
+                    let n = format!("{} triangles", triangles.len());
+                    return Err(self.err("triangles", n, "a 3D triangle list needs triangles"));
+                }
+                nodes.iter().try_for_each(|p| self.vec_in("", "nodes", p))?;
+                if let Some(t) = triangles.iter().find(|t| t.iter().any(|&k| k as usize >= nodes.len())) {
+                    let why = format!("node index beyond the {} nodes", nodes.len());
+                    return Err(self.err("triangles", format!("{t:?}"), &why));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn structures(&self) -> Checked {
+        let mut names: Vec<&str> = self.case.bodies.iter().map(|b| b.name.as_str()).collect();
+        for st in &self.case.structures {
+            if names.contains(&st.name.as_str()) {
+                let why = "a body or structure of that name exists";
+                return Err(self.err_in("structures", "name", format!("{:?}", st.name), why));
+            }
+            names.push(&st.name);
+            self.structure(st)?;
+        }
+        Ok(())
+    }
+
+    /// One structure's placement, supports, masses, probes and interface, then its model.
+    fn structure(&self, st: &StructureSpec) -> Checked {
+        let sec = "structures";
+        if let Some(v) = &st.velocity {
+            self.vec_in(sec, "velocity", v)?;
+        }
+        for s in &st.supports {
+            self.vec_in(sec, "min", &s.min)?;
+            self.vec_in(sec, "max", &s.max)?;
+            if let Some(v) = &s.velocity {
+                self.vec_in(sec, "velocity", v)?;
+            }
+        }
+        for m in &st.masses {
+            self.vec_in(sec, "point", &m.point)?;
+            if !positive(m.mass) {
+                return Err(self.err_in(sec, "mass", m.mass.to_string(), "must be positive"));
+            }
+        }
+        st.probes.iter().try_for_each(|p| self.vec_in(sec, "point", &p.point))?;
+        self.interface(st)?;
+        if !(st.safety > 0.0 && st.safety <= 1.0) {
+            return Err(self.err_in(sec, "safety", st.safety.to_string(), "must be in (0, 1]"));
+        }
+        self.model(st)
+    }
+
+    fn interface(&self, st: &StructureSpec) -> Checked {
+        let sec = "structures";
+        let Interface::Tied { distance, params } = &st.interface else { return Ok(()) };
+        if !positive(*distance) {
+            return Err(self.err_in(sec, "distance", distance.to_string(), "the tie reach must be positive"));
+        }
+        if !(params.thickness >= 0.0 && params.kappa > 0.0 && params.damping >= 0.0) {
+            let why = "thickness >= 0, kappa > 0, damping >= 0";
+            return Err(self.err_in(sec, "params", format!("{params:?}"), why));
+        }
+        if st.subcycle {
+            let why = "subcycling needs the sliding `Contact` interface";
+            return Err(self.err_in(sec, "subcycle", "true".into(), why));
+        }
+        Ok(())
+    }
+
+    /// The model's dimension and sizes, then its thicknesses and material names.
+    fn model(&self, st: &StructureSpec) -> Checked {
+        let (sec, dim) = ("structures", self.case.dim);
+        let mut materials: Vec<&str> = Vec::new();
+        let mut thickness = Vec::new();
+        match &st.model {
+            ModelSpec::Rigid { mass, .. } => {
+                if !positive(*mass) {
+                    return Err(self.err_in(sec, "mass", mass.to_string(), "a rigid part needs a positive mass"));
+                }
+            }
+            ModelSpec::Strip { points, elements, thickness: t, width, integration_points, material, .. } => {
+                if dim != 2 {
+                    return Err(self.err_in(sec, "model", "Strip".into(), "a Strip is a 2D model"));
+                }
+                if points.len() < 2 {
+                    return Err(self.err_in(sec, "points", format!("{} points", points.len()), "needs 2 or more"));
+                }
+                points.iter().try_for_each(|p| self.vec_in(sec, "points", p))?;
+                if *elements == 0 {
+                    return Err(self.err_in(sec, "elements", "0".into(), "needs at least one element per segment"));
+                }
+                if !(1..=5).contains(integration_points) {
+                    let n = integration_points.to_string();
+                    return Err(self.err_in(sec, "integration_points", n, "must be 1..=5"));
+                }
+                if !(*width > 0.0) {
+                    return Err(self.err_in(sec, "width", width.to_string(), "must be positive"));
+                }
+                thickness.push(*t);
+                materials.push(material);
+            }
+            ModelSpec::Plate { nx, ny, lx, ly, section, .. } => {
+                if dim != 3 || *nx == 0 || *ny == 0 || !(*lx > 0.0 && *ly > 0.0) {
+                    let what = format!("{nx} x {ny}, {lx} x {ly} m");
+                    return Err(self.err_in(sec, "nx", what, "a 3D plate of positive size"));
+                }
+                thickness.push(section.thickness);
+                materials.push(&section.material);
+            }
+            ModelSpec::Solid { material, .. } => {
+                if dim != 3 {
+                    return Err(self.err_in(sec, "model", "Solid".into(), "a hex Solid is a 3D model"));
+                }
+                materials.push(material);
+            }
+            ModelSpec::Gmsh { shells, solids, .. } => {
+                if dim != 3 {
+                    return Err(self.err_in(sec, "model", "Gmsh".into(), "a Gmsh mesh is a 3D model"));
+                }
+                thickness.extend(shells.iter().map(|(_, s)| s.thickness));
+                materials.extend(shells.iter().map(|(_, s)| s.material.as_str()));
+                materials.extend(solids.iter().map(|(_, m)| m.as_str()));
+            }
+        }
+        if let Some(t) = thickness.iter().find(|t| !positive(**t)) {
+            return Err(self.err_in(sec, "thickness", t.to_string(), "must be positive"));
+        }
+        self.materials(st, &materials)
+    }
+
+    fn materials(&self, st: &StructureSpec, used: &[&str]) -> Checked {
+        let presets = ditch_fe::material::PRESETS;
+        let known = |m: &str| presets.contains(&m) || st.materials.iter().any(|x| x.name == m);
+        match used.iter().find(|m| !known(m)) {
+            Some(m) => Err(self.err_in(
+                "structures",
+                "material",
+                format!("{m:?}"),
+                &format!("unknown material (presets {presets:?} or `materials`)"),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    fn domain(&self, d: &DomainSpec) -> Checked {
+        let (c, sec) = (self.case, "domain");
+        for p in &d.periodic {
+            let what = format!("axis {} {}..{}", p.axis, p.lo, p.hi);
+            let why = if p.axis >= c.dim || !(p.hi > p.lo) {
+                "axis < dim, lo < hi"
+            } else if c.tank.is_some() && p.axis + 1 < c.dim {
+                "a tank has walls across this axis"
+            } else if c.symmetry.iter().any(|s| s.axis == p.axis) {
+                "a symmetry plane lies across this axis"
+            } else if p.hi - p.lo <= 2.0 * 2.0 * c.h_factor * c.dx * 1.5 {
+                "the period must exceed twice the kernel support"
+            } else {
+                continue;
+            };
+            return Err(self.err_in(sec, "periodic", what, why));
+        }
+        for z in &d.zones {
+            if z.axis >= c.dim || z.start == z.end || !(z.relaxation_time > 0.0) {
+                return Err(self.err_in(
+                    sec,
+                    "zones",
+                    format!("axis {} {}..{} tau {}", z.axis, z.start, z.end, z.relaxation_time),
+                    "axis < dim, start != end, relaxation_time > 0",
+                ));
+            }
+        }
+        match &d.follow {
+            Some(f) => self.follow(d, f),
+            None => Ok(()),
+        }
+    }
+
+    fn follow(&self, d: &DomainSpec, f: &Follow) -> Checked {
+        let (c, sec) = (self.case, "domain");
+        match f {
+            Follow::Body(b) if !c.bodies.iter().any(|x| &x.name == b) => {
+                return Err(self.err_in(sec, "follow", format!("{b:?}"), "no body of that name"));
+            }
+            Follow::Node { part, point } => {
+                self.vec_in(sec, "point", point)?;
+                if !c.structures.iter().any(|s| &s.name == part) {
+                    return Err(self.err_in(sec, "part", format!("{part:?}"), "no structure of that name"));
+                }
+            }
+            _ => {}
+        }
+        if !d.periodic.iter().any(|p| p.translating) {
+            return Err(self.err_in(sec, "follow", format!("{f:?}"), "needs a translating periodic axis"));
+        }
+        Ok(())
+    }
+
+    fn gauge(&self, g: &GaugeSpec) -> Checked {
+        let c = self.case;
+        self.vec_in("gauges", "point", &g.point)?;
+        let Some(b) = &g.body else { return Ok(()) };
+        let on_part = c.structures.iter().any(|s| &s.name == b);
+        if !c.bodies.iter().any(|x| &x.name == b) && !on_part {
+            return Err(self.err("body", format!("{b:?}"), "no body or structure of that name"));
+        }
+        if on_part && g.window > 0.0 {
+            return Err(self.err("window", g.window.to_string(), "a gauge on a structure interpolates (window 0)"));
+        }
+        Ok(())
+    }
+}
+
+/// 1-based line of the first `field:` at or after the line of `section:` (the
+/// whole text when `section` is empty), 0 when absent.
+fn line_of_in(text: &str, section: &str, field: &str) -> usize {
+    let from = if section.is_empty() { 0 } else { line_of(text, section, 0).saturating_sub(1) };
+    line_of(text, field, from)
+}
+
+/// 1-based line of the first `field:` from line index `from` on, 0 when absent.
+fn line_of(text: &str, field: &str, from: usize) -> usize {
+    let pat = format!("{field}:");
+    text.lines()
+        .enumerate()
+        .skip(from)
+        .find(|(_, l)| {
+            let l = l.trim_start();
+            l.starts_with(&pat) || l.contains(&format!(" {pat}")) || l.contains(&format!("({pat}"))
+        })
+        .map_or(0, |(k, _)| k + 1)
+}

@@ -1,0 +1,208 @@
+//! Finite-element parts in a case file: 2D plate strips and beams, 3D shell plates,
+//! hex solids and Gmsh meshes, rigid parts, with supports selected by a box, initial
+//! velocity, point masses and probes, and how each part meets the water (sliding
+//! contact or a tied interface). [`crate::fe_parts`] builds them.
+
+use ditch_driver::Interface;
+use ditch_fe::mesh::BoxMesh;
+use ditch_fe::{Material, ShellSection};
+use serde::Deserialize;
+
+use crate::case::Shape;
+
+/// An FE part.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StructureSpec {
+    /// Name used in histories and frames.
+    pub name: String,
+    /// Mesh and sections.
+    pub model: ModelSpec,
+    /// Materials beyond the presets (`al2024_t3`, `al2024_t3_elastic`, `steel`, `water`).
+    #[serde(default)]
+    pub materials: Vec<Material>,
+    /// Supports: the DOFs fixed at the nodes inside a box.
+    #[serde(default)]
+    pub supports: Vec<Support>,
+    /// Initial velocity of every node [m/s] (default at rest).
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+    /// Concentrated masses, each at the node nearest its point.
+    #[serde(default)]
+    pub masses: Vec<PointMass>,
+    /// Points whose displacement and gauge strains are recorded.
+    #[serde(default)]
+    pub probes: Vec<ProbeSpec>,
+    /// Safety factor on the elements' stable step (default 0.9).
+    #[serde(default = "default_safety")]
+    pub safety: f64,
+    /// How the part meets the water: `Contact` (default, sliding penalty contact with the
+    /// case's `contact` numerics) or `Tied(params, distance)`.
+    #[serde(default)]
+    pub interface: Interface,
+    /// Subcycle the structure (sliding contact only): within each scene step it takes its
+    /// own stable steps, the contact evaluated at each, instead of setting the scene's
+    /// step (default false).
+    #[serde(default)]
+    pub subcycle: bool,
+}
+
+fn default_safety() -> f64 {
+    0.9
+}
+fn default_ip() -> usize {
+    5
+}
+fn one() -> f64 {
+    1.0
+}
+
+/// Mesh of an FE part.
+#[derive(Clone, Debug, Deserialize)]
+pub enum ModelSpec {
+    /// A rigid body of the given shape (a 2D `Box`, `Plate`, `Wedge` or `Polyline`; a 3D
+    /// `Box` or `Plate`), its surface in contact faces of about dx / 2, free to move as
+    /// one body under the water's forces and gravity.
+    Rigid {
+        /// Shape, as for rigid bodies.
+        shape: Shape,
+        /// Mass [kg] (per unit width in 2D).
+        mass: f64,
+        /// Rotational inertia about the centre [kg m^2] (2D; default from the mass spread
+        /// uniformly over the outline's area, or along an open line).
+        #[serde(default)]
+        inertia: Option<f64>,
+        /// Guided: the body keeps its initial velocity and does not rotate, whatever the
+        /// water does (its contact force is still measured).
+        #[serde(default)]
+        guided: bool,
+    },
+    /// 2D: a plate strip (per unit width, plane strain across) or a beam along a
+    /// polyline in the x-z plane, `elements` per segment.
+    Strip {
+        /// Polyline [[x, z], ...] [m]; the water side is either (the strip is two-sided).
+        points: Vec<Vec<f64>>,
+        /// Elements per segment.
+        elements: usize,
+        /// Thickness [m].
+        thickness: f64,
+        /// Width [m] (default 1: per unit width).
+        #[serde(default = "one")]
+        width: f64,
+        /// Fibres through the thickness (default 5).
+        #[serde(default = "default_ip")]
+        integration_points: usize,
+        /// Material name.
+        material: String,
+        /// A beam (uniaxial stress) instead of a plate strip (plane strain across).
+        #[serde(default)]
+        beam: bool,
+    },
+    /// 3D: a structured rectangle of Belytschko-Tsay shells in the x-y plane from `origin`.
+    Plate {
+        /// Elements along x.
+        nx: usize,
+        /// Elements along y.
+        ny: usize,
+        /// Side along x [m].
+        lx: f64,
+        /// Side along y [m].
+        ly: f64,
+        /// Corner [m].
+        origin: [f64; 3],
+        /// Shell section.
+        section: ShellSection,
+    },
+    /// 3D: a structured box of 8-node hexahedra of one material (an elastic-fluid block
+    /// of far-field water, or a solid).
+    Solid {
+        /// The box and its divisions.
+        mesh: BoxMesh,
+        /// Material name.
+        material: String,
+        /// Start every element at the hydrostatic pressure rho g (level - z) of its centre,
+        /// with rho the material's density and a free surface at z = `level` [m], so that a
+        /// far-field block under the case's gravity starts in equilibrium (default unstressed).
+        #[serde(default)]
+        hydrostatic: Option<f64>,
+    },
+    /// 3D: a Gmsh 4 ASCII mesh (path relative to the case file); quads and triangles
+    /// of the named physical groups become shells, hexes become solids.
+    Gmsh {
+        /// Mesh file.
+        file: String,
+        /// Shell section of each physical group.
+        #[serde(default)]
+        shells: Vec<(String, ShellSection)>,
+        /// Solid material of each physical group.
+        #[serde(default)]
+        solids: Vec<(String, String)>,
+    },
+}
+
+/// DOFs fixed at the nodes inside a box.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Support {
+    /// Lower corner of the box [m].
+    pub min: Vec<f64>,
+    /// Upper corner [m].
+    pub max: Vec<f64>,
+    /// Which DOFs.
+    pub fix: Fix,
+    /// Velocity imposed on the fixed translations [m/s] (default 0: held in place); a
+    /// support moving at constant speed carries the structure (a guided panel).
+    #[serde(default)]
+    pub velocity: Option<Vec<f64>>,
+}
+
+/// A concentrated mass (kg; kg/m in 2D) at the node nearest `point`, with no rotary inertia.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointMass {
+    /// Point [m].
+    pub point: Vec<f64>,
+    /// Mass [kg] (per unit width in 2D).
+    pub mass: f64,
+}
+
+/// A set of DOFs.
+#[derive(Clone, Debug, Deserialize)]
+pub enum Fix {
+    /// Every translation and rotation.
+    Clamped,
+    /// Every translation, rotations free.
+    Pinned,
+    /// Listed DOFs: `X`, `Y`, `Z`, `RX`, `RY`, `RZ` (in 2D: `X`, `Z` and `RY`, the rotation in
+    /// the x-z plane).
+    Dofs(Vec<Dof>),
+}
+
+/// One DOF.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[allow(clippy::upper_case_acronyms)]
+pub enum Dof {
+    /// Translation x.
+    X,
+    /// Translation y (3D).
+    Y,
+    /// Translation z.
+    Z,
+    /// Rotation about x (3D).
+    RX,
+    /// Rotation about y (the 2D rotation).
+    RY,
+    /// Rotation about z (3D).
+    RZ,
+}
+
+/// A recorded point: the nearest node's displacement and the nearest element's gauge
+/// strains.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProbeSpec {
+    /// Name used in history headers.
+    pub name: String,
+    /// Point [m].
+    pub point: Vec<f64>,
+}

@@ -1,0 +1,86 @@
+//! A case from text to files: what a run writes is built from the scene's parts and
+//! probes (histories, frames), the CSV header is the in-memory one, the estimate comes
+//! from the built scene, and a bad structure is a typed error naming the part.
+
+use std::path::{Path, PathBuf};
+
+use ditch_case::estimate::estimate;
+use ditch_case::{BuildError, Case, RunError, RunOptions, run_case};
+use ditch_io::OutputDir;
+
+/// A plate coming down on a pool with an aluminium strip beside it, two gauges.
+const CASE: &str = r#"(
+    dim: 2, dx: 0.01, t_end: 0.004, gravity: 0.0,
+    water: (rho0: 1000.0, c0: 40.0, gamma: 7.0, p0: 0.0, p_min: -1e4),
+    blocks: [(min: [0.0, 0.0], max: [0.4, 0.1])],
+    tank: Some((min: [0.0, 0.0], max: [0.4, 0.3])),
+    bodies: [(name: "plate", shape: Plate(centre: [0.1, 0.1], width: 0.1, thickness: 0.01), velocity: Some([0.0, -2.0]))],
+    structures: [(name: "strip", velocity: Some([0.0, -2.0]),
+        model: Strip(points: [[0.25, 0.1065], [0.35, 0.1065]], elements: 10, thickness: 0.003, material: "al2024_t3"),
+        probes: [(name: "mid", point: [0.3, 0.1065])])],
+    gauges: [(name: "under_plate", point: [0.1, 0.1], body: Some("plate"), window: 0.02),
+             (name: "deep", point: [0.2, 0.02])],
+    output: (frame_interval: 0.002, history_interval: 0.0005),
+)"#;
+
+fn folder(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("ditch-case-it-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn a_run_writes_what_its_parts_and_probes_say() {
+    let case = Case::parse(Path::new("case.ron"), CASE).unwrap();
+    let root = folder("run");
+    let out = OutputDir::create(&root, false).unwrap();
+    let o = run_case(&case, RunOptions { out: Some(out.clone()), ..Default::default() }).unwrap();
+    assert!(o.error.is_none(), "{:?}", o.error);
+    let names: Vec<&str> = o.columns.iter().map(|c| c.0.as_str()).collect();
+    for n in ["t", "plate_Fz", "plate_wetted", "strip_Fz", "strip_contact_work", "mid_uz", "strip_fluid_work"] {
+        assert!(names.contains(&n), "{n} in {names:?}");
+    }
+    for n in ["under_plate_p", "deep_p", "mass", "momentum_z", "z_max"] {
+        assert!(names.contains(&n), "{n} in {names:?}");
+    }
+    assert!(o.column("plate_Fz").unwrap().iter().any(|f| *f != 0.0), "the plate touched the water");
+    let csv = ditch_io::history::read_csv(&out.history_path("history")).unwrap();
+    assert_eq!(csv.names().collect::<Vec<_>>(), names, "the file's header is the run's");
+    assert_eq!(csv.rows(), o.rows.len());
+    let pvd = ditch_io::pvd::read_pvd(&out.pvd_path("run")).unwrap();
+    for part in ["fluid", "plate", "strip"] {
+        assert!(pvd.iter().any(|e| e.file.contains(part)), "{part} frames");
+    }
+    assert_eq!(pvd.len() % 3, 0, "three pieces a frame");
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn the_estimate_comes_from_the_built_scene() {
+    let case = Case::parse(Path::new("case.ron"), CASE).unwrap();
+    let e = estimate(&case).unwrap();
+    assert_eq!(e.particles, 40 * 10);
+    // the strip's elements set the step, and the water is taken to reach twice the
+    // plate's 2 m/s
+    assert_eq!(e.limit, "structure");
+    assert_eq!(e.speed, 4.0);
+    let o = run_case(&case, RunOptions::default()).unwrap();
+    let run_dt = case.t_end / o.steps as f64;
+    assert!((e.dt / run_dt - 1.0).abs() < 0.05, "estimate {} against the run's {run_dt}", e.dt);
+}
+
+#[test]
+fn a_support_off_the_mesh_is_a_build_error_naming_the_part() {
+    let text = CASE.replace(
+        "probes: [(name: \"mid\", point: [0.3, 0.1065])]",
+        "probes: [], supports: [(min: [2.0, 2.0], max: [3.0, 3.0], fix: Pinned)]",
+    );
+    let case = Case::parse(Path::new("case.ron"), &text).unwrap();
+    match run_case(&case, RunOptions::default()) {
+        Err(RunError::Build(e @ BuildError::Part { .. })) => {
+            let msg = e.to_string();
+            assert!(msg.contains("strip") && msg.contains("holds no node"), "{msg}");
+        }
+        other => panic!("expected a build error, got {other:?}"),
+    }
+}

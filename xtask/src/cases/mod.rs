@@ -1,0 +1,40 @@
+//! The validation cases, one module per family: how each is run and measured. Limits and
+//! reference data are read from `validation/<case>/`, case parameters from the case file.
+
+pub mod dam_break;
+pub mod ditching;
+pub mod ditching_elastic;
+pub mod fe;
+mod fe_harness;
+pub mod floating_box;
+pub mod hydrostatic;
+pub mod lobovsky;
+pub mod plate_slam;
+pub mod search;
+pub mod strip;
+pub mod tied_column;
+pub mod wedge;
+
+use std::path::Path;
+
+use crate::report::CaseRow;
+
+/// Plot the speed-against-error series of the rows' resolution studies to `path`
+/// (nothing when there is none, as in --quick).
+pub fn plot_speed_vs_error(rows: &[CaseRow], path: &Path) -> anyhow::Result<()> {
+    let series: Vec<ditch_io::plot::Series> =
+        rows.iter().flat_map(|r| &r.series).map(|(l, x, y)| ditch_io::plot::Series::new(l, x, y)).collect();
+    if series.is_empty() {
+        return Ok(());
+    }
+    std::fs::create_dir_all(path.parent().unwrap_or(Path::new(".")))?;
+    ditch_io::plot::plot_series(
+        path,
+        "2D ditching: error against wall time",
+        "wall time [s]",
+        "relative error [-]",
+        &series,
+        None,
+    )?;
+    Ok(())
+}

@@ -1,0 +1,159 @@
+//! The 2D SPH-FE coupling cases (issue 5): an aluminium plate strip falling flat onto
+//! water, its energy balance, the momentum it exchanges with the water, its deflection
+//! under refinement; the thin strip's drop as a stability case.
+
+use anyhow::{Context, bail};
+use ditch_case::structure::ModelSpec;
+use ditch_case::{Case, RunOutcome};
+
+use crate::Mode;
+use crate::analysis::{convergence, last};
+use crate::suite::{Ctx, Output, col, go};
+
+/// |W_contact - (dK + internal + hourglass)| / |W_contact| of part `p` at the end.
+fn energy_error(o: &RunOutcome, p: &str) -> anyhow::Result<f64> {
+    let c = |name: &str| col(o, &format!("{p}_{name}"));
+    let w = last(&c("contact_work")?);
+    let k = c("kinetic")?;
+    let de = last(&k) - k[0] + last(&c("internal")?) + last(&c("hourglass")?);
+    Ok((w - de).abs() / w.abs())
+}
+
+/// The momentum the water gained against what part `p` lost, each summed from its own
+/// particles and nodes (sum m v), from the start to the last row at or before `t_w`:
+/// |dP_part + dP_fluid| / |dP_part|. Only the contact acts on either until a wave from
+/// the impact reaches a wall, so this is 0 but for round-off if the two sides integrate
+/// the same force alike.
+fn momentum_error(o: &RunOutcome, p: &str, t_w: f64, axes: &[&str]) -> anyhow::Result<f64> {
+    let t = col(o, "t")?;
+    let k = t.iter().rposition(|&t| t <= t_w).context("no row before the window's end")?;
+    let (mut sum, mut part) = (0.0, 0.0);
+    for a in axes {
+        let (s, f) = (col(o, &format!("{p}_momentum_{a}"))?, col(o, &format!("momentum_{a}"))?);
+        let (ds, df) = (s[k] - s[0], f[k] - f[0]);
+        sum += (ds + df).powi(2);
+        part += ds * ds;
+    }
+    Ok((sum / part).sqrt())
+}
+
+/// Peak over the run of the deflection `mid_uz - edge_uz` (centre against supports) [m].
+fn peak_deflection(o: &RunOutcome) -> anyhow::Result<f64> {
+    let (m, e) = (col(o, "mid_uz")?, col(o, "edge_uz")?);
+    Ok(m.iter().zip(&e).map(|(m, e)| (e - m).abs()).fold(0.0, f64::max))
+}
+
+/// The case at particle spacing `dx` with `elements` per strip segment. The strip needs
+/// no move: its lower surface stays one contact thickness (dx / 2) above the top
+/// particle centres, which are dx / 2 below the water level.
+fn refined(case: &Case, dx: f64, elements: usize) -> Case {
+    let mut c = case.clone();
+    c.dx = dx;
+    for s in &mut c.structures {
+        if let ModelSpec::Strip { elements: e, .. } = &mut s.model {
+            *e = elements;
+        }
+    }
+    c
+}
+
+/// The time for a wave from the strip to reach the tank's floor or side walls [s].
+fn wall_time(case: &Case) -> anyhow::Result<f64> {
+    let tank = case.tank.as_ref().context("the case needs a tank")?;
+    let Some(ModelSpec::Strip { points, .. }) = case.structures.first().map(|s| &s.model) else {
+        bail!("the case needs a Strip structure");
+    };
+    let xs = points.iter().map(|p| p[0]);
+    let (lo, hi) = xs.clone().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let top = case.blocks.iter().map(|b| b.max[1]).fold(f64::NEG_INFINITY, f64::max);
+    let d = (top - tank.min[1]).min(lo - tank.min[0]).min(tank.max[0] - hi);
+    Ok(d / case.water.c0)
+}
+
+/// elastic_plate_slam_2d.
+pub fn plate_slam(ctx: &mut Ctx) -> anyhow::Result<Output> {
+    let case = ctx.case()?;
+    let Some(ModelSpec::Strip { elements, .. }) = case.structures.first().map(|s| &s.model) else {
+        bail!("the case needs a Strip structure");
+    };
+    // coarse to fine: particles and elements refined together
+    let levels = ctx.checks.params(if ctx.mode == Mode::Quick { "quick_levels" } else { "full_levels" })?.to_vec();
+    let (mut defl, mut outcomes) = (Vec::new(), Vec::new());
+    for &f in &levels {
+        let c = refined(&case, case.dx * f, (*elements as f64 / f).round() as usize);
+        let o = go(&c, None, vec![])?;
+        defl.push(peak_deflection(&o)?);
+        outcomes.push(o);
+    }
+    let k = levels.iter().position(|&f| f == 1.0).context("the levels hold the case's own (1)")?;
+    let o = &outcomes[k];
+    let t_w = ctx.checks.param("momentum_window")? * wall_time(&case)?;
+    let last_of = |c: &str| col(o, &format!("strip_{c}")).map(|v| last(&v));
+    let (w, w_fluid) = (last_of("contact_work")?, last_of("fluid_work")?);
+    let c = &mut ctx.checks;
+    c.metric("energy_balance_error", energy_error(o, "strip")?, "-", "contact work = FE energy change");
+    c.metric("momentum_exchange_error", momentum_error(o, "strip", t_w, &["x", "z"])?, "-", "sum m v of each side");
+    c.metric("momentum_window", t_w, "s", "until a wave of the impact reaches a wall");
+    c.metric("interface_energy_share", -(w + w_fluid) / w.abs(), "-", "penalty layer, of contact work");
+    c.metric("plastic_dissipation", last_of("plastic")?, "J/m", "J2, Al 2024-T3");
+    for (f, d) in levels.iter().zip(&defl) {
+        c.metric(&format!("peak_deflection_dx{:.0}mm", case.dx * f * 1e3), d * 1e3, "mm", "mid - edge");
+    }
+    let change = (defl[1] - defl[0]).abs() / defl[1];
+    c.metric("deflection_change_coarse_to_case", change, "-", "refinement x2");
+    if let [d0, d1, d2] = defl[..] {
+        let (ratio, order) = convergence([d0, d1, d2]);
+        c.metric("deflection_convergence_ratio", ratio, "-", "successive changes");
+        c.metric("deflection_observed_order", order, "-", "Richardson");
+    }
+    c.metric("wall_time_all_levels", outcomes.iter().map(|o| o.wall_s).sum(), "s", "2 threads");
+    Ok(ctx.row_of(&case, &outcomes[k])?.into())
+}
+
+/// strip_drop_2d: the thin strip runs to the end with its energy balanced.
+pub fn drop(ctx: &mut Ctx) -> anyhow::Result<Output> {
+    let case = ctx.case()?;
+    let t_end = if ctx.mode == Mode::Quick { ctx.checks.param("quick_fraction")? * case.t_end } else { case.t_end };
+    // a blow-up or an inverted element stops the run, and `go` names it: an error
+    let o = go(&case, Some(t_end), vec![])?;
+    let c = &mut ctx.checks;
+    c.metric("simulated_time", last(&col(&o, "t")?), "s", "runs to the end");
+    c.metric("energy_balance_error", energy_error(&o, "strip")?, "-", "contact work = FE energy change");
+    c.metric("peak_deflection", peak_deflection(&o)? * 1e3, "mm", "mid - edge");
+    c.metric("plastic_dissipation", last(&col(&o, "strip_plastic")?), "J/m", "J2, Al 2024-T3");
+    Ok(ctx.row_of(&case, &o)?.into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn outcome(columns: &[&str], rows: Vec<Vec<f64>>) -> RunOutcome {
+        RunOutcome {
+            columns: columns.iter().map(|c| (c.to_string(), String::new())).collect(),
+            rows,
+            snapshots: vec![],
+            particles: 0,
+            steps: 0,
+            wall_s: 0.0,
+            error: None,
+            dt_limits: vec![],
+        }
+    }
+
+    /// Momentum the water gains as the strip loses it passes; a water that gains 1 % more
+    /// fails, and so does an energy balance off by 5 %.
+    #[test]
+    fn the_balances_fail_when_the_two_sides_disagree() {
+        let cols = ["t", "strip_momentum_x", "strip_momentum_z", "momentum_x", "momentum_z"];
+        let run = |gain: f64| {
+            outcome(&cols, (0..10).map(|k| vec![k as f64, 0.0, -50.0 + k as f64, 0.0, -gain * k as f64]).collect())
+        };
+        assert!(momentum_error(&run(1.0), "strip", 5.0, &["x", "z"]).unwrap() < 1e-12);
+        assert!(momentum_error(&run(1.01), "strip", 5.0, &["x", "z"]).unwrap() > 0.009);
+        let cols = ["t", "strip_contact_work", "strip_kinetic", "strip_internal", "strip_hourglass"];
+        let e = |off: f64| outcome(&cols, vec![vec![0.0, 0.0, 10.0, 0.0, 0.0], vec![1.0, -4.0, 5.0, 1.0 + off, 0.0]]);
+        assert!(energy_error(&e(0.0), "strip").unwrap() < 1e-12);
+        assert!(energy_error(&e(0.2), "strip").unwrap() > 0.02);
+    }
+}

@@ -1,0 +1,229 @@
+//! The suite: the cases in the order they run, what each needs of the others, and the
+//! context a case is measured in ([`Ctx`]: its case file, its limits, the runs of the
+//! cases it needs).
+
+use std::any::Any;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use ditch_case::{Case, RunOptions, RunOutcome, run_case};
+
+use crate::Mode;
+use crate::cases;
+use crate::limits::{Checks, LimitsFile};
+use crate::report::CaseRow;
+
+/// What a case leaves: its row, and what cases that need it may use.
+pub struct Output {
+    /// The report row.
+    pub row: CaseRow,
+    /// A result other cases compare with (see `needs` in limits.ron).
+    pub product: Option<Box<dyn Any>>,
+}
+
+impl From<CaseRow> for Output {
+    fn from(row: CaseRow) -> Self {
+        Self { row, product: None }
+    }
+}
+
+/// How a case is run and measured.
+pub type Runner = fn(&mut Ctx) -> anyhow::Result<Output>;
+
+/// Every case, in the order they run. The search timings come first, in a fresh
+/// process: after the heavy cases the same builds measured up to 1.5x slower (the
+/// allocator's state, not the search).
+pub const CASES: &[(&str, Runner)] = &[
+    ("multilevel_search_2d", cases::search::run),
+    ("multilevel_search_3d", cases::search::run),
+    ("hydrostatic_2d", cases::hydrostatic::run),
+    ("hydrostatic_3d", cases::hydrostatic::run),
+    ("hydrostatic_2d_graded", cases::hydrostatic::run),
+    ("dam_break_2d", cases::dam_break::run),
+    ("dam_break_lobovsky_2d", cases::lobovsky::run),
+    ("plate_slam_2d", cases::plate_slam::run),
+    ("wedge_entry_2d", cases::wedge::run),
+    ("wedge_entry_2d_30deg", cases::wedge::run),
+    ("wedge_entry_2d_graded", cases::wedge::graded),
+    ("wedge_entry_2d_fe", cases::wedge::run),
+    ("floating_box_2d", cases::floating_box::run),
+    ("floating_box_3d", cases::floating_box::run),
+    ("elastic_plate_slam_2d", cases::strip::plate_slam),
+    ("strip_drop_2d", cases::strip::drop),
+    ("tied_column", cases::tied_column::run),
+    ("ditching_2d_6deg", cases::ditching::run),
+    ("ditching_2d_10deg", cases::ditching::run),
+    ("ditching_2d_elastic", cases::ditching_elastic::run),
+    ("fe_clamped_plate", cases::fe::plate),
+    ("fe_simply_supported_plate", cases::fe::plate),
+    ("fe_plate_frequency", cases::fe::frequency),
+    ("fe_cantilever_beam", cases::fe::cantilever),
+    ("fe_cantilever_shell", cases::fe::cantilever),
+    ("fe_uniaxial_hardening", cases::fe::uniaxial),
+    ("fe_clamped_plate_first_yield", cases::fe::first_yield),
+];
+
+/// A case being measured.
+pub struct Ctx<'a> {
+    /// The workspace root.
+    pub root: &'a Path,
+    /// Quick or full.
+    pub mode: Mode,
+    /// The case's name.
+    pub name: &'a str,
+    /// Its metrics against its limits.
+    pub checks: Checks,
+    products: &'a HashMap<String, Box<dyn Any>>,
+}
+
+impl<'a> Ctx<'a> {
+    /// The context of case `name`, with the products of the cases run before it.
+    pub fn new(
+        root: &'a Path,
+        mode: Mode,
+        name: &'a str,
+        checks: Checks,
+        products: &'a HashMap<String, Box<dyn Any>>,
+    ) -> Self {
+        Self { root, mode, name, checks, products }
+    }
+
+    /// `cases/<name>.ron`.
+    pub fn case_path(&self, name: &str) -> PathBuf {
+        self.root.join("cases").join(format!("{name}.ron"))
+    }
+
+    /// The case file of this case, loaded and checked.
+    pub fn case(&self) -> anyhow::Result<Case> {
+        self.case_named(self.name)
+    }
+
+    /// The case file of case `name` (a case may be built on another's scene).
+    pub fn case_named(&self, name: &str) -> anyhow::Result<Case> {
+        Ok(Case::load(&self.case_path(name))?)
+    }
+
+    /// The case file's text, for cases with a schema of their own (fe_, search).
+    pub fn text(&self) -> anyhow::Result<String> {
+        let p = self.case_path(self.name);
+        std::fs::read_to_string(&p).with_context(|| p.display().to_string())
+    }
+
+    /// A file of this case's validation folder.
+    pub fn reference(&self, file: &str) -> PathBuf {
+        self.root.join("validation").join(self.name).join(file)
+    }
+
+    /// What case `name` (listed in `needs`) left for this one.
+    pub fn needed<T: 'static>(&self, name: &str) -> anyhow::Result<&T> {
+        let p = self.products.get(name).with_context(|| format!("{}: needs {name}, which has not run", self.name))?;
+        p.downcast_ref().with_context(|| format!("{}: {name} left another kind of result", self.name))
+    }
+
+    /// The row of this case from its run totals and the metrics measured.
+    pub fn row(&mut self, dim: usize, particles: usize, steps: usize, wall_s: f64) -> anyhow::Result<CaseRow> {
+        let checks = std::mem::replace(&mut self.checks, Checks::new(self.name, LimitsFile::default(), self.mode));
+        Ok(CaseRow::new(self.name, dim, particles, steps, wall_s, checks.finish()?))
+    }
+
+    /// The row of this case measured from one run of `case`.
+    pub fn row_of(&mut self, case: &Case, o: &RunOutcome) -> anyhow::Result<CaseRow> {
+        self.row(case.dim, o.particles, o.steps as usize, o.wall_s)
+    }
+}
+
+/// Run `case` (to `t_end`, or the case's end) keeping snapshots at `snapshots`; a run
+/// the physics stopped is an error naming why.
+pub fn go(case: &Case, t_end: Option<f64>, snapshots: Vec<f64>) -> anyhow::Result<RunOutcome> {
+    let o = run_case(case, RunOptions { t_end, snapshots, ..Default::default() })?;
+    match &o.error {
+        Some(e) => bail!("run stopped: {e}"),
+        None => Ok(o),
+    }
+}
+
+/// History column `name` of a run.
+pub fn col(o: &RunOutcome, name: &str) -> anyhow::Result<Vec<f64>> {
+    o.column(name).with_context(|| format!("no history column {name}"))
+}
+
+/// Runs the selected cases in [`CASES`] order, each after the cases it needs.
+pub struct Suite<'a> {
+    root: &'a Path,
+    mode: Mode,
+    products: HashMap<String, Box<dyn Any>>,
+    /// The rows, in the order the cases ran.
+    pub rows: Vec<CaseRow>,
+    /// Cases that failed to run, with why.
+    pub errors: Vec<(String, anyhow::Error)>,
+}
+
+impl<'a> Suite<'a> {
+    /// A suite over the workspace at `root`.
+    pub fn new(root: &'a Path, mode: Mode) -> Self {
+        Self { root, mode, products: HashMap::new(), rows: Vec::new(), errors: Vec::new() }
+    }
+
+    /// The names of every case, in order.
+    pub fn names() -> impl Iterator<Item = &'static str> {
+        CASES.iter().map(|c| c.0)
+    }
+
+    /// Run case `name` unless it ran already, after the cases it needs.
+    pub fn run(&mut self, name: &str) -> anyhow::Result<()> {
+        let done = |n: &str| self.rows.iter().any(|r| r.case == n) || self.errors.iter().any(|e| e.0 == n);
+        if done(name) {
+            return Ok(());
+        }
+        let Some(&(name, runner)) = CASES.iter().find(|c| c.0 == name) else {
+            bail!("no case {name} (cases: {})", Self::names().collect::<Vec<_>>().join(", "));
+        };
+        let file = LimitsFile::load(self.root, name)?;
+        for n in &file.needs {
+            self.run(n)?;
+        }
+        eprintln!("== {name} ({:?})", self.mode);
+        let checks = Checks::new(name, file, self.mode);
+        let mut ctx = Ctx::new(self.root, self.mode, name, checks, &self.products);
+        match runner(&mut ctx) {
+            Ok(out) => {
+                self.rows.push(out.row);
+                if let Some(p) = out.product {
+                    self.products.insert(name.into(), p);
+                }
+            }
+            Err(e) => {
+                eprintln!("error: {name}: {e:#}");
+                self.errors.push((name.into(), e));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_case_has_a_file_and_a_validation_folder_and_the_reverse() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        for name in Suite::names() {
+            assert!(root.join("cases").join(format!("{name}.ron")).is_file(), "{name}: case file");
+            assert!(root.join("validation").join(name).join("README.md").is_file(), "{name}: README");
+        }
+        for entry in std::fs::read_dir(root.join("validation")).unwrap() {
+            let p = entry.unwrap().path();
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            assert!(!p.is_dir() || Suite::names().any(|n| n == name), "validation/{name} has no case in the suite");
+        }
+    }
+
+    #[test]
+    fn an_unknown_case_is_an_error_naming_the_cases() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let e = Suite::new(&root, Mode::Quick).run("no_such_case").unwrap_err().to_string();
+        assert!(e.contains("no_such_case") && e.contains("dam_break_2d"), "{e}");
+    }
+}
