@@ -56,3 +56,8 @@ mod tied;
 
 pub use penalty::{Contact, ContactParams, MasterSurface, Slaves};
 pub use tied::{Tangential, Tie, TiedContact, TiedParams};
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
