@@ -24,3 +24,8 @@ mod vector;
 pub use geometry::{Aabb, Face, Segment, Triangle};
 pub use glam::{DMat2, DMat3, DVec2, DVec3};
 pub use vector::{Matrix, Vector};
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
