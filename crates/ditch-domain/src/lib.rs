@@ -151,3 +151,8 @@ impl<V: Vector> Domain<V> {
         self.wrapped += wrapped;
     }
 }
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
