@@ -24,3 +24,8 @@ mod kernel;
 
 pub use eos::{EquationOfState, Linear, Tait};
 pub use kernel::{CubicSpline, Kernel, Wendland};
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
