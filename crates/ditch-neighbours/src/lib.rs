@@ -76,3 +76,8 @@ mod verlet;
 pub use grid::{CellGrid, apply_permutation, cell_sort_permutation};
 pub use periodic::Periodic;
 pub use verlet::{NeighbourList, VerletSearch};
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
