@@ -51,3 +51,8 @@ pub use fluid::{Fluid, FluidError};
 pub use gauge::Sample;
 pub use ghost::MirrorPlane;
 pub use params::{Correction, FluidParams, Regularization, Shepard};
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
