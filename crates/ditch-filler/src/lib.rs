@@ -464,3 +464,8 @@ pub fn particle_count<V: FillDim>(spec: &FillSpec) -> Result<usize, FillError> {
 fn check_fraction(field: &str, x: f64, lo: f64, hi: f64) -> Result<f64, FillError> {
     if x >= lo && x <= hi { Ok(x) } else { Err(FillError::invalid(field, x, format!("must lie in [{lo}, {hi}]"))) }
 }
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
