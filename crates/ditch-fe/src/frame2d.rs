@@ -36,9 +36,9 @@ use ditch_math::{DVec2, Segment};
 use serde::{Deserialize, Serialize};
 
 use crate::error::FeError;
-use crate::integrator::{self, Clock, Explicit, Loads, NONE, Nodes, Plane, RigidBody, StepCoef, Sums};
+use crate::integrator::{self, Explicit, NONE, Plane, RigidBody, StepCoef, Sums};
 use crate::material::{ElasticConst, Material, MaterialModel};
-use crate::model::Energies;
+use crate::nodal::{Nodal, nodal_methods};
 use crate::shell::{MAX_IP, gauss};
 
 /// How the fibres of a beam section behave.
@@ -370,23 +370,9 @@ impl Frame2dBuilder {
                 fixed[n] |= dof2::R;
             }
         }
-        let z2 = vec![DVec2::ZERO; nn];
         let mut f = Frame2d {
-            x0: self.nodes.clone(),
-            x_prev: self.nodes.clone(),
-            x: self.nodes,
-            v: z2.clone(),
+            nodal: Nodal::new(self.nodes, (mass, inertia, fixed), rigid, rigid_of),
             th: vec![0.0; nn],
-            w: vec![0.0; nn],
-            mass,
-            inertia,
-            f_ext: z2.clone(),
-            m_ext: vec![0.0; nn],
-            f_int: z2,
-            m_int: vec![0.0; nn],
-            fixed,
-            pres: vec![0; nn],
-            vpres: vec![[0.0; 3]; nn],
             materials,
             secs,
             nodes,
@@ -399,11 +385,7 @@ impl Frame2dBuilder {
             eps: vec![0.0; ne * MAX_IP],
             forces: vec![[0.0; 3]; ne],
             shear_e: vec![0.0; ne],
-            rigid,
-            rigid_of,
             rigid_segments,
-            gravity: DVec2::ZERO,
-            clock: Clock::default(),
         };
         f.element_pass()?;
         Ok(f)
@@ -415,21 +397,8 @@ impl Frame2dBuilder {
 /// Same time loop as [`crate::Model`]: `clear_forces`, `add_force`, `step(dt)`.
 #[derive(Clone, Debug)]
 pub struct Frame2d {
-    x0: Vec<DVec2>,
-    x: Vec<DVec2>,
-    x_prev: Vec<DVec2>,
-    v: Vec<DVec2>,
+    nodal: Nodal<Plane>,
     th: Vec<f64>,
-    w: Vec<f64>,
-    mass: Vec<f64>,
-    inertia: Vec<f64>,
-    f_ext: Vec<DVec2>,
-    m_ext: Vec<f64>,
-    f_int: Vec<DVec2>,
-    m_int: Vec<f64>,
-    fixed: Vec<u8>,
-    pres: Vec<u8>,
-    vpres: Vec<[f64; 3]>,
     materials: Vec<Material>,
     secs: Vec<SecConst>,
     nodes: Vec<[u32; 2]>,
@@ -442,11 +411,7 @@ pub struct Frame2d {
     eps: Vec<f64>,
     forces: Vec<[f64; 3]>,
     shear_e: Vec<f64>,
-    rigid: Vec<RigidBody<Plane>>,
-    rigid_of: Vec<u32>,
     rigid_segments: Vec<[u32; 2]>,
-    gravity: DVec2,
-    clock: Clock,
 }
 
 /// Output of one beam evaluation.
@@ -532,61 +497,14 @@ pub(crate) struct SecConstPub<'a> {
 }
 
 impl Frame2d {
-    /// Node count.
-    pub fn n_nodes(&self) -> usize {
-        self.x.len()
-    }
+    nodal_methods!(DVec2, f64);
     /// Beam count.
     pub fn n_beams(&self) -> usize {
         self.nodes.len()
     }
-    /// Positions (x, z).
-    pub fn positions(&self) -> &[DVec2] {
-        &self.x
-    }
-    /// Velocities (half step).
-    pub fn velocities(&self) -> &[DVec2] {
-        &self.v
-    }
-    /// Position of node i.
-    pub fn position(&self, i: usize) -> DVec2 {
-        self.x[i]
-    }
-    /// Velocity of node i.
-    pub fn velocity(&self, i: usize) -> DVec2 {
-        self.v[i]
-    }
-    /// Displacement of node i.
-    pub fn displacement(&self, i: usize) -> DVec2 {
-        self.x[i] - self.x0[i]
-    }
     /// Rotation of node i (rad, from +x towards +z).
     pub fn rotation(&self, i: usize) -> f64 {
         self.th[i]
-    }
-    /// Angular velocity of node i.
-    pub fn angular_velocity(&self, i: usize) -> f64 {
-        self.w[i]
-    }
-    /// Lumped mass of node i.
-    pub fn mass(&self, i: usize) -> f64 {
-        self.mass[i]
-    }
-    /// Lumped masses.
-    pub fn masses(&self) -> &[f64] {
-        &self.mass
-    }
-    /// Simulated time.
-    pub fn time(&self) -> f64 {
-        self.clock.time
-    }
-    /// Steps taken.
-    pub fn steps(&self) -> u64 {
-        self.clock.steps
-    }
-    /// Energies.
-    pub fn energies(&self) -> Energies {
-        self.clock.energy
     }
     /// Nodes of beam e.
     pub fn beam_nodes(&self, e: usize) -> [usize; 2] {
@@ -610,7 +528,7 @@ impl Frame2d {
     /// [`Segment::normal`]).
     pub fn segment(&self, i: usize) -> Segment {
         let [a, b] = self.segment_nodes(i);
-        Segment::new(self.x[a], self.x[b])
+        Segment::new(self.nodal.x[a], self.nodal.x[b])
     }
     /// Half thickness of each segment of [`Frame2d::segments`], same order: half the
     /// section depth for beams and plate strips (mid-surfaces, two-sided), 0 for
@@ -619,73 +537,14 @@ impl Frame2d {
         let beams = self.sec.iter().map(|&s| 0.5 * self.secs[s as usize].thickness);
         beams.chain(self.rigid_segments.iter().map(|_| 0.0)).collect()
     }
-    /// Number of rigid bodies.
-    pub fn n_rigid_bodies(&self) -> usize {
-        self.rigid.len()
-    }
-    /// Nodes of rigid body b.
-    pub fn rigid_body_nodes(&self, b: usize) -> Vec<usize> {
-        self.rigid[b].nodes.iter().map(|&n| n as usize).collect()
-    }
-    /// Mass of rigid body b.
-    pub fn rigid_body_mass(&self, b: usize) -> f64 {
-        self.rigid[b].mass
-    }
     /// Rotational inertia of rigid body b about its centre.
     pub fn rigid_body_inertia(&self, b: usize) -> f64 {
-        self.rigid[b].inertia0
-    }
-    /// Centre of mass of rigid body b, x(n+1).
-    pub fn rigid_body_centre(&self, b: usize) -> DVec2 {
-        self.rigid[b].centre
+        self.nodal.rigid[b].inertia0
     }
     /// Rotation angle of rigid body b from its initial orientation (rad, from +x
     /// towards +z).
     pub fn rigid_body_angle(&self, b: usize) -> f64 {
-        self.rigid[b].rot
-    }
-    /// Velocity of the centre of rigid body b (half step).
-    pub fn rigid_body_velocity(&self, b: usize) -> DVec2 {
-        self.rigid[b].v
-    }
-    /// Angular velocity of rigid body b (rad/s, half step).
-    pub fn rigid_body_angular_velocity(&self, b: usize) -> f64 {
-        self.rigid[b].w
-    }
-    /// Force and moment about the centre on rigid body b in the last step: the sum of
-    /// the external nodal forces and moments (contact, loads) and of the element forces
-    /// of attached beams; gravity and constraint reactions excluded.
-    pub fn rigid_body_force(&self, b: usize) -> (DVec2, f64) {
-        self.rigid[b].force
-    }
-    /// Fix DOFs of rigid body b ([`dof2`] mask: translations of the centre, rotation).
-    pub fn fix_rigid_body(&mut self, b: usize, mask: u8) {
-        self.rigid[b].fixed |= mask;
-    }
-    /// Prescribe the velocity of DOF d (0 x, 1 z of the centre, 2 rotation) of rigid
-    /// body b, from the next step on. Panics if d > 2.
-    pub fn prescribe_rigid_velocity(&mut self, b: usize, d: usize, value: f64) {
-        assert!(d < 3, "rigid body {b}: no DOF {d} in 2D");
-        self.rigid[b].pres |= 1 << d;
-        self.rigid[b].vpres[d] = value;
-    }
-    /// Initial velocity of the centre and angular velocity of rigid body b (sets its
-    /// nodes too).
-    pub fn set_rigid_velocity(&mut self, b: usize, v: DVec2, w: f64) {
-        let r = &mut self.rigid[b];
-        r.v = v;
-        r.w = w;
-        for &n in &r.nodes {
-            let n = n as usize;
-            self.v[n] = v + (self.x[n] - r.centre).perp() * w;
-            self.w[n] = w;
-        }
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    fn kinetic_energy_now(&self) -> f64 {
-        integrator::kinetic(&self.mass, &self.inertia, &self.v, &self.w, &self.rigid_of, &self.rigid)
+        self.nodal.rigid[b].rot
     }
     /// Section forces of beam e at its centre: [N, V, M] (N, N, N m).
     pub fn section_forces(&self, e: usize) -> [f64; 3] {
@@ -716,97 +575,9 @@ impl Frame2d {
     pub fn fibre_z(&self, e: usize, k: usize) -> f64 {
         self.secs[self.sec[e] as usize].z[k]
     }
-    /// Zero external forces and moments.
-    pub fn clear_forces(&mut self) {
-        self.f_ext.iter_mut().for_each(|f| *f = DVec2::ZERO);
-        self.m_ext.iter_mut().for_each(|f| *f = 0.0);
-    }
-    /// Add an external force.
-    #[inline]
-    pub fn add_force(&mut self, node: usize, f: DVec2) {
-        self.f_ext[node] += f;
-    }
-    /// Add an external moment.
-    #[inline]
-    pub fn add_moment(&mut self, node: usize, m: f64) {
-        self.m_ext[node] += m;
-    }
-    /// Internal forces of the last element pass.
-    pub fn internal_forces(&self) -> &[DVec2] {
-        &self.f_int
-    }
-    /// Fix DOFs ([`dof2`] mask).
-    pub fn fix(&mut self, node: usize, mask: u8) {
-        self.fixed[node] |= mask;
-        self.constrain_now(node);
-    }
-    /// Prescribe the velocity of DOF d (0 x, 1 z, 2 rotation).
-    pub fn prescribe_velocity(&mut self, node: usize, d: usize, value: f64) -> Result<(), FeError> {
-        if node >= self.x.len() || d > 2 {
-            return Err(FeError::BadNode { node, why: format!("cannot prescribe DOF {d}") });
-        }
-        self.pres[node] |= 1 << d;
-        self.vpres[node][d] = value;
-        self.constrain_now(node);
-        Ok(())
-    }
-    /// Before the first step, make the stored velocity obey the constraints; later the
-    /// new values take effect in the next velocity update (the stored v(n-1/2) is
-    /// still needed by the stress update).
-    fn constrain_now(&mut self, n: usize) {
-        if self.clock.started {
-            return;
-        }
-        for d in 0..2 {
-            if self.fixed[n] & (1 << d) != 0 {
-                self.v[n][d] = 0.0;
-            } else if self.pres[n] & (1 << d) != 0 {
-                self.v[n][d] = self.vpres[n][d];
-            }
-        }
-        if self.fixed[n] & 4 != 0 {
-            self.w[n] = 0.0;
-        } else if self.pres[n] & 4 != 0 {
-            self.w[n] = self.vpres[n][2];
-        }
-    }
-    /// Set an initial velocity.
-    pub fn set_velocity(&mut self, node: usize, v: DVec2) {
-        self.v[node] = v;
-        self.constrain_now(node);
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    /// Set an initial angular velocity.
-    pub fn set_angular_velocity(&mut self, node: usize, w: f64) {
-        self.w[node] = w;
-        self.constrain_now(node);
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    /// Gravity (m/s^2) in the x-z plane, e.g. (0, -9.81): a body force m g on every
-    /// node, counted in the external work.
-    pub fn set_gravity(&mut self, g: DVec2) {
-        self.gravity = g;
-    }
-    /// Mass-proportional damping (1/s).
-    pub fn set_damping(&mut self, alpha: f64) {
-        self.clock.damping = alpha;
-    }
-    /// Floor of the stable step.
-    pub fn set_dt_floor(&mut self, floor: f64) {
-        self.clock.dt_floor = floor;
-    }
-    /// Smallest element stable step L / c.
-    pub fn stable_dt(&self) -> f64 {
-        self.clock.dt_stable
-    }
 
     fn element_pass(&mut self) -> Result<(), FeError> {
-        self.f_int.iter_mut().for_each(|f| *f = DVec2::ZERO);
-        self.m_int.iter_mut().for_each(|f| *f = 0.0);
+        self.nodal.clear_internal();
         let (mut de, mut dp) = (0.0, 0.0);
         let mut dtm = f64::INFINITY;
         let mut dte = 0;
@@ -816,7 +587,7 @@ impl Frame2d {
             let sp = SecConstPub { s, mat: &self.materials[s.mat] };
             let r = e * MAX_IP..(e + 1) * MAX_IP;
             let out = beam2d(
-                [self.x[a], self.x[b]],
+                [self.nodal.x[a], self.nodal.x[b]],
                 [self.th[a], self.th[b]],
                 self.l0[e],
                 &mut self.dir[e],
@@ -828,34 +599,30 @@ impl Frame2d {
             )
             .ok_or(FeError::ElementInverted {
                 element: e,
-                step: self.clock.steps,
-                time: self.clock.time,
+                step: self.nodal.clock.steps,
+                time: self.nodal.clock.time,
             })?;
-            self.f_int[a] += out.f[0];
-            self.f_int[b] += out.f[1];
-            self.m_int[a] += out.m[0];
-            self.m_int[b] += out.m[1];
+            self.nodal.f_int[a] += out.f[0];
+            self.nodal.f_int[b] += out.f[1];
+            self.nodal.m_int[a] += out.m[0];
+            self.nodal.m_int[b] += out.m[1];
             self.forces[e] = out.nvm;
             // shear energy is total (elastic): add its change
             let v_new = 0.5 * out.nvm[1] * out.nvm[1] / s.shear_stiff * self.l0[e];
             de += out.de + v_new - self.shear_e[e];
             dp += out.dp;
             self.shear_e[e] = v_new;
-            let dt = (self.x[b] - self.x[a]).length() / s.c;
+            let dt = (self.nodal.x[b] - self.nodal.x[a]).length() / s.c;
             if dt < dtm {
                 dtm = dt;
                 dte = e;
             }
         }
-        self.clock.energy.internal += de;
-        self.clock.energy.plastic += dp;
-        self.clock.dt_stable = dtm;
-        self.clock.dt_element = dte;
+        self.nodal.clock.energy.internal += de;
+        self.nodal.clock.energy.plastic += dp;
+        self.nodal.clock.dt_stable = dtm;
+        self.nodal.clock.dt_element = dte;
         Ok(())
-    }
-    /// One explicit step (central differences, as [`crate::Model::step`]).
-    pub fn step(&mut self, dt: f64) -> Result<(), FeError> {
-        integrator::step(self, dt)
     }
 
     /// Only the element pass at the current configuration (total co-rotational
@@ -876,7 +643,7 @@ impl Frame2d {
             let h = if j % 3 == 2 { 1e-7 } else { 1e-7 * l0 };
             let mut col = [[0.0; 6]; 2];
             for (side, sgn) in [(0, 1.0), (1, -1.0)] {
-                let mut x = [self.x[a], self.x[b]];
+                let mut x = [self.nodal.x[a], self.nodal.x[b]];
                 let mut th = [self.th[a], self.th[b]];
                 let (node, d) = (j / 3, j % 3);
                 if d < 2 {
@@ -900,48 +667,25 @@ impl Frame2d {
     }
     /// Fixed and prescribed DOF masks (reference solves).
     pub(crate) fn constrained_masks(&self) -> Vec<u8> {
-        self.fixed.iter().zip(&self.pres).map(|(a, b)| a | b).collect()
+        self.nodal.fixed.iter().zip(&self.nodal.pres).map(|(a, b)| a | b).collect()
     }
     /// External forces and moments.
     pub(crate) fn external_loads(&self) -> (&[DVec2], &[f64]) {
-        (&self.f_ext, &self.m_ext)
-    }
-
-    /// Run `n` steps of `safety * stable_dt()`.
-    pub fn run_steps(&mut self, n: usize, safety: f64) -> Result<(), FeError> {
-        for _ in 0..n {
-            let dt = safety * self.stable_dt();
-            self.step(dt)?;
-        }
-        Ok(())
+        (&self.nodal.f_ext, &self.nodal.m_ext)
     }
 }
 
 impl Explicit for Frame2d {
-    fn clock(&mut self) -> &mut Clock {
-        &mut self.clock
+    type S = Plane;
+    fn nodal(&mut self) -> &mut Nodal<Plane> {
+        &mut self.nodal
     }
     fn element_pass(&mut self) -> Result<(), FeError> {
         Frame2d::element_pass(self)
     }
-    fn restore_positions(&mut self) {
-        self.x.clone_from(&self.x_prev);
-    }
     fn advance(&mut self, c: &StepCoef) -> Sums {
-        let mut sums = Sums::default();
-        let mut nd = Nodes::<Plane> { x: &mut self.x, x_prev: &mut self.x_prev, v: &mut self.v, w: &mut self.w };
-        let f_ext = &self.f_ext;
-        let ld = Loads::<Plane, _> {
-            ext: |i: usize| f_ext[i],
-            m_ext: &self.m_ext,
-            f_int: &self.f_int,
-            m_int: &self.m_int,
-            gravity: self.gravity,
-        };
-        integrator::advance_bodies(c, &mut self.rigid, &mut nd, &ld, &mut sums);
-        let cons = (&self.fixed[..], &self.pres[..], &self.vpres[..]);
-        integrator::advance_nodes(c, &mut nd, &ld, &self.mass, &self.inertia, cons, &self.rigid_of, &mut sums);
-        for (th, w) in self.th.iter_mut().zip(&self.w) {
+        let sums = self.nodal.advance(c, |f_ext, i| f_ext[i]);
+        for (th, w) in self.th.iter_mut().zip(&self.nodal.w) {
             *th += w * c.dt;
         }
         sums

@@ -18,13 +18,14 @@
 //! (Rodrigues); in 2D the rotation is an angle and `I` a scalar. Nodal velocities are
 //! `(x_i(n+1) - x_i(n)) / dt`.
 
-use std::ops::{Add, Div, Mul, Sub};
+use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
 use ditch_math::{DMat3, DVec2, DVec3};
 
 use crate::discrete::exp_so3;
 use crate::error::FeError;
 use crate::model::Energies;
+use crate::nodal::Nodal;
 
 /// No rigid body (marker in `rigid_of`).
 pub(crate) const NONE: u32 = u32::MAX;
@@ -32,7 +33,7 @@ pub(crate) const NONE: u32 = u32::MAX;
 /// The velocity of one group of DOFs (translations or rotations): `f64` (a 2D
 /// rotation), `DVec2` or `DVec3`.
 pub(crate) trait Dof:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<f64, Output = Self> + Div<f64, Output = Self>
+    Copy + Add<Output = Self> + AddAssign + Sub<Output = Self> + Mul<f64, Output = Self> + Div<f64, Output = Self>
 {
     /// Zero.
     const ZERO: Self;
@@ -193,15 +194,7 @@ fn update<R: Dof, I: Inertia<R>>(
 ) -> (R, Terms) {
     let vf = (vo * c.c1 + m.accel_dt(net, c.dt)) * c.c2;
     let mut vn = vf;
-    if fixed | pres != 0 {
-        for d in 0..R::N {
-            if fixed & (1 << d) != 0 {
-                vn.set(d, 0.0);
-            } else if pres & (1 << d) != 0 {
-                vn.set(d, vpres[d]);
-            }
-        }
-    }
+    constrain(&mut vn, fixed, pres, vpres);
     // reaction of the constraints: (vn - vf) m (1 + a dt / 2) / dt
     let ff = applied + m.force_of(vn - vf, c.dt * c.c2);
     let damp = if c.a != 0.0 {
@@ -211,6 +204,20 @@ fn update<R: Dof, I: Inertia<R>>(
         0.0
     };
     (vn, Terms { w_old: ff.dot(vo), w_new: ff.dot(vn), ke: m.product(vo, vn), damp })
+}
+
+/// Bit d of `fixed` zeroes component d of `v`, else bit d of `pres` sets it to `vpres[d]`.
+#[inline]
+pub(crate) fn constrain<R: Dof>(v: &mut R, fixed: u8, pres: u8, vpres: &[f64]) {
+    if fixed | pres != 0 {
+        for d in 0..R::N {
+            if fixed & (1 << d) != 0 {
+                v.set(d, 0.0);
+            } else if pres & (1 << d) != 0 {
+                v.set(d, vpres[d]);
+            }
+        }
+    }
 }
 
 /// The time state of a model: clock, step sizes, damping, energies.
@@ -258,12 +265,12 @@ impl Default for Clock {
 
 /// What the shared step needs of a model.
 pub(crate) trait Explicit {
-    /// The time state.
-    fn clock(&mut self) -> &mut Clock;
+    /// Its dimension.
+    type S: Space;
+    /// Its nodes, with the time state.
+    fn nodal(&mut self) -> &mut Nodal<Self::S>;
     /// Internal forces at the current positions (stress update over `dt_prev`).
     fn element_pass(&mut self) -> Result<(), FeError>;
-    /// Back to the positions before the last step (after a failed element pass).
-    fn restore_positions(&mut self);
     /// Velocity and position updates of every node and body; returns the energy sums.
     fn advance(&mut self, c: &StepCoef) -> Sums;
 }
@@ -272,15 +279,15 @@ pub(crate) trait Explicit {
 /// at x(n) (not before the first step: the builder made it), the dt-floor check, the
 /// updates, the energies.
 pub(crate) fn step<M: Explicit>(m: &mut M, dt: f64) -> Result<(), FeError> {
-    if m.clock().started {
+    if m.nodal().clock.started {
         if let Err(e) = m.element_pass() {
             // back to the last configuration in which every element was valid
             // (stresses of the elements before the failing one hold one more increment)
-            m.restore_positions();
+            m.nodal().restore_positions();
             return Err(e);
         }
     }
-    let ck = m.clock();
+    let ck = &mut m.nodal().clock;
     if ck.dt_stable < ck.dt_floor {
         return Err(FeError::TimeStepBelowFloor {
             element: ck.dt_element,
@@ -294,7 +301,7 @@ pub(crate) fn step<M: Explicit>(m: &mut M, dt: f64) -> Result<(), FeError> {
     let a = ck.damping;
     let c = StepCoef { dt, dtp: ck.dt_prev, a, c1: 1.0 - 0.5 * a * dt, c2: 1.0 / (1.0 + 0.5 * a * dt) };
     let s = m.advance(&c);
-    let ck = m.clock();
+    let ck = &mut m.nodal().clock;
     ck.energy.kinetic = s.ke;
     ck.energy.external_work += ck.pend_ext + s.w_old;
     ck.pend_ext = s.w_new;
@@ -328,6 +335,8 @@ pub(crate) trait Space {
     fn inertia(rot: Self::Rot, i0: Self::I0) -> Self::I;
     /// Gyroscopic moment `w x I w`.
     fn gyroscopic(w: Self::W, i: &Self::I) -> Self::W;
+    /// Velocity `w x r` of a point at arm `r` turning at `w`.
+    fn spin(w: Self::W, r: Self::V) -> Self::V;
 }
 
 /// The x-z plane: rotation angle from +x towards +z.
@@ -359,6 +368,10 @@ impl Space for Plane {
     #[inline]
     fn gyroscopic(_: f64, _: &f64) -> f64 {
         0.0
+    }
+    #[inline]
+    fn spin(w: f64, r: DVec2) -> DVec2 {
+        r.perp() * w
     }
 }
 
@@ -392,6 +405,10 @@ impl Space for Space3 {
     #[inline]
     fn gyroscopic(w: DVec3, i: &Tensor) -> DVec3 {
         w.cross(i.i * w)
+    }
+    #[inline]
+    fn spin(w: DVec3, r: DVec3) -> DVec3 {
+        w.cross(r)
     }
 }
 
@@ -524,13 +541,13 @@ pub(crate) fn advance_bodies<S: Space, F: Fn(usize) -> S::V>(
 /// (`rigid_of[i] == NONE`). Masks as [`advance_bodies`]; `vpres[i]` holds the
 /// prescribed values, translations first.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn advance_nodes<S: Space, F: Fn(usize) -> S::V, const K: usize>(
+pub(crate) fn advance_nodes<S: Space, F: Fn(usize) -> S::V>(
     c: &StepCoef,
     nd: &mut Nodes<'_, S>,
     ld: &Loads<'_, S, F>,
     mass: &[f64],
     inertia: &[f64],
-    (fixed, pres, vpres): (&[u8], &[u8], &[[f64; K]]),
+    (fixed, pres, vpres): (&[u8], &[u8], &[[f64; 6]]),
     rigid_of: &[u32],
     sums: &mut Sums,
 ) {

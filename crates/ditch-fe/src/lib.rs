@@ -78,6 +78,7 @@ mod integrator;
 pub mod material;
 pub mod mesh;
 pub mod model;
+mod nodal;
 pub mod reference;
 pub mod shell;
 pub mod structure;

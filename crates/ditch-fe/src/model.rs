@@ -7,8 +7,9 @@ use crate::beam3d::{self, Beam3Const, BeamSection3d};
 use crate::discrete::{self, LinkSpec, RigidBodySpec, SpringSpec};
 use crate::error::FeError;
 use crate::hex::{self, HexConst};
-use crate::integrator::{self, Clock, Explicit, Loads, NONE, Nodes, RigidBody, Space3, StepCoef, Sums};
+use crate::integrator::{self, Explicit, NONE, RigidBody, Space3, StepCoef, Sums};
 use crate::material::Material;
+use crate::nodal::{Nodal, nodal_methods};
 use crate::shell::{self, Hourglass, MAX_IP, ShellConst, ShellStateMut};
 
 /// DOF bit masks for [`Model::fix`] (global axes).
@@ -578,23 +579,9 @@ impl ModelBuilder {
                 inertia[n] = 1.0;
             }
         }
-        let z3 = vec![DVec3::ZERO; nn];
         let mut model = Model {
-            x0: self.nodes.clone(),
-            x_prev: self.nodes.clone(),
-            x: self.nodes,
-            v: z3.clone(),
-            w: z3.clone(),
-            mass,
-            inertia,
-            f_ext: z3.clone(),
-            m_ext: z3.clone(),
-            f_int: z3.clone(),
-            m_int: z3.clone(),
-            f_load: z3,
-            fixed,
-            pres: vec![0u8; nn],
-            vpres: vec![[0.0; 6]; nn],
+            nodal: Nodal::new(self.nodes, (mass, inertia, fixed), rigid, rigid_of),
+            f_load: vec![DVec3::ZERO; nn],
             materials,
             sec_const,
             sec_mat,
@@ -626,11 +613,7 @@ impl ModelBuilder {
             spring_l0,
             spring_e: vec![0.0; self.springs.len()],
             links,
-            rigid,
-            rigid_of,
             rigid_faces,
-            gravity: DVec3::ZERO,
-            clock: Clock::default(),
         };
         model.element_pass()?;
         Ok(model)
@@ -652,21 +635,9 @@ impl ModelBuilder {
 /// v(n+1/2) of the last step; positions are x(n+1).
 #[derive(Clone, Debug)]
 pub struct Model {
-    x0: Vec<DVec3>,
-    x: Vec<DVec3>,
-    x_prev: Vec<DVec3>,
-    v: Vec<DVec3>,
-    w: Vec<DVec3>,
-    mass: Vec<f64>,
-    inertia: Vec<f64>,
-    f_ext: Vec<DVec3>,
-    m_ext: Vec<DVec3>,
-    f_int: Vec<DVec3>,
-    m_int: Vec<DVec3>,
+    nodal: Nodal<Space3>,
+    /// Pressure loads of the last element pass, by node.
     f_load: Vec<DVec3>,
-    fixed: Vec<u8>,
-    pres: Vec<u8>,
-    vpres: Vec<[f64; 6]>,
     materials: Vec<Material>,
     sec_const: Vec<ShellConst>,
     sec_mat: Vec<usize>,
@@ -698,23 +669,11 @@ pub struct Model {
     spring_l0: Vec<f64>,
     spring_e: Vec<f64>,
     links: Vec<Link>,
-    rigid: Vec<RigidBody<Space3>>,
-    rigid_of: Vec<u32>,
     rigid_faces: Vec<[u32; 4]>,
-    gravity: DVec3,
-    clock: Clock,
-}
-
-#[inline]
-fn bit(mask: u8, d: usize) -> bool {
-    mask & (1 << d) != 0
 }
 
 impl Model {
-    /// Number of nodes.
-    pub fn n_nodes(&self) -> usize {
-        self.x.len()
-    }
+    nodal_methods!(DVec3, DVec3);
     /// Number of shells.
     pub fn n_shells(&self) -> usize {
         self.shell_nodes.len()
@@ -722,86 +681,6 @@ impl Model {
     /// Number of hexahedra (their element ids follow the shells').
     pub fn n_hexes(&self) -> usize {
         self.hex_nodes.len()
-    }
-    /// Current positions x(n).
-    pub fn positions(&self) -> &[DVec3] {
-        &self.x
-    }
-    /// Initial positions.
-    pub fn initial_positions(&self) -> &[DVec3] {
-        &self.x0
-    }
-    /// Translational velocities (half-step values of the last step).
-    pub fn velocities(&self) -> &[DVec3] {
-        &self.v
-    }
-    /// Angular velocities (rad/s, global axes).
-    pub fn angular_velocities(&self) -> &[DVec3] {
-        &self.w
-    }
-    /// Position of node i.
-    pub fn position(&self, i: usize) -> DVec3 {
-        self.x[i]
-    }
-    /// Displacement of node i from its initial position.
-    pub fn displacement(&self, i: usize) -> DVec3 {
-        self.x[i] - self.x0[i]
-    }
-    /// Velocity of node i.
-    pub fn velocity(&self, i: usize) -> DVec3 {
-        self.v[i]
-    }
-    /// Lumped mass of node i (kg).
-    pub fn mass(&self, i: usize) -> f64 {
-        self.mass[i]
-    }
-    /// Lumped masses.
-    pub fn masses(&self) -> &[f64] {
-        &self.mass
-    }
-    /// Lumped (scaled) rotary inertia of node i (kg m^2).
-    pub fn rotary_inertia(&self, i: usize) -> f64 {
-        self.inertia[i]
-    }
-    /// Total mass.
-    pub fn total_mass(&self) -> f64 {
-        self.mass.iter().sum()
-    }
-    /// Simulated time.
-    pub fn time(&self) -> f64 {
-        self.clock.time
-    }
-    /// Steps taken.
-    pub fn steps(&self) -> u64 {
-        self.clock.steps
-    }
-    /// Energies.
-    pub fn energies(&self) -> Energies {
-        self.clock.energy
-    }
-    /// Zero the external nodal forces and moments (call before adding the step's loads).
-    pub fn clear_forces(&mut self) {
-        self.f_ext.iter_mut().for_each(|f| *f = DVec3::ZERO);
-        self.m_ext.iter_mut().for_each(|f| *f = DVec3::ZERO);
-    }
-    /// Add an external force to a node (kept until [`Model::clear_forces`]).
-    #[inline]
-    pub fn add_force(&mut self, node: usize, f: DVec3) {
-        self.f_ext[node] += f;
-    }
-    /// Add an external moment to a node.
-    #[inline]
-    pub fn add_moment(&mut self, node: usize, m: DVec3) {
-        self.m_ext[node] += m;
-    }
-    /// Internal nodal forces of the last element pass.
-    pub fn internal_forces(&self) -> &[DVec3] {
-        &self.f_int
-    }
-    /// Fix DOFs of a node (mask of [`dof`] bits).
-    pub fn fix(&mut self, node: usize, mask: u8) {
-        self.fixed[node] |= mask;
-        self.apply_constraints_now(node);
     }
     /// Symmetry plane through a node, normal to global axis `axis` (0 x, 1 y, 2 z):
     /// fixes the normal translation and the two in-plane rotations.
@@ -812,61 +691,6 @@ impl Model {
             _ => dof::Z | dof::RX | dof::RY,
         };
         self.fix(node, mask);
-    }
-    /// Prescribe the velocity of one DOF (0-2 translation x, y, z; 3-5 rotation).
-    pub fn prescribe_velocity(&mut self, node: usize, d: usize, value: f64) -> Result<(), FeError> {
-        if node >= self.x.len() || d > 5 {
-            return Err(FeError::BadNode { node, why: format!("cannot prescribe DOF {d}") });
-        }
-        self.pres[node] |= 1 << d;
-        self.vpres[node][d] = value;
-        self.apply_constraints_now(node);
-        Ok(())
-    }
-    /// Remove all prescribed velocities of a node.
-    pub fn release_prescribed(&mut self, node: usize) {
-        self.pres[node] = 0;
-    }
-    /// Before the first step, make the stored velocity obey the constraints; later the
-    /// new values take effect in the next velocity update (the stored v(n-1/2) is
-    /// still needed by the stress update).
-    fn apply_constraints_now(&mut self, n: usize) {
-        if self.clock.started {
-            return;
-        }
-        for d in 0..3 {
-            if bit(self.fixed[n], d) {
-                self.v[n][d] = 0.0;
-            }
-            if bit(self.fixed[n], d + 3) {
-                self.w[n][d] = 0.0;
-            }
-            if bit(self.pres[n], d) {
-                self.v[n][d] = self.vpres[n][d];
-            }
-            if bit(self.pres[n], d + 3) {
-                self.w[n][d] = self.vpres[n][d + 3];
-            }
-        }
-    }
-    /// Set the (initial) velocity of a node.
-    pub fn set_velocity(&mut self, node: usize, v: DVec3) {
-        self.v[node] = v;
-        self.apply_constraints_now(node);
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    /// Set the (initial) angular velocity of a node.
-    pub fn set_angular_velocity(&mut self, node: usize, w: DVec3) {
-        self.w[node] = w;
-        self.apply_constraints_now(node);
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    fn kinetic_energy_now(&self) -> f64 {
-        integrator::kinetic(&self.mass, &self.inertia, &self.v, &self.w, &self.rigid_of, &self.rigid)
     }
     /// Uniform pressure on a shell (positive pushes against its normal `r31 x r42`).
     pub fn set_pressure(&mut self, shell: usize, p: f64) {
@@ -900,76 +724,14 @@ impl Model {
     /// Local frame [e1, e2, e3] of 3D beam b at the current configuration.
     pub fn beam_frame(&self, b: usize) -> [DVec3; 3] {
         let [a, c] = self.beam_nodes[b].map(|n| n as usize);
-        let e1 = (self.x[c] - self.x[a]).normalize();
+        let e1 = (self.nodal.x[c] - self.nodal.x[a]).normalize();
         let e2 = self.beam_e2[b];
         [e1, e2, e1.cross(e2)]
     }
-    /// Number of rigid bodies.
-    pub fn n_rigid_bodies(&self) -> usize {
-        self.rigid.len()
-    }
     /// Centre, rotation (body to global), velocity and angular velocity of rigid body b.
     pub fn rigid_body_state(&self, b: usize) -> (DVec3, DMat3, DVec3, DVec3) {
-        let r = &self.rigid[b];
+        let r = &self.nodal.rigid[b];
         (r.centre, r.rot, r.v, r.w)
-    }
-    /// Mass of rigid body b.
-    pub fn rigid_body_mass(&self, b: usize) -> f64 {
-        self.rigid[b].mass
-    }
-    /// Nodes of rigid body b.
-    pub fn rigid_body_nodes(&self, b: usize) -> Vec<usize> {
-        self.rigid[b].nodes.iter().map(|&n| n as usize).collect()
-    }
-    /// Force and moment about the centre on rigid body b in the last step: the sum of
-    /// the external nodal forces and moments (contact, loads) and of the element forces
-    /// of attached elements; gravity and constraint reactions excluded.
-    pub fn rigid_body_force(&self, b: usize) -> (DVec3, DVec3) {
-        self.rigid[b].force
-    }
-    /// Fix DOFs of rigid body b (global axes, [`dof`] mask: translations of the centre, rotations).
-    pub fn fix_rigid_body(&mut self, b: usize, mask: u8) {
-        self.rigid[b].fixed |= mask;
-    }
-    /// Prescribe the velocity of DOF d (0-2 centre velocity, 3-5 angular velocity) of rigid body b.
-    pub fn prescribe_rigid_velocity(&mut self, b: usize, d: usize, value: f64) {
-        self.rigid[b].pres |= 1 << d;
-        self.rigid[b].vpres[d] = value;
-    }
-    /// Initial velocity and angular velocity of rigid body b (sets its nodes too).
-    pub fn set_rigid_velocity(&mut self, b: usize, v: DVec3, w: DVec3) {
-        let r = &mut self.rigid[b];
-        r.v = v;
-        r.w = w;
-        for &n in &r.nodes {
-            let n = n as usize;
-            self.v[n] = v + w.cross(self.x[n] - r.centre);
-            self.w[n] = w;
-        }
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    /// Uniform acceleration of gravity (m/s^2), e.g. (0, 0, -9.81): a body force m g on
-    /// every node, counted in the external work.
-    pub fn set_gravity(&mut self, g: DVec3) {
-        self.gravity = g;
-    }
-    /// Mass-proportional damping coefficient alpha (1/s): force -alpha m v (dynamic relaxation).
-    pub fn set_damping(&mut self, alpha: f64) {
-        self.clock.damping = alpha;
-    }
-    /// A stable step below `floor` makes [`Model::step`] fail with [`FeError::TimeStepBelowFloor`].
-    pub fn set_dt_floor(&mut self, floor: f64) {
-        self.clock.dt_floor = floor;
-    }
-    /// Smallest element stable step of the current configuration (no safety factor).
-    pub fn stable_dt(&self) -> f64 {
-        self.clock.dt_stable
-    }
-    /// Element controlling [`Model::stable_dt`].
-    pub fn stable_dt_element(&self) -> usize {
-        self.clock.dt_element
     }
     /// Nodes of shell e.
     pub fn shell_nodes(&self, e: usize) -> [usize; 4] {
@@ -990,7 +752,7 @@ impl Model {
     /// Co-rotational frame [e1, e2, e3] of shell e at the current configuration
     /// (the frame its stresses are stored in); `None` if degenerate.
     pub fn shell_frame(&self, e: usize) -> Option<[DVec3; 3]> {
-        let x = self.shell_nodes(e).map(|n| self.x[n]);
+        let x = self.shell_nodes(e).map(|n| self.nodal.x[n]);
         shell::quad_geom(&x).map(|g| g.e)
     }
     /// Strain [e_xx, e_yy, g_xy] (engineering shear, element frame) at depth z of shell
@@ -1031,9 +793,9 @@ impl Model {
     /// counted in the energies). The internal forces of that stress are evaluated at
     /// once, since the first step takes them as they stand (zero for an unstressed model).
     pub fn set_hydrostatic_stress(&mut self, level: f64, g: f64) -> Result<(), FeError> {
-        assert!(!self.clock.started, "an initial stress is set before the first step");
+        assert!(!self.nodal.clock.started, "an initial stress is set before the first step");
         for h in 0..self.n_hexes() {
-            let zc = self.hex_nodes[h].iter().map(|&i| self.x[i as usize].z).sum::<f64>() / 8.0;
+            let zc = self.hex_nodes[h].iter().map(|&i| self.nodal.x[i as usize].z).sum::<f64>() / 8.0;
             let p = self.hex_const[self.hex_sec[h] as usize].rho * g * (level - zc);
             self.hex_sig[h] = [-p, -p, -p, 0.0, 0.0, 0.0];
         }
@@ -1066,9 +828,8 @@ impl Model {
     /// Internal forces of every element at the current configuration; updates the
     /// element state with the strain increments of the last step (`dt_prev`).
     fn element_pass(&mut self) -> Result<(), FeError> {
-        let dt = self.clock.dt_prev;
-        self.f_int.iter_mut().for_each(|f| *f = DVec3::ZERO);
-        self.m_int.iter_mut().for_each(|f| *f = DVec3::ZERO);
+        let dt = self.nodal.clock.dt_prev;
+        self.nodal.clear_internal();
         self.f_load.iter_mut().for_each(|f| *f = DVec3::ZERO);
         let mut de_int = 0.0;
         let mut de_pl = 0.0;
@@ -1078,9 +839,9 @@ impl Model {
         for e in 0..self.shell_nodes.len() {
             let nd = self.shell_nodes[e];
             let s = self.shell_sec[e] as usize;
-            let x = nd.map(|n| self.x[n as usize]);
-            let v = nd.map(|n| self.v[n as usize]);
-            let w = nd.map(|n| self.w[n as usize]);
+            let x = nd.map(|n| self.nodal.x[n as usize]);
+            let v = nd.map(|n| self.nodal.v[n as usize]);
+            let w = nd.map(|n| self.nodal.w[n as usize]);
             let sc = &self.sec_const[s];
             let mat = &self.materials[self.sec_mat[s]];
             let (sig, ep) =
@@ -1095,13 +856,13 @@ impl Model {
             };
             let out = shell::bt_shell(&x, &v, &w, dt, sc, mat, st).ok_or(FeError::ElementInverted {
                 element: e,
-                step: self.clock.steps,
-                time: self.clock.time,
+                step: self.nodal.clock.steps,
+                time: self.nodal.clock.time,
             })?;
             for i in 0..4 {
                 let n = nd[i] as usize;
-                self.f_int[n] += out.f[i];
-                self.m_int[n] += out.m[i];
+                self.nodal.f_int[n] += out.f[i];
+                self.nodal.m_int[n] += out.m[i];
             }
             let p = self.shell_pressure[e];
             if p != 0.0 {
@@ -1123,13 +884,14 @@ impl Model {
         for h in 0..self.hex_nodes.len() {
             let nd = self.hex_nodes[h];
             let s = self.hex_sec[h] as usize;
-            let x = nd.map(|n| self.x[n as usize]);
-            let v = nd.map(|n| self.v[n as usize]);
+            let x = nd.map(|n| self.nodal.x[n as usize]);
+            let v = nd.map(|n| self.nodal.v[n as usize]);
             let hc = &self.hex_const[s];
-            let out = hex::hex8(&x, &v, dt, hc, &mut self.hex_sig[h], &mut self.hex_hg[h])
-                .ok_or(FeError::ElementInverted { element: ns + h, step: self.clock.steps, time: self.clock.time })?;
+            let out = hex::hex8(&x, &v, dt, hc, &mut self.hex_sig[h], &mut self.hex_hg[h]).ok_or(
+                FeError::ElementInverted { element: ns + h, step: self.nodal.clock.steps, time: self.nodal.clock.time },
+            )?;
             for i in 0..8 {
-                self.f_int[nd[i] as usize] += out.f[i];
+                self.nodal.f_int[nd[i] as usize] += out.f[i];
             }
             de_int += out.de_int;
             de_hg += out.de_hg;
@@ -1143,14 +905,26 @@ impl Model {
         for e in 0..self.spring_nodes.len() {
             let [a, b] = self.spring_nodes[e].map(|n| n as usize);
             let [k, c] = self.spring_kc[e];
-            let (f, l) = discrete::spring_force(self.x[a], self.x[b], self.v[a], self.v[b], self.spring_l0[e], k, c);
-            self.f_int[b] -= f;
-            self.f_int[a] += f;
+            let (f, l) = discrete::spring_force(
+                self.nodal.x[a],
+                self.nodal.x[b],
+                self.nodal.v[a],
+                self.nodal.v[b],
+                self.spring_l0[e],
+                k,
+                c,
+            );
+            self.nodal.f_int[b] -= f;
+            self.nodal.f_int[a] += f;
             let en = 0.5 * k * (l - self.spring_l0[e]).powi(2);
-            let vr = if l > 0.0 { (self.v[b] - self.v[a]).dot(self.x[b] - self.x[a]) / l } else { 0.0 };
+            let vr = if l > 0.0 {
+                (self.nodal.v[b] - self.nodal.v[a]).dot(self.nodal.x[b] - self.nodal.x[a]) / l
+            } else {
+                0.0
+            };
             de_int += en - self.spring_e[e] + c * vr * vr * dt;
             self.spring_e[e] = en;
-            let d = discrete::discrete_dt(k, c, self.mass[a], self.mass[b]);
+            let d = discrete::discrete_dt(k, c, self.nodal.mass[a], self.nodal.mass[b]);
             if d < dt_min {
                 dt_min = d;
                 dt_el = id;
@@ -1159,23 +933,23 @@ impl Model {
         }
         for l in self.links.iter_mut() {
             let [a, b] = l.nodes.map(|n| n as usize);
-            let dv = self.v[b] - self.v[a];
-            let dw = self.w[b] - self.w[a];
+            let dv = self.nodal.v[b] - self.nodal.v[a];
+            let dw = self.nodal.w[b] - self.nodal.w[a];
             let (fo, mo) = (l.f, l.m);
             l.f += l.k * dv * dt;
             l.m += l.kr * dw * dt;
             let ft = l.f + l.c * dv;
             let mt = l.m + l.cr * dw;
-            self.f_int[b] += ft;
-            self.f_int[a] -= ft;
-            self.m_int[b] += mt;
-            self.m_int[a] -= mt;
+            self.nodal.f_int[b] += ft;
+            self.nodal.f_int[a] -= ft;
+            self.nodal.m_int[b] += mt;
+            self.nodal.m_int[a] -= mt;
             de_int += (0.5 * (fo + l.f) + l.c * dv).dot(dv * dt) + (0.5 * (mo + l.m) + l.cr * dw).dot(dw * dt);
             let kmax = l.k.max_element();
             let cmax = l.c.max_element();
-            let mut d = discrete::discrete_dt(kmax, cmax, self.mass[a], self.mass[b]);
-            let (ja, jb) = (self.inertia[a], self.inertia[b]);
-            let rot_free = |n: usize| self.fixed[n] & dof::ROT != dof::ROT;
+            let mut d = discrete::discrete_dt(kmax, cmax, self.nodal.mass[a], self.nodal.mass[b]);
+            let (ja, jb) = (self.nodal.inertia[a], self.nodal.inertia[b]);
+            let rot_free = |n: usize| self.nodal.fixed[n] & dof::ROT != dof::ROT;
             if rot_free(a) || rot_free(b) {
                 d = d.min(discrete::discrete_dt(l.kr.max_element(), l.cr.max_element(), ja, jb));
             }
@@ -1189,9 +963,9 @@ impl Model {
             let [a, c] = self.beam_nodes[b].map(|n| n as usize);
             let bc = &self.beam_const[self.beam_sec[b] as usize];
             let out = beam3d::beam3d(
-                [self.x[a], self.x[c]],
-                [self.v[a], self.v[c]],
-                [self.w[a], self.w[c]],
+                [self.nodal.x[a], self.nodal.x[c]],
+                [self.nodal.v[a], self.nodal.v[c]],
+                [self.nodal.w[a], self.nodal.w[c]],
                 dt,
                 &mut self.beam_e2[b],
                 bc,
@@ -1199,13 +973,13 @@ impl Model {
             )
             .ok_or(FeError::ElementInverted {
                 element: id,
-                step: self.clock.steps,
-                time: self.clock.time,
+                step: self.nodal.clock.steps,
+                time: self.nodal.clock.time,
             })?;
-            self.f_int[a] += out.f[0];
-            self.f_int[c] += out.f[1];
-            self.m_int[a] += out.m[0];
-            self.m_int[c] += out.m[1];
+            self.nodal.f_int[a] += out.f[0];
+            self.nodal.f_int[c] += out.f[1];
+            self.nodal.m_int[a] += out.m[0];
+            self.nodal.m_int[c] += out.m[1];
             de_int += out.de;
             if out.dt < dt_min {
                 dt_min = out.dt;
@@ -1213,22 +987,12 @@ impl Model {
             }
             id += 1;
         }
-        self.clock.energy.internal += de_int;
-        self.clock.energy.plastic += de_pl;
-        self.clock.energy.hourglass += de_hg;
-        self.clock.dt_stable = dt_min;
-        self.clock.dt_element = dt_el;
+        self.nodal.clock.energy.internal += de_int;
+        self.nodal.clock.energy.plastic += de_pl;
+        self.nodal.clock.energy.hourglass += de_hg;
+        self.nodal.clock.dt_stable = dt_min;
+        self.nodal.clock.dt_element = dt_el;
         Ok(())
-    }
-
-    /// One explicit step of size `dt`: internal forces at x(n) (stress updated with the
-    /// velocities of the previous step), then central differences
-    /// `v(n+1/2) = v(n-1/2) + dt a(n)`, `x(n+1) = x(n) + dt v(n+1/2)`
-    /// (Belytschko, Liu & Moran 2000, *Nonlinear Finite Elements*, Box 6.1), with
-    /// fixed and prescribed DOFs applied to v(n+1/2). Mass-proportional damping, when
-    /// set, is applied at the midpoint: `(1 + a dt/2) v+ = (1 - a dt/2) v- + dt F/m`.
-    pub fn step(&mut self, dt: f64) -> Result<(), FeError> {
-        integrator::step(self, dt)
     }
 
     /// Only the element pass: stress update with the stored velocities over `dt` and
@@ -1236,17 +1000,8 @@ impl Model {
     /// benchmarks and for drivers that need the forces without advancing; calling it
     /// between steps counts the increment twice in the stress and energies.
     pub fn update_internal_forces(&mut self, dt: f64) -> Result<(), FeError> {
-        self.clock.dt_prev = dt;
+        self.nodal.clock.dt_prev = dt;
         self.element_pass()
-    }
-
-    /// Run `n` steps of `safety * stable_dt()` with constant external loads.
-    pub fn run_steps(&mut self, n: usize, safety: f64) -> Result<(), FeError> {
-        for _ in 0..n {
-            let dt = safety * self.stable_dt();
-            self.step(dt)?;
-        }
-        Ok(())
     }
 
     /// Element force evaluation for reference solves: (linear) element stiffness
@@ -1258,7 +1013,7 @@ impl Model {
         let s = self.shell_sec[e] as usize;
         let sc = &self.sec_const[s];
         let mat = &self.materials[self.sec_mat[s]];
-        let x = nd.map(|n| self.x[n as usize]);
+        let x = nd.map(|n| self.nodal.x[n as usize]);
         let mut k = [[0.0; 24]; 24];
         // probe with a tiny rate over a unit step on the fixed current geometry: the
         // response is then exactly linear in the rate (elastic range)
@@ -1305,7 +1060,7 @@ impl Model {
     pub(crate) fn beam_stiffness(&self, b: usize) -> [[f64; 12]; 12] {
         let [a, c] = self.beam_nodes[b].map(|n| n as usize);
         let bc = &self.beam_const[self.beam_sec[b] as usize];
-        let x = [self.x[a], self.x[c]];
+        let x = [self.nodal.x[a], self.nodal.x[c]];
         let mut k = [[0.0; 12]; 12];
         let eps = 1e-13;
         for j in 0..12 {
@@ -1336,7 +1091,7 @@ impl Model {
         let mut out = Vec::new();
         for e in 0..self.spring_nodes.len() {
             let [a, b] = self.spring_nodes[e].map(|n| n as usize);
-            let d = (self.x[b] - self.x[a]).normalize();
+            let d = (self.nodal.x[b] - self.nodal.x[a]).normalize();
             let k = self.spring_kc[e][0];
             let mut m = [[0.0; 6]; 6];
             for i in 0..3 {
@@ -1362,7 +1117,7 @@ impl Model {
     pub(crate) fn hex_stiffness(&self, h: usize) -> [[f64; 24]; 24] {
         let nd = self.hex_nodes[h];
         let hc = &self.hex_const[self.hex_sec[h] as usize];
-        let x = nd.map(|n| self.x[n as usize]);
+        let x = nd.map(|n| self.nodal.x[n as usize]);
         let mut k = [[0.0; 24]; 24];
         // a tiny rate: the geometry change (x + eps/2 at the mid-step) is then below
         // round-off relative to the element size, the response exactly linear
@@ -1389,11 +1144,11 @@ impl Model {
 
     /// Fixed-DOF masks of the nodes.
     pub(crate) fn fixed_masks(&self) -> &[u8] {
-        &self.fixed
+        &self.nodal.fixed
     }
     /// Prescribed-DOF masks.
     pub(crate) fn prescribed_masks(&self) -> &[u8] {
-        &self.pres
+        &self.nodal.pres
     }
     /// Shell pressures.
     pub(crate) fn pressures(&self) -> &[f64] {
@@ -1401,34 +1156,20 @@ impl Model {
     }
     /// External forces currently applied.
     pub(crate) fn external_forces(&self) -> (&[DVec3], &[DVec3]) {
-        (&self.f_ext, &self.m_ext)
+        (&self.nodal.f_ext, &self.nodal.m_ext)
     }
 }
 
 impl Explicit for Model {
-    fn clock(&mut self) -> &mut Clock {
-        &mut self.clock
+    type S = Space3;
+    fn nodal(&mut self) -> &mut Nodal<Space3> {
+        &mut self.nodal
     }
     fn element_pass(&mut self) -> Result<(), FeError> {
         Model::element_pass(self)
     }
-    fn restore_positions(&mut self) {
-        self.x.clone_from(&self.x_prev);
-    }
     fn advance(&mut self, c: &StepCoef) -> Sums {
-        let mut sums = Sums::default();
-        let mut nd = Nodes::<Space3> { x: &mut self.x, x_prev: &mut self.x_prev, v: &mut self.v, w: &mut self.w };
-        let (f_ext, f_load) = (&self.f_ext, &self.f_load);
-        let ld = Loads::<Space3, _> {
-            ext: |i: usize| f_ext[i] + f_load[i],
-            m_ext: &self.m_ext,
-            f_int: &self.f_int,
-            m_int: &self.m_int,
-            gravity: self.gravity,
-        };
-        integrator::advance_bodies(c, &mut self.rigid, &mut nd, &ld, &mut sums);
-        let cons = (&self.fixed[..], &self.pres[..], &self.vpres[..]);
-        integrator::advance_nodes(c, &mut nd, &ld, &self.mass, &self.inertia, cons, &self.rigid_of, &mut sums);
-        sums
+        let f_load = &self.f_load;
+        self.nodal.advance(c, |f_ext, i| f_ext[i] + f_load[i])
     }
 }
