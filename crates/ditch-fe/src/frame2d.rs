@@ -36,7 +36,7 @@ use ditch_math::{DVec2, Segment};
 use serde::{Deserialize, Serialize};
 
 use crate::error::FeError;
-use crate::integrator::{self, Explicit, NONE, Plane, RigidBody, StepCoef, Sums};
+use crate::integrator::{self, Explicit, NONE, Pass, Plane, RigidBody, StepCoef, Sums};
 use crate::material::{ElasticConst, Material, MaterialModel};
 use crate::nodal::{Nodal, nodal_methods};
 use crate::shell::{MAX_IP, gauss};
@@ -576,53 +576,24 @@ impl Frame2d {
         self.secs[self.sec[e] as usize].z[k]
     }
 
-    fn element_pass(&mut self) -> Result<(), FeError> {
-        self.nodal.clear_internal();
-        let (mut de, mut dp) = (0.0, 0.0);
-        let mut dtm = f64::INFINITY;
-        let mut dte = 0;
-        for e in 0..self.nodes.len() {
-            let [a, b] = self.nodes[e].map(|n| n as usize);
-            let s = &self.secs[self.sec[e] as usize];
-            let sp = SecConstPub { s, mat: &self.materials[s.mat] };
-            let r = e * MAX_IP..(e + 1) * MAX_IP;
-            let out = beam2d(
-                [self.nodal.x[a], self.nodal.x[b]],
-                [self.th[a], self.th[b]],
-                self.l0[e],
-                &mut self.dir[e],
-                &mut self.phi[e],
-                &sp,
-                &mut self.sig[r.clone()],
-                &mut self.ep[r.clone()],
-                &mut self.eps[r],
-            )
-            .ok_or(FeError::ElementInverted {
-                element: e,
-                step: self.nodal.clock.steps,
-                time: self.nodal.clock.time,
-            })?;
-            self.nodal.f_int[a] += out.f[0];
-            self.nodal.f_int[b] += out.f[1];
-            self.nodal.m_int[a] += out.m[0];
-            self.nodal.m_int[b] += out.m[1];
-            self.forces[e] = out.nvm;
-            // shear energy is total (elastic): add its change
-            let v_new = 0.5 * out.nvm[1] * out.nvm[1] / s.shear_stiff * self.l0[e];
-            de += out.de + v_new - self.shear_e[e];
-            dp += out.dp;
-            self.shear_e[e] = v_new;
-            let dt = (self.nodal.x[b] - self.nodal.x[a]).length() / s.c;
-            if dt < dtm {
-                dtm = dt;
-                dte = e;
-            }
-        }
-        self.nodal.clock.energy.internal += de;
-        self.nodal.clock.energy.plastic += dp;
-        self.nodal.clock.dt_stable = dtm;
-        self.nodal.clock.dt_element = dte;
-        Ok(())
+    /// Beam e at the current configuration: its kernel on the stored state.
+    fn beam(&mut self, e: usize) -> Result<BeamOut, FeError> {
+        let [a, b] = self.beam_nodes(e);
+        let s = &self.secs[self.sec[e] as usize];
+        let sp = SecConstPub { s, mat: &self.materials[s.mat] };
+        let r = e * MAX_IP..(e + 1) * MAX_IP;
+        beam2d(
+            [self.nodal.x[a], self.nodal.x[b]],
+            [self.th[a], self.th[b]],
+            self.l0[e],
+            &mut self.dir[e],
+            &mut self.phi[e],
+            &sp,
+            &mut self.sig[r.clone()],
+            &mut self.ep[r.clone()],
+            &mut self.eps[r],
+        )
+        .ok_or_else(|| self.nodal.clock.inverted(e))
     }
 
     /// Only the element pass at the current configuration (total co-rotational
@@ -665,14 +636,6 @@ impl Frame2d {
         }
         k
     }
-    /// Fixed and prescribed DOF masks (reference solves).
-    pub(crate) fn constrained_masks(&self) -> Vec<u8> {
-        self.nodal.fixed.iter().zip(&self.nodal.pres).map(|(a, b)| a | b).collect()
-    }
-    /// External forces and moments.
-    pub(crate) fn external_loads(&self) -> (&[DVec2], &[f64]) {
-        (&self.nodal.f_ext, &self.nodal.m_ext)
-    }
 }
 
 impl Explicit for Frame2d {
@@ -680,8 +643,26 @@ impl Explicit for Frame2d {
     fn nodal(&mut self) -> &mut Nodal<Plane> {
         &mut self.nodal
     }
+    /// Internal forces of every beam at the current configuration (total co-rotational
+    /// strains, the fibres updated with their increments).
     fn element_pass(&mut self) -> Result<(), FeError> {
-        Frame2d::element_pass(self)
+        self.nodal.clear_internal();
+        let mut p = Pass::default();
+        for e in 0..self.nodes.len() {
+            let out = self.beam(e)?;
+            self.nodal.add_internal(&self.nodes[e], &out.f, &out.m);
+            self.forces[e] = out.nvm;
+            let s = &self.secs[self.sec[e] as usize];
+            // shear energy is total (elastic): add its change
+            let v_new = 0.5 * out.nvm[1] * out.nvm[1] / s.shear_stiff * self.l0[e];
+            p.internal += out.de + v_new - self.shear_e[e];
+            p.plastic += out.dp;
+            self.shear_e[e] = v_new;
+            let [a, b] = self.beam_nodes(e);
+            p.limit((self.nodal.x[b] - self.nodal.x[a]).length() / s.c, e);
+        }
+        self.nodal.clock.book(p);
+        Ok(())
     }
     fn advance(&mut self, c: &StepCoef) -> Sums {
         let sums = self.nodal.advance(c, |f_ext, i| f_ext[i]);

@@ -263,6 +263,53 @@ impl Default for Clock {
     }
 }
 
+impl Clock {
+    /// The error of element `element` inverting in the coming step.
+    pub fn inverted(&self, element: usize) -> FeError {
+        FeError::ElementInverted { element, step: self.steps, time: self.time }
+    }
+    /// Book an element pass: its energy increments and its stable step.
+    pub fn book(&mut self, p: Pass) {
+        self.energy.internal += p.internal;
+        self.energy.plastic += p.plastic;
+        self.energy.hourglass += p.hourglass;
+        self.dt_stable = p.dt;
+        self.dt_element = p.element;
+    }
+}
+
+/// What an element pass sums up over the elements, in their order.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Pass {
+    /// Work of the stresses.
+    pub internal: f64,
+    /// Plastic dissipation (part of `internal`).
+    pub plastic: f64,
+    /// Hourglass work.
+    pub hourglass: f64,
+    /// Smallest stable step so far.
+    dt: f64,
+    /// Element controlling it.
+    element: usize,
+}
+
+impl Default for Pass {
+    fn default() -> Self {
+        Self { internal: 0.0, plastic: 0.0, hourglass: 0.0, dt: f64::INFINITY, element: 0 }
+    }
+}
+
+impl Pass {
+    /// Element `element` is stable up to `dt`.
+    #[inline]
+    pub fn limit(&mut self, dt: f64, element: usize) {
+        if dt < self.dt {
+            self.dt = dt;
+            self.element = element;
+        }
+    }
+}
+
 /// What the shared step needs of a model.
 pub(crate) trait Explicit {
     /// Its dimension.

@@ -69,6 +69,7 @@
 
 pub mod beam3d;
 pub mod discrete;
+mod elements;
 pub mod error;
 pub mod fields;
 pub mod frame2d;

@@ -4,10 +4,11 @@ use ditch_math::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
 use crate::beam3d::{self, Beam3Const, BeamSection3d};
-use crate::discrete::{self, LinkSpec, RigidBodySpec, SpringSpec};
+use crate::discrete::{LinkSpec, RigidBodySpec, SpringSpec};
+use crate::elements::{Beams, Hexes, Link, Shells, Springs, links_pass};
 use crate::error::FeError;
 use crate::hex::{self, HexConst};
-use crate::integrator::{self, Explicit, NONE, RigidBody, Space3, StepCoef, Sums};
+use crate::integrator::{self, Explicit, NONE, Pass, RigidBody, Space3, StepCoef, Sums};
 use crate::material::Material;
 use crate::nodal::{Nodal, nodal_methods};
 use crate::shell::{self, Hourglass, MAX_IP, ShellConst, ShellStateMut};
@@ -106,18 +107,6 @@ pub struct ModelBuilder {
     mass_scaling: Option<f64>,
     beam_sections: Vec<BeamSection3d>,
     beams: Vec<([usize; 2], usize, DVec3)>,
-}
-
-/// State of a 6-DOF link.
-#[derive(Clone, Debug)]
-struct Link {
-    nodes: [u32; 2],
-    k: DVec3,
-    kr: DVec3,
-    c: DVec3,
-    cr: DVec3,
-    f: DVec3,
-    m: DVec3,
 }
 
 impl ModelBuilder {
@@ -583,36 +572,19 @@ impl ModelBuilder {
             nodal: Nodal::new(self.nodes, (mass, inertia, fixed), rigid, rigid_of),
             f_load: vec![DVec3::ZERO; nn],
             materials,
-            sec_const,
-            sec_mat,
-            shell_nodes,
-            shell_sec,
-            shell_sig: vec![[0.0; 3]; ns * MAX_IP],
-            shell_ep: vec![0.0; ns * MAX_IP],
-            shell_tau: vec![[0.0; 2]; ns],
-            shell_hg: vec![[0.0; 5]; ns],
-            shell_strain: vec![[0.0; 6]; ns],
-            shell_dg: vec![0.0; ns * MAX_IP],
-            shell_pressure: vec![0.0; ns],
-            hex_const,
-            hex_nodes,
-            hex_sec,
-            hex_sig: vec![[0.0; 6]; nh],
-            hex_hg: vec![[0.0; 12]; nh],
-            beam_res: vec![[0.0; 6]; beam_nodes.len()],
-            beam_const,
-            beam_nodes,
-            beam_sec,
-            beam_e2,
-            shell_dt_scale,
-            hex_dt_scale,
+            shells: Shells::new((sec_const, sec_mat), shell_nodes, shell_sec, shell_dt_scale),
+            hexes: Hexes::new(hex_const, hex_nodes, hex_sec, hex_dt_scale),
+            springs: Springs { e: vec![0.0; spring_nodes.len()], nodes: spring_nodes, kc: spring_kc, l0: spring_l0 },
+            links,
+            beams: Beams {
+                res: vec![[0.0; 6]; beam_nodes.len()],
+                consts: beam_const,
+                nodes: beam_nodes,
+                sec: beam_sec,
+                e2: beam_e2,
+            },
             added_mass,
             mass_scaling: self.mass_scaling,
-            spring_nodes,
-            spring_kc,
-            spring_l0,
-            spring_e: vec![0.0; self.springs.len()],
-            links,
             rigid_faces,
         };
         model.element_pass()?;
@@ -639,36 +611,13 @@ pub struct Model {
     /// Pressure loads of the last element pass, by node.
     f_load: Vec<DVec3>,
     materials: Vec<Material>,
-    sec_const: Vec<ShellConst>,
-    sec_mat: Vec<usize>,
-    shell_nodes: Vec<[u32; 4]>,
-    shell_sec: Vec<u16>,
-    shell_sig: Vec<[f64; 3]>,
-    shell_ep: Vec<f64>,
-    shell_tau: Vec<[f64; 2]>,
-    shell_hg: Vec<[f64; 5]>,
-    shell_strain: Vec<[f64; 6]>,
-    shell_dg: Vec<f64>,
-    shell_pressure: Vec<f64>,
-    hex_const: Vec<HexConst>,
-    hex_nodes: Vec<[u32; 8]>,
-    hex_sec: Vec<u16>,
-    hex_sig: Vec<[f64; 6]>,
-    hex_hg: Vec<[f64; 12]>,
-    beam_const: Vec<Beam3Const>,
-    beam_nodes: Vec<[u32; 2]>,
-    beam_sec: Vec<u16>,
-    beam_e2: Vec<DVec3>,
-    beam_res: Vec<[f64; 6]>,
-    shell_dt_scale: Vec<f64>,
-    hex_dt_scale: Vec<f64>,
+    shells: Shells,
+    hexes: Hexes,
+    springs: Springs,
+    links: Vec<Link>,
+    beams: Beams,
     added_mass: f64,
     mass_scaling: Option<f64>,
-    spring_nodes: Vec<[u32; 2]>,
-    spring_kc: Vec<[f64; 2]>,
-    spring_l0: Vec<f64>,
-    spring_e: Vec<f64>,
-    links: Vec<Link>,
     rigid_faces: Vec<[u32; 4]>,
 }
 
@@ -676,11 +625,11 @@ impl Model {
     nodal_methods!(DVec3, DVec3);
     /// Number of shells.
     pub fn n_shells(&self) -> usize {
-        self.shell_nodes.len()
+        self.shells.nodes.len()
     }
     /// Number of hexahedra (their element ids follow the shells').
     pub fn n_hexes(&self) -> usize {
-        self.hex_nodes.len()
+        self.hexes.nodes.len()
     }
     /// Symmetry plane through a node, normal to global axis `axis` (0 x, 1 y, 2 z):
     /// fixes the normal translation and the two in-plane rotations.
@@ -694,11 +643,11 @@ impl Model {
     }
     /// Uniform pressure on a shell (positive pushes against its normal `r31 x r42`).
     pub fn set_pressure(&mut self, shell: usize, p: f64) {
-        self.shell_pressure[shell] = p;
+        self.shells.pressure[shell] = p;
     }
     /// Same pressure on all shells.
     pub fn set_pressure_all(&mut self, p: f64) {
-        self.shell_pressure.iter_mut().for_each(|x| *x = p);
+        self.shells.pressure.iter_mut().for_each(|x| *x = p);
     }
     /// Mass added by mass scaling (kg; 0 when off).
     pub fn added_mass(&self) -> f64 {
@@ -710,22 +659,22 @@ impl Model {
     }
     /// Number of 3D beams.
     pub fn n_beams(&self) -> usize {
-        self.beam_nodes.len()
+        self.beams.nodes.len()
     }
     /// Section forces of 3D beam b, local frame: [N, V2, V3, T, M2, M3] (N, N m): what a
     /// load cell modelled as a beam measures.
     pub fn beam_forces(&self, b: usize) -> [f64; 6] {
-        self.beam_res[b]
+        self.beams.res[b]
     }
     /// Nodes of 3D beam b.
     pub fn beam_nodes_of(&self, b: usize) -> [usize; 2] {
-        self.beam_nodes[b].map(|n| n as usize)
+        self.beams.nodes[b].map(|n| n as usize)
     }
     /// Local frame [e1, e2, e3] of 3D beam b at the current configuration.
     pub fn beam_frame(&self, b: usize) -> [DVec3; 3] {
-        let [a, c] = self.beam_nodes[b].map(|n| n as usize);
+        let [a, c] = self.beams.nodes[b].map(|n| n as usize);
         let e1 = (self.nodal.x[c] - self.nodal.x[a]).normalize();
-        let e2 = self.beam_e2[b];
+        let e2 = self.beams.e2[b];
         [e1, e2, e1.cross(e2)]
     }
     /// Centre, rotation (body to global), velocity and angular velocity of rigid body b.
@@ -735,19 +684,19 @@ impl Model {
     }
     /// Nodes of shell e.
     pub fn shell_nodes(&self, e: usize) -> [usize; 4] {
-        self.shell_nodes[e].map(|n| n as usize)
+        self.shells.nodes[e].map(|n| n as usize)
     }
     /// Nodes of hex h (0-based among hexes).
     pub fn hex_nodes(&self, h: usize) -> [usize; 8] {
-        self.hex_nodes[h].map(|n| n as usize)
+        self.hexes.nodes[h].map(|n| n as usize)
     }
     /// Through-thickness points of shell e.
     pub fn shell_integration_points(&self, e: usize) -> usize {
-        self.sec_const[self.shell_sec[e] as usize].nip
+        self.shells.consts[self.shells.sec[e] as usize].nip
     }
     /// Stress [s_xx, s_yy, s_xy] (local frame) at thickness point k of shell e.
     pub fn shell_stress(&self, e: usize, k: usize) -> [f64; 3] {
-        self.shell_sig[e * MAX_IP + k]
+        self.shells.sig[e * MAX_IP + k]
     }
     /// Co-rotational frame [e1, e2, e3] of shell e at the current configuration
     /// (the frame its stresses are stored in); `None` if degenerate.
@@ -759,32 +708,32 @@ impl Model {
     /// e: what a strain gauge bonded at z reads (z = +-t/2: the outer and inner
     /// surfaces). Accumulated co-rotational increments (logarithmic-like strain).
     pub fn shell_strain(&self, e: usize, z: f64) -> [f64; 3] {
-        let s = self.shell_strain[e];
+        let s = self.shells.strain[e];
         [s[0] + z * s[3], s[1] + z * s[4], s[2] + z * s[5]]
     }
     /// Thickness of shell e.
     pub fn shell_thickness(&self, e: usize) -> f64 {
-        self.sec_const[self.shell_sec[e] as usize].t
+        self.shells.consts[self.shells.sec[e] as usize].t
     }
     /// Hourglass generalised stresses of shell e.
     pub fn shell_hourglass(&self, e: usize) -> [f64; 5] {
-        self.shell_hg[e]
+        self.shells.hg[e]
     }
     /// Transverse shear stresses [t_xz, t_yz] of shell e.
     pub fn shell_transverse_shear(&self, e: usize) -> [f64; 2] {
-        self.shell_tau[e]
+        self.shells.tau[e]
     }
     /// Equivalent plastic strain at thickness point k of shell e.
     pub fn shell_plastic_strain(&self, e: usize, k: usize) -> f64 {
-        self.shell_ep[e * MAX_IP + k]
+        self.shells.ep[e * MAX_IP + k]
     }
     /// Thickness coordinate (m, from the mid-surface) of point k of shell e.
     pub fn shell_point_z(&self, e: usize, k: usize) -> f64 {
-        self.sec_const[self.shell_sec[e] as usize].z[k]
+        self.shells.consts[self.shells.sec[e] as usize].z[k]
     }
     /// Cauchy stress [xx, yy, zz, xy, yz, zx] of hex h.
     pub fn hex_stress(&self, h: usize) -> [f64; 6] {
-        self.hex_sig[h]
+        self.hexes.sig[h]
     }
     /// Before the first step, set every hex to the hydrostatic pressure rho g (level - z)
     /// at its centre, rho its material's density, gravity g [m/s^2] along -z and a free
@@ -795,9 +744,9 @@ impl Model {
     pub fn set_hydrostatic_stress(&mut self, level: f64, g: f64) -> Result<(), FeError> {
         assert!(!self.nodal.clock.started, "an initial stress is set before the first step");
         for h in 0..self.n_hexes() {
-            let zc = self.hex_nodes[h].iter().map(|&i| self.nodal.x[i as usize].z).sum::<f64>() / 8.0;
-            let p = self.hex_const[self.hex_sec[h] as usize].rho * g * (level - zc);
-            self.hex_sig[h] = [-p, -p, -p, 0.0, 0.0, 0.0];
+            let zc = self.hexes.nodes[h].iter().map(|&i| self.nodal.x[i as usize].z).sum::<f64>() / 8.0;
+            let p = self.hexes.consts[self.hexes.sec[h] as usize].rho * g * (level - zc);
+            self.hexes.sig[h] = [-p, -p, -p, 0.0, 0.0, 0.0];
         }
         // dt_prev is 0 before the first step: no strain increment, forces only
         self.element_pass()
@@ -809,7 +758,7 @@ impl Model {
     /// [`Model::outer_faces_half_thickness`].
     pub fn outer_faces(&self) -> Vec<[usize; 4]> {
         let mut out: Vec<[usize; 4]> = (0..self.n_shells()).map(|e| self.shell_nodes(e)).collect();
-        out.extend(hex::boundary_faces(&self.hex_nodes));
+        out.extend(hex::boundary_faces(&self.hexes.nodes));
         out.extend(self.rigid_faces.iter().map(|f| f.map(|n| n as usize)));
         out
     }
@@ -823,176 +772,6 @@ impl Model {
     /// Materials in use.
     pub fn materials(&self) -> &[Material] {
         &self.materials
-    }
-
-    /// Internal forces of every element at the current configuration; updates the
-    /// element state with the strain increments of the last step (`dt_prev`).
-    fn element_pass(&mut self) -> Result<(), FeError> {
-        let dt = self.nodal.clock.dt_prev;
-        self.nodal.clear_internal();
-        self.f_load.iter_mut().for_each(|f| *f = DVec3::ZERO);
-        let mut de_int = 0.0;
-        let mut de_pl = 0.0;
-        let mut de_hg = 0.0;
-        let mut dt_min = f64::INFINITY;
-        let mut dt_el = 0;
-        for e in 0..self.shell_nodes.len() {
-            let nd = self.shell_nodes[e];
-            let s = self.shell_sec[e] as usize;
-            let x = nd.map(|n| self.nodal.x[n as usize]);
-            let v = nd.map(|n| self.nodal.v[n as usize]);
-            let w = nd.map(|n| self.nodal.w[n as usize]);
-            let sc = &self.sec_const[s];
-            let mat = &self.materials[self.sec_mat[s]];
-            let (sig, ep) =
-                (&mut self.shell_sig[e * MAX_IP..(e + 1) * MAX_IP], &mut self.shell_ep[e * MAX_IP..(e + 1) * MAX_IP]);
-            let st = ShellStateMut {
-                sig,
-                ep,
-                tau: &mut self.shell_tau[e],
-                hg: &mut self.shell_hg[e],
-                strain: &mut self.shell_strain[e],
-                dg: &mut self.shell_dg[e * MAX_IP..(e + 1) * MAX_IP],
-            };
-            let out = shell::bt_shell(&x, &v, &w, dt, sc, mat, st).ok_or(FeError::ElementInverted {
-                element: e,
-                step: self.nodal.clock.steps,
-                time: self.nodal.clock.time,
-            })?;
-            for i in 0..4 {
-                let n = nd[i] as usize;
-                self.nodal.f_int[n] += out.f[i];
-                self.nodal.m_int[n] += out.m[i];
-            }
-            let p = self.shell_pressure[e];
-            if p != 0.0 {
-                let f = out.normal * (-p * out.area * 0.25);
-                for i in 0..4 {
-                    self.f_load[nd[i] as usize] += f;
-                }
-            }
-            de_int += out.de_int;
-            de_pl += out.de_pl;
-            de_hg += out.de_hg;
-            let out_dt = out.dt * self.shell_dt_scale[e];
-            if out_dt < dt_min {
-                dt_min = out_dt;
-                dt_el = e;
-            }
-        }
-        let ns = self.shell_nodes.len();
-        for h in 0..self.hex_nodes.len() {
-            let nd = self.hex_nodes[h];
-            let s = self.hex_sec[h] as usize;
-            let x = nd.map(|n| self.nodal.x[n as usize]);
-            let v = nd.map(|n| self.nodal.v[n as usize]);
-            let hc = &self.hex_const[s];
-            let out = hex::hex8(&x, &v, dt, hc, &mut self.hex_sig[h], &mut self.hex_hg[h]).ok_or(
-                FeError::ElementInverted { element: ns + h, step: self.nodal.clock.steps, time: self.nodal.clock.time },
-            )?;
-            for i in 0..8 {
-                self.nodal.f_int[nd[i] as usize] += out.f[i];
-            }
-            de_int += out.de_int;
-            de_hg += out.de_hg;
-            let out_dt = out.dt * self.hex_dt_scale[h];
-            if out_dt < dt_min {
-                dt_min = out_dt;
-                dt_el = ns + h;
-            }
-        }
-        let mut id = ns + self.hex_nodes.len();
-        for e in 0..self.spring_nodes.len() {
-            let [a, b] = self.spring_nodes[e].map(|n| n as usize);
-            let [k, c] = self.spring_kc[e];
-            let (f, l) = discrete::spring_force(
-                self.nodal.x[a],
-                self.nodal.x[b],
-                self.nodal.v[a],
-                self.nodal.v[b],
-                self.spring_l0[e],
-                k,
-                c,
-            );
-            self.nodal.f_int[b] -= f;
-            self.nodal.f_int[a] += f;
-            let en = 0.5 * k * (l - self.spring_l0[e]).powi(2);
-            let vr = if l > 0.0 {
-                (self.nodal.v[b] - self.nodal.v[a]).dot(self.nodal.x[b] - self.nodal.x[a]) / l
-            } else {
-                0.0
-            };
-            de_int += en - self.spring_e[e] + c * vr * vr * dt;
-            self.spring_e[e] = en;
-            let d = discrete::discrete_dt(k, c, self.nodal.mass[a], self.nodal.mass[b]);
-            if d < dt_min {
-                dt_min = d;
-                dt_el = id;
-            }
-            id += 1;
-        }
-        for l in self.links.iter_mut() {
-            let [a, b] = l.nodes.map(|n| n as usize);
-            let dv = self.nodal.v[b] - self.nodal.v[a];
-            let dw = self.nodal.w[b] - self.nodal.w[a];
-            let (fo, mo) = (l.f, l.m);
-            l.f += l.k * dv * dt;
-            l.m += l.kr * dw * dt;
-            let ft = l.f + l.c * dv;
-            let mt = l.m + l.cr * dw;
-            self.nodal.f_int[b] += ft;
-            self.nodal.f_int[a] -= ft;
-            self.nodal.m_int[b] += mt;
-            self.nodal.m_int[a] -= mt;
-            de_int += (0.5 * (fo + l.f) + l.c * dv).dot(dv * dt) + (0.5 * (mo + l.m) + l.cr * dw).dot(dw * dt);
-            let kmax = l.k.max_element();
-            let cmax = l.c.max_element();
-            let mut d = discrete::discrete_dt(kmax, cmax, self.nodal.mass[a], self.nodal.mass[b]);
-            let (ja, jb) = (self.nodal.inertia[a], self.nodal.inertia[b]);
-            let rot_free = |n: usize| self.nodal.fixed[n] & dof::ROT != dof::ROT;
-            if rot_free(a) || rot_free(b) {
-                d = d.min(discrete::discrete_dt(l.kr.max_element(), l.cr.max_element(), ja, jb));
-            }
-            if d < dt_min {
-                dt_min = d;
-                dt_el = id;
-            }
-            id += 1;
-        }
-        for b in 0..self.beam_nodes.len() {
-            let [a, c] = self.beam_nodes[b].map(|n| n as usize);
-            let bc = &self.beam_const[self.beam_sec[b] as usize];
-            let out = beam3d::beam3d(
-                [self.nodal.x[a], self.nodal.x[c]],
-                [self.nodal.v[a], self.nodal.v[c]],
-                [self.nodal.w[a], self.nodal.w[c]],
-                dt,
-                &mut self.beam_e2[b],
-                bc,
-                &mut self.beam_res[b],
-            )
-            .ok_or(FeError::ElementInverted {
-                element: id,
-                step: self.nodal.clock.steps,
-                time: self.nodal.clock.time,
-            })?;
-            self.nodal.f_int[a] += out.f[0];
-            self.nodal.f_int[c] += out.f[1];
-            self.nodal.m_int[a] += out.m[0];
-            self.nodal.m_int[c] += out.m[1];
-            de_int += out.de;
-            if out.dt < dt_min {
-                dt_min = out.dt;
-                dt_el = id;
-            }
-            id += 1;
-        }
-        self.nodal.clock.energy.internal += de_int;
-        self.nodal.clock.energy.plastic += de_pl;
-        self.nodal.clock.energy.hourglass += de_hg;
-        self.nodal.clock.dt_stable = dt_min;
-        self.nodal.clock.dt_element = dt_el;
-        Ok(())
     }
 
     /// Only the element pass: stress update with the stored velocities over `dt` and
@@ -1009,10 +788,10 @@ impl Model {
     /// current state, at the current geometry. Returns the 24x24 matrix of shell e
     /// (DOF order: node-major, [ux, uy, uz, rx, ry, rz]).
     pub(crate) fn shell_stiffness(&self, e: usize) -> [[f64; 24]; 24] {
-        let nd = self.shell_nodes[e];
-        let s = self.shell_sec[e] as usize;
-        let sc = &self.sec_const[s];
-        let mat = &self.materials[self.sec_mat[s]];
+        let nd = self.shells.nodes[e];
+        let s = self.shells.sec[e] as usize;
+        let sc = &self.shells.consts[s];
+        let mat = &self.materials[self.shells.mats[s]];
         let x = nd.map(|n| self.nodal.x[n as usize]);
         let mut k = [[0.0; 24]; 24];
         // probe with a tiny rate over a unit step on the fixed current geometry: the
@@ -1058,8 +837,8 @@ impl Model {
     /// 3D beam 12x12 stiffness (node-major [u, theta]) at the current geometry, probed
     /// with tiny rates over a unit step from zero resultants.
     pub(crate) fn beam_stiffness(&self, b: usize) -> [[f64; 12]; 12] {
-        let [a, c] = self.beam_nodes[b].map(|n| n as usize);
-        let bc = &self.beam_const[self.beam_sec[b] as usize];
+        let [a, c] = self.beams.nodes[b].map(|n| n as usize);
+        let bc = &self.beams.consts[self.beams.sec[b] as usize];
         let x = [self.nodal.x[a], self.nodal.x[c]];
         let mut k = [[0.0; 12]; 12];
         let eps = 1e-13;
@@ -1073,7 +852,7 @@ impl Model {
                 w[node][d - 3] = eps;
             }
             let xs = [x[0] + v[0] * 0.5, x[1] + v[1] * 0.5];
-            let mut e2 = self.beam_e2[b];
+            let mut e2 = self.beams.e2[b];
             let mut res = [0.0; 6];
             let out = beam3d::beam3d(xs, v, w, 1.0, &mut e2, bc, &mut res).expect("valid beam");
             for i in 0..2 {
@@ -1089,10 +868,10 @@ impl Model {
     /// Springs and links as (node a, node b, 6x6 block K acting on [u, theta] of b - a).
     pub(crate) fn discrete_stiffness(&self) -> Vec<(usize, usize, [[f64; 6]; 6])> {
         let mut out = Vec::new();
-        for e in 0..self.spring_nodes.len() {
-            let [a, b] = self.spring_nodes[e].map(|n| n as usize);
+        for e in 0..self.springs.nodes.len() {
+            let [a, b] = self.springs.nodes[e].map(|n| n as usize);
             let d = (self.nodal.x[b] - self.nodal.x[a]).normalize();
-            let k = self.spring_kc[e][0];
+            let k = self.springs.kc[e][0];
             let mut m = [[0.0; 6]; 6];
             for i in 0..3 {
                 for j in 0..3 {
@@ -1115,8 +894,8 @@ impl Model {
 
     /// Hex 24x24 stiffness (translations only), probed like [`Model::shell_stiffness`].
     pub(crate) fn hex_stiffness(&self, h: usize) -> [[f64; 24]; 24] {
-        let nd = self.hex_nodes[h];
-        let hc = &self.hex_const[self.hex_sec[h] as usize];
+        let nd = self.hexes.nodes[h];
+        let hc = &self.hexes.consts[self.hexes.sec[h] as usize];
         let x = nd.map(|n| self.nodal.x[n as usize]);
         let mut k = [[0.0; 24]; 24];
         // a tiny rate: the geometry change (x + eps/2 at the mid-step) is then below
@@ -1142,21 +921,9 @@ impl Model {
         k
     }
 
-    /// Fixed-DOF masks of the nodes.
-    pub(crate) fn fixed_masks(&self) -> &[u8] {
-        &self.nodal.fixed
-    }
-    /// Prescribed-DOF masks.
-    pub(crate) fn prescribed_masks(&self) -> &[u8] {
-        &self.nodal.pres
-    }
     /// Shell pressures.
     pub(crate) fn pressures(&self) -> &[f64] {
-        &self.shell_pressure
-    }
-    /// External forces currently applied.
-    pub(crate) fn external_forces(&self) -> (&[DVec3], &[DVec3]) {
-        (&self.nodal.f_ext, &self.nodal.m_ext)
+        &self.shells.pressure
     }
 }
 
@@ -1165,8 +932,24 @@ impl Explicit for Model {
     fn nodal(&mut self) -> &mut Nodal<Space3> {
         &mut self.nodal
     }
+    /// Internal forces of every element at the current configuration; updates the
+    /// element state with the strain increments of the last step (`dt_prev`).
     fn element_pass(&mut self) -> Result<(), FeError> {
-        Model::element_pass(self)
+        let dt = self.nodal.clock.dt_prev;
+        self.nodal.clear_internal();
+        self.f_load.fill(DVec3::ZERO);
+        let mut p = Pass::default();
+        let nodal = &mut self.nodal;
+        self.shells.pass(nodal, &mut self.f_load, &self.materials, dt, &mut p)?;
+        let mut first = self.shells.nodes.len();
+        self.hexes.pass(nodal, dt, first, &mut p)?;
+        first += self.hexes.nodes.len();
+        self.springs.pass(nodal, dt, first, &mut p);
+        first += self.springs.nodes.len();
+        links_pass(&mut self.links, nodal, dt, first, &mut p);
+        self.beams.pass(nodal, dt, first + self.links.len(), &mut p)?;
+        nodal.clock.book(p);
+        Ok(())
     }
     fn advance(&mut self, c: &StepCoef) -> Sums {
         let f_load = &self.f_load;

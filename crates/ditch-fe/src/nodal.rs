@@ -169,6 +169,17 @@ impl<S: Space> Nodal<S> {
         self.m_int.fill(S::W::ZERO);
     }
 
+    /// Add the internal forces `f` and moments `m` of an element on `nodes`.
+    #[inline]
+    pub fn add_internal(&mut self, nodes: &[u32], f: &[S::V], m: &[S::W]) {
+        for (&n, &f) in nodes.iter().zip(f) {
+            self.f_int[n as usize] += f;
+        }
+        for (&n, &m) in nodes.iter().zip(m) {
+            self.m_int[n as usize] += m;
+        }
+    }
+
     /// Back to the positions before the last step (after a failed element pass).
     pub fn restore_positions(&mut self) {
         self.x.clone_from(&self.x_prev);
@@ -386,6 +397,14 @@ macro_rules! nodal_methods {
         /// nodes too).
         pub fn set_rigid_velocity(&mut self, b: usize, v: $V, w: $W) {
             self.nodal.set_rigid_velocity(b, v, w)
+        }
+        /// The fixed or prescribed DOFs of each node (reference solves).
+        pub(crate) fn constrained_masks(&self) -> Vec<u8> {
+            self.nodal.fixed.iter().zip(&self.nodal.pres).map(|(a, b)| a | b).collect()
+        }
+        /// External forces and moments currently applied.
+        pub(crate) fn external_loads(&self) -> (&[$V], &[$W]) {
+            (&self.nodal.f_ext, &self.nodal.m_ext)
         }
     };
 }

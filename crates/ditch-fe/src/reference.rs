@@ -33,13 +33,12 @@ pub struct DofMap {
 impl DofMap {
     /// Free DOFs of a model (not fixed, not prescribed).
     pub fn new(m: &Model) -> Self {
-        let fx = m.fixed_masks();
-        let pr = m.prescribed_masks();
+        let cm = m.constrained_masks();
         let mut eq = Vec::with_capacity(6 * m.n_nodes());
         let mut k = 0;
         for n in 0..m.n_nodes() {
             for d in 0..6 {
-                if (fx[n] | pr[n]) & (1 << d) != 0 {
+                if cm[n] & (1 << d) != 0 {
                     eq.push(None);
                 } else {
                     eq.push(Some(k));
@@ -120,7 +119,7 @@ fn add_block(k: &mut BTreeMap<(usize, usize), f64>, g: &[Option<usize>], val: im
 /// plus shell pressures on the current geometry.
 pub fn load_vector(m: &Model, map: &DofMap) -> Vec<f64> {
     let mut f = vec![0.0; map.n_free];
-    let (fe, me) = m.external_forces();
+    let (fe, me) = m.external_loads();
     let mut fl = fe.to_vec();
     for e in 0..m.n_shells() {
         let p = m.pressures()[e];

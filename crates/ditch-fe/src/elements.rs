@@ -1,0 +1,273 @@
+//! The element sets of a [`crate::Model`]: connectivity, section constants and state of
+//! its shells, hexahedra, spring-dampers, 6-DOF links and 3D beams, and each set's part
+//! of the element pass (internal forces into the nodes, energies and stable step into a
+//! [`Pass`]). Element ids run through the sets in that order.
+
+use ditch_math::DVec3;
+
+use crate::beam3d::{self, Beam3Const};
+use crate::discrete;
+use crate::error::FeError;
+use crate::hex::{self, HexConst};
+use crate::integrator::{Pass, Space3};
+use crate::material::Material;
+use crate::model::dof;
+use crate::nodal::Nodal;
+use crate::shell::{self, MAX_IP, ShellConst, ShellOut, ShellStateMut};
+
+/// The nodes of a 3D model.
+type Nodes3 = Nodal<Space3>;
+
+/// Belytschko-Tsay shells (a triangle repeats its last node).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Shells {
+    /// Constants of each section.
+    pub consts: Vec<ShellConst>,
+    /// Material of each section (index into the model's materials).
+    pub mats: Vec<usize>,
+    /// Nodes of each shell.
+    pub nodes: Vec<[u32; 4]>,
+    /// Section of each shell.
+    pub sec: Vec<u16>,
+    /// Stress [s_xx, s_yy, s_xy] at each thickness point, [`MAX_IP`] per shell.
+    pub sig: Vec<[f64; 3]>,
+    /// Equivalent plastic strain at each thickness point.
+    pub ep: Vec<f64>,
+    /// Transverse shear stresses.
+    pub tau: Vec<[f64; 2]>,
+    /// Hourglass generalised stresses.
+    pub hg: Vec<[f64; 5]>,
+    /// Accumulated mid-surface strain and curvature.
+    pub strain: Vec<[f64; 6]>,
+    /// Last plastic multiplier of each thickness point.
+    pub dg: Vec<f64>,
+    /// Uniform pressure on each shell.
+    pub pressure: Vec<f64>,
+    /// Factor on the stable step of each shell from mass scaling.
+    pub dt_scale: Vec<f64>,
+}
+
+impl Shells {
+    /// Unstressed, unloaded shells on `nodes` with sections `sec`.
+    pub fn new(
+        (consts, mats): (Vec<ShellConst>, Vec<usize>),
+        nodes: Vec<[u32; 4]>,
+        sec: Vec<u16>,
+        dt_scale: Vec<f64>,
+    ) -> Self {
+        let n = nodes.len();
+        Self {
+            consts,
+            mats,
+            nodes,
+            sec,
+            sig: vec![[0.0; 3]; n * MAX_IP],
+            ep: vec![0.0; n * MAX_IP],
+            tau: vec![[0.0; 2]; n],
+            hg: vec![[0.0; 5]; n],
+            strain: vec![[0.0; 6]; n],
+            dg: vec![0.0; n * MAX_IP],
+            pressure: vec![0.0; n],
+            dt_scale,
+        }
+    }
+
+    /// Shell e over the step `dt` to the current positions.
+    fn shell(&mut self, e: usize, nodal: &Nodes3, materials: &[Material], dt: f64) -> Result<ShellOut, FeError> {
+        let nd = self.nodes[e];
+        let s = self.sec[e] as usize;
+        let x = nd.map(|n| nodal.x[n as usize]);
+        let v = nd.map(|n| nodal.v[n as usize]);
+        let w = nd.map(|n| nodal.w[n as usize]);
+        let r = e * MAX_IP..(e + 1) * MAX_IP;
+        let st = ShellStateMut {
+            sig: &mut self.sig[r.clone()],
+            ep: &mut self.ep[r.clone()],
+            tau: &mut self.tau[e],
+            hg: &mut self.hg[e],
+            strain: &mut self.strain[e],
+            dg: &mut self.dg[r],
+        };
+        let mat = &materials[self.mats[s]];
+        shell::bt_shell(&x, &v, &w, dt, &self.consts[s], mat, st).ok_or_else(|| nodal.clock.inverted(e))
+    }
+
+    /// Every shell's forces into `nodal`, its pressure load into `f_load`.
+    pub fn pass(
+        &mut self,
+        nodal: &mut Nodes3,
+        f_load: &mut [DVec3],
+        materials: &[Material],
+        dt: f64,
+        p: &mut Pass,
+    ) -> Result<(), FeError> {
+        for e in 0..self.nodes.len() {
+            let out = self.shell(e, nodal, materials, dt)?;
+            let nd = self.nodes[e];
+            nodal.add_internal(&nd, &out.f, &out.m);
+            let pe = self.pressure[e];
+            if pe != 0.0 {
+                let f = out.normal * (-pe * out.area * 0.25);
+                for i in 0..4 {
+                    f_load[nd[i] as usize] += f;
+                }
+            }
+            p.internal += out.de_int;
+            p.plastic += out.de_pl;
+            p.hourglass += out.de_hg;
+            p.limit(out.dt * self.dt_scale[e], e);
+        }
+        Ok(())
+    }
+}
+
+/// One-point hexahedra.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Hexes {
+    /// Constants of each solid section.
+    pub consts: Vec<HexConst>,
+    /// Nodes of each hex.
+    pub nodes: Vec<[u32; 8]>,
+    /// Section of each hex.
+    pub sec: Vec<u16>,
+    /// Cauchy stress [xx, yy, zz, xy, yz, zx].
+    pub sig: Vec<[f64; 6]>,
+    /// Hourglass stresses.
+    pub hg: Vec<[f64; 12]>,
+    /// Factor on the stable step of each hex from mass scaling.
+    pub dt_scale: Vec<f64>,
+}
+
+impl Hexes {
+    /// Unstressed hexes on `nodes` with sections `sec`.
+    pub fn new(consts: Vec<HexConst>, nodes: Vec<[u32; 8]>, sec: Vec<u16>, dt_scale: Vec<f64>) -> Self {
+        let n = nodes.len();
+        Self { consts, nodes, sec, sig: vec![[0.0; 6]; n], hg: vec![[0.0; 12]; n], dt_scale }
+    }
+
+    /// Every hex's forces into `nodal`; `first` is the element id of hex 0.
+    pub fn pass(&mut self, nodal: &mut Nodes3, dt: f64, first: usize, p: &mut Pass) -> Result<(), FeError> {
+        for h in 0..self.nodes.len() {
+            let nd = self.nodes[h];
+            let x = nd.map(|n| nodal.x[n as usize]);
+            let v = nd.map(|n| nodal.v[n as usize]);
+            let hc = &self.consts[self.sec[h] as usize];
+            let out = hex::hex8(&x, &v, dt, hc, &mut self.sig[h], &mut self.hg[h])
+                .ok_or_else(|| nodal.clock.inverted(first + h))?;
+            nodal.add_internal(&nd, &out.f, &[]);
+            p.internal += out.de_int;
+            p.hourglass += out.de_hg;
+            p.limit(out.dt * self.dt_scale[h], first + h);
+        }
+        Ok(())
+    }
+}
+
+/// Axial spring-dampers.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Springs {
+    /// End nodes.
+    pub nodes: Vec<[u32; 2]>,
+    /// Stiffness and damping.
+    pub kc: Vec<[f64; 2]>,
+    /// Rest length.
+    pub l0: Vec<f64>,
+    /// Elastic energy stored.
+    pub e: Vec<f64>,
+}
+
+impl Springs {
+    /// Every spring's force into `nodal`; `first` is the element id of spring 0.
+    pub fn pass(&mut self, nodal: &mut Nodes3, dt: f64, first: usize, p: &mut Pass) {
+        let (x, v) = (&nodal.x, &nodal.v);
+        for e in 0..self.nodes.len() {
+            let [a, b] = self.nodes[e].map(|n| n as usize);
+            let [k, c] = self.kc[e];
+            let (f, l) = discrete::spring_force(x[a], x[b], v[a], v[b], self.l0[e], k, c);
+            nodal.f_int[b] -= f;
+            nodal.f_int[a] += f;
+            let en = 0.5 * k * (l - self.l0[e]).powi(2);
+            let vr = if l > 0.0 { (v[b] - v[a]).dot(x[b] - x[a]) / l } else { 0.0 };
+            p.internal += en - self.e[e] + c * vr * vr * dt;
+            self.e[e] = en;
+            p.limit(discrete::discrete_dt(k, c, nodal.mass[a], nodal.mass[b]), first + e);
+        }
+    }
+}
+
+/// State of a 6-DOF link.
+#[derive(Clone, Debug)]
+pub(crate) struct Link {
+    /// The two nodes.
+    pub nodes: [u32; 2],
+    /// Translational stiffnesses.
+    pub k: DVec3,
+    /// Rotational stiffnesses.
+    pub kr: DVec3,
+    /// Translational dampers.
+    pub c: DVec3,
+    /// Rotational dampers.
+    pub cr: DVec3,
+    /// Elastic force.
+    pub f: DVec3,
+    /// Elastic moment.
+    pub m: DVec3,
+}
+
+/// Every link's force and moment into `nodal`; `first` is the element id of link 0.
+pub(crate) fn links_pass(links: &mut [Link], nodal: &mut Nodes3, dt: f64, first: usize, p: &mut Pass) {
+    for (i, l) in links.iter_mut().enumerate() {
+        let [a, b] = l.nodes.map(|n| n as usize);
+        let dv = nodal.v[b] - nodal.v[a];
+        let dw = nodal.w[b] - nodal.w[a];
+        let (fo, mo) = (l.f, l.m);
+        l.f += l.k * dv * dt;
+        l.m += l.kr * dw * dt;
+        let ft = l.f + l.c * dv;
+        let mt = l.m + l.cr * dw;
+        nodal.f_int[b] += ft;
+        nodal.f_int[a] -= ft;
+        nodal.m_int[b] += mt;
+        nodal.m_int[a] -= mt;
+        p.internal += (0.5 * (fo + l.f) + l.c * dv).dot(dv * dt) + (0.5 * (mo + l.m) + l.cr * dw).dot(dw * dt);
+        let mut d = discrete::discrete_dt(l.k.max_element(), l.c.max_element(), nodal.mass[a], nodal.mass[b]);
+        let rot_free = |n: usize| nodal.fixed[n] & dof::ROT != dof::ROT;
+        if rot_free(a) || rot_free(b) {
+            let (ja, jb) = (nodal.inertia[a], nodal.inertia[b]);
+            d = d.min(discrete::discrete_dt(l.kr.max_element(), l.cr.max_element(), ja, jb));
+        }
+        p.limit(d, first + i);
+    }
+}
+
+/// 3D co-rotational beams.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Beams {
+    /// Constants of each beam section.
+    pub consts: Vec<Beam3Const>,
+    /// End nodes.
+    pub nodes: Vec<[u32; 2]>,
+    /// Section of each beam.
+    pub sec: Vec<u16>,
+    /// Carried local axis e2.
+    pub e2: Vec<DVec3>,
+    /// Resultants [N, V2, V3, T, M2, M3].
+    pub res: Vec<[f64; 6]>,
+}
+
+impl Beams {
+    /// Every beam's forces and moments into `nodal`; `first` is the element id of beam 0.
+    pub fn pass(&mut self, nodal: &mut Nodes3, dt: f64, first: usize, p: &mut Pass) -> Result<(), FeError> {
+        for b in 0..self.nodes.len() {
+            let nd = self.nodes[b];
+            let [x, v, w] = [&nodal.x, &nodal.v, &nodal.w].map(|q| nd.map(|n| q[n as usize]));
+            let bc = &self.consts[self.sec[b] as usize];
+            let out = beam3d::beam3d(x, v, w, dt, &mut self.e2[b], bc, &mut self.res[b])
+                .ok_or_else(|| nodal.clock.inverted(first + b))?;
+            nodal.add_internal(&nd, &out.f, &out.m);
+            p.internal += out.de;
+            p.limit(out.dt, first + b);
+        }
+        Ok(())
+    }
+}
