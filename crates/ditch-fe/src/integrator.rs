@@ -556,10 +556,10 @@ pub(crate) fn advance_bodies<S: Space, F: Fn(usize) -> S::V>(
             let n = n as usize;
             let r = nd.x[n] - body.centre;
             let f_e = (ld.ext)(n);
-            fe = fe + f_e;
-            fi = fi + ld.f_int[n];
-            me = me + (S::moment(r, f_e) + ld.m_ext[n]);
-            mi = mi + (S::moment(r, ld.f_int[n]) + ld.m_int[n]);
+            fe += f_e;
+            fi += ld.f_int[n];
+            me += S::moment(r, f_e) + ld.m_ext[n];
+            mi += S::moment(r, ld.f_int[n]) + ld.m_int[n];
         }
         body.force = (fe - fi, me - mi);
         let fe = fe + ld.gravity * body.mass;
@@ -571,7 +571,7 @@ pub(crate) fn advance_bodies<S: Space, F: Fn(usize) -> S::V>(
         sums.add(c, tt, tr);
         body.v = vn;
         body.w = wn;
-        body.centre = body.centre + vn * c.dt;
+        body.centre += vn * c.dt;
         body.rot = S::turn(body.rot, wn, c.dt);
         for (k, &n) in body.nodes.iter().enumerate() {
             let n = n as usize;
@@ -614,7 +614,7 @@ pub(crate) fn advance_nodes<S: Space, F: Fn(usize) -> S::V>(
         nd.v[i] = vn;
         nd.w[i] = wn;
         nd.x_prev[i] = nd.x[i];
-        nd.x[i] = nd.x[i] + vn * c.dt;
+        nd.x[i] += vn * c.dt;
     }
 }
 
