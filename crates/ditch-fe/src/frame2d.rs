@@ -35,8 +35,9 @@
 use ditch_math::{DVec2, Segment};
 use serde::{Deserialize, Serialize};
 
+use crate::assembly::{self, Lumped, Parts, builder_methods, push};
 use crate::error::FeError;
-use crate::integrator::{self, Explicit, NONE, Pass, Plane, RigidBody, StepCoef, Sums};
+use crate::integrator::{Explicit, Pass, Plane, StepCoef, Sums};
 use crate::material::{ElasticConst, Material, MaterialModel};
 use crate::nodal::{Nodal, nodal_methods};
 use crate::shell::{MAX_IP, gauss};
@@ -113,50 +114,67 @@ struct SecConst {
     c: f64,
 }
 
+impl SecConst {
+    /// The constants of section `s` of material `m` (material `mat` of the frame).
+    fn new(s: &BeamSection2d, m: &Material, mat: usize) -> Self {
+        let (p, w) = gauss(s.integration_points);
+        let mut z = [0.0; MAX_IP];
+        let mut wz = [0.0; MAX_IP];
+        for i in 0..s.integration_points {
+            z[i] = 0.5 * s.thickness * p[i];
+            wz[i] = 0.5 * s.thickness * w[i] * s.width;
+        }
+        let area = s.thickness * s.width;
+        let e_eff = match s.kind {
+            BeamKind::Beam => m.young,
+            BeamKind::PlateStrip => m.young / (1.0 - m.poisson * m.poisson),
+        };
+        Self {
+            mat,
+            k: m.constants(),
+            kind: s.kind,
+            thickness: s.thickness,
+            nip: s.integration_points,
+            z,
+            wz,
+            area,
+            inertia: s.width * s.thickness.powi(3) / 12.0,
+            shear_stiff: 5.0 / 6.0 * m.shear_modulus() * area,
+            rho: m.density,
+            c: (e_eff / m.density).sqrt(),
+        }
+    }
+}
+
 /// Builder of a [`Frame2d`].
 #[derive(Clone, Debug, Default)]
 pub struct Frame2dBuilder {
-    nodes: Vec<DVec2>,
-    materials: Vec<Material>,
+    parts: Parts<DVec2, RigidBody2dSpec>,
     sections: Vec<BeamSection2d>,
     beams: Vec<([usize; 2], usize)>,
-    point_masses: Vec<(usize, f64, f64)>,
-    rigids: Vec<RigidBody2dSpec>,
     rigid_segments: Vec<(usize, [usize; 2])>,
 }
 
+/// The beams of a frame as built: nodes, section, initial length and direction.
+type BeamLines = (Vec<[u32; 2]>, Vec<u16>, Vec<f64>, Vec<DVec2>);
+
 impl Frame2dBuilder {
-    /// Empty builder.
-    pub fn new() -> Self {
-        Self::default()
-    }
-    /// Add a node at (x, z); returns its id.
-    pub fn add_node(&mut self, p: DVec2) -> usize {
-        self.nodes.push(p);
-        self.nodes.len() - 1
-    }
-    /// Define a material (shadows presets of the same name).
-    pub fn add_material(&mut self, m: Material) {
-        self.materials.push(m);
-    }
+    builder_methods!(DVec2, RigidBody2dSpec);
     /// Add a section; returns its id.
     pub fn add_section(&mut self, s: BeamSection2d) -> usize {
-        self.sections.push(s);
-        self.sections.len() - 1
+        push(&mut self.sections, s)
+    }
+    /// A straight line of `n` beams from `a` to `b`; returns the node ids.
+    pub fn add_line(&mut self, a: DVec2, b: DVec2, n: usize, section: usize) -> Vec<usize> {
+        let ids: Vec<usize> = (0..=n).map(|i| self.add_node(a + (b - a) * (i as f64 / n as f64))).collect();
+        for i in 0..n {
+            self.add_beam([ids[i], ids[i + 1]], section);
+        }
+        ids
     }
     /// Add a beam between two nodes; returns its id.
     pub fn add_beam(&mut self, nodes: [usize; 2], section: usize) -> usize {
-        self.beams.push((nodes, section));
-        self.beams.len() - 1
-    }
-    /// Concentrated mass and rotary inertia at a node.
-    pub fn add_point_mass(&mut self, node: usize, mass: f64, inertia: f64) {
-        self.point_masses.push((node, mass, inertia));
-    }
-    /// Add a rigid body; returns its index.
-    pub fn add_rigid_body(&mut self, r: RigidBody2dSpec) -> usize {
-        self.rigids.push(r);
-        self.rigids.len() - 1
+        push(&mut self.beams, (nodes, section))
     }
     /// Add a contact facet to rigid body `body`: the segment from node `nodes[0]` to
     /// `nodes[1]` of the body, normal [`Segment::normal`] (to the left of a -> b: a
@@ -164,8 +182,7 @@ impl Frame2dBuilder {
     /// [`Frame2d::segments`] lists it after the beams, with half thickness 0 (a
     /// one-sided outer face). Returns its index among rigid segments.
     pub fn add_rigid_segment(&mut self, body: usize, nodes: [usize; 2]) -> usize {
-        self.rigid_segments.push((body, nodes));
-        self.rigid_segments.len() - 1
+        push(&mut self.rigid_segments, (body, nodes))
     }
     /// A rigid part outlined by `points` (closed: the last point joins the first),
     /// with total mass `mass`: new nodes at the points, a rigid body of them and its
@@ -182,7 +199,7 @@ impl Frame2dBuilder {
         mass: f64,
         inertia: Option<f64>,
     ) -> Result<(usize, Vec<usize>), FeError> {
-        let first = self.nodes.len();
+        let first = self.parts.nodes.len();
         let bad = |why: String| FeError::BadNode { node: first, why: format!("rigid polyline: {why}") };
         if !(mass > 0.0 && mass.is_finite()) {
             return Err(bad(format!("mass {mass} must be > 0")));
@@ -202,193 +219,69 @@ impl Frame2dBuilder {
         }
         Ok((body, ids))
     }
-    /// A straight line of `n` beams from `a` to `b`; returns the node ids.
-    pub fn add_line(&mut self, a: DVec2, b: DVec2, n: usize, section: usize) -> Vec<usize> {
-        let ids: Vec<usize> = (0..=n).map(|i| self.add_node(a + (b - a) * (i as f64 / n as f64))).collect();
-        for i in 0..n {
-            self.add_beam([ids[i], ids[i + 1]], section);
-        }
-        ids
-    }
 
     /// Check and build.
     pub fn build(self) -> Result<Frame2d, FeError> {
-        let nn = self.nodes.len();
-        let mut materials: Vec<Material> = Vec::new();
+        let (materials, secs) = self.section_constants()?;
+        let mut lump = Lumped::new(self.parts.nodes.len());
+        let lines = self.lump_beams(&secs, &mut lump)?;
+        self.parts.add_point_masses(&mut lump)?;
+        let given =
+            self.parts.rigids.iter().map(|r| (&r.nodes[..], r.mass, r.centre.map(DVec2::from_array), r.inertia));
+        let (rigid, rigid_of) = assembly::rigid_bodies(given, &self.parts.nodes, &mut lump)?;
+        let x = &self.parts.nodes;
+        let zero_length = |s: &[usize; 2]| {
+            (s[0] == s[1] || x[s[0]] == x[s[1]]).then(|| format!("rigid segment {s:?} of zero length"))
+        };
+        let rigid_segments = assembly::rigid_facets(&self.rigid_segments, &rigid_of, rigid.len(), zero_length)?;
+        let nodal = lump.into_nodal(self.parts.nodes, rigid, rigid_of)?;
+        let mut f = Frame2d::at_rest(nodal, materials, secs, lines, rigid_segments);
+        f.element_pass()?;
+        Ok(f)
+    }
+
+    /// The material and the constants of each section (errors name its first beam).
+    fn section_constants(&self) -> Result<(Vec<Material>, Vec<SecConst>), FeError> {
+        let mut materials = Vec::new();
         let mut secs = Vec::new();
         for (si, s) in self.sections.iter().enumerate() {
             let first = self.beams.iter().position(|e| e.1 == si).unwrap_or(usize::MAX);
-            let m = match self.materials.iter().rev().find(|m| m.name == s.material) {
-                Some(m) => m.clone(),
-                None => Material::preset(&s.material)?,
-            };
+            let m = self.parts.material(&s.material)?;
             m.validate()?;
             if matches!(m.model, MaterialModel::ElasticFluid { .. }) {
                 return Err(FeError::BadSection { element: first, why: "beams need a solid material".into() });
             }
-            if !(s.thickness > 0.0 && s.thickness.is_finite()) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("thickness {} must be > 0", s.thickness),
-                });
-            }
-            if !(s.width > 0.0 && s.width.is_finite()) {
-                return Err(FeError::BadSection { element: first, why: format!("width {} must be > 0", s.width) });
-            }
-            if !(1..=MAX_IP).contains(&s.integration_points) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("{} integration points (1..={MAX_IP})", s.integration_points),
-                });
-            }
-            let (p, w) = gauss(s.integration_points);
-            let mut z = [0.0; MAX_IP];
-            let mut wz = [0.0; MAX_IP];
-            for i in 0..s.integration_points {
-                z[i] = 0.5 * s.thickness * p[i];
-                wz[i] = 0.5 * s.thickness * w[i] * s.width;
-            }
-            let area = s.thickness * s.width;
-            let e_eff = match s.kind {
-                BeamKind::Beam => m.young,
-                BeamKind::PlateStrip => m.young / (1.0 - m.poisson * m.poisson),
-            };
-            secs.push(SecConst {
-                mat: materials.len(),
-                k: m.constants(),
-                kind: s.kind,
-                thickness: s.thickness,
-                nip: s.integration_points,
-                z,
-                wz,
-                area,
-                inertia: s.width * s.thickness.powi(3) / 12.0,
-                shear_stiff: 5.0 / 6.0 * m.shear_modulus() * area,
-                rho: m.density,
-                c: (e_eff / m.density).sqrt(),
-            });
+            assembly::check_positive(first, "thickness", s.thickness)?;
+            assembly::check_positive(first, "width", s.width)?;
+            assembly::check_points(first, s.integration_points)?;
+            secs.push(SecConst::new(s, &m, materials.len()));
             materials.push(m);
         }
-        let ne = self.beams.len();
-        let mut mass = vec![0.0; nn];
-        let mut inertia = vec![0.0; nn];
-        let mut used = vec![false; nn];
-        let mut nodes = Vec::with_capacity(ne);
-        let mut sec = Vec::with_capacity(ne);
-        let mut l0 = Vec::with_capacity(ne);
-        let mut dir = Vec::with_capacity(ne);
-        for (e, (nd, s)) in self.beams.iter().enumerate() {
-            if *s >= secs.len() {
-                return Err(FeError::BadSection { element: e, why: format!("section {s} does not exist") });
-            }
-            for &n in nd {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: e, node: n, n_nodes: nn });
-                }
-            }
-            let d = self.nodes[nd[1]] - self.nodes[nd[0]];
+        Ok((materials, secs))
+    }
+
+    /// The beams with their lumped masses and scaled rotary inertias (module docs).
+    fn lump_beams(&self, secs: &[SecConst], lump: &mut Lumped) -> Result<BeamLines, FeError> {
+        let (mut l0, mut dir) = (Vec::with_capacity(self.beams.len()), Vec::with_capacity(self.beams.len()));
+        for (e, &(nd, s)) in self.beams.iter().enumerate() {
+            assembly::check_section(e, s, secs.len(), "section")?;
+            assembly::check_nodes(e, &nd, self.parts.nodes.len())?;
+            let d = self.parts.nodes[nd[1]] - self.parts.nodes[nd[0]];
             let l = d.length();
             if !(l > 0.0) || nd[0] == nd[1] {
                 return Err(FeError::BadElement { element: e, why: "beam of zero length".into() });
             }
-            let sc = &secs[*s];
+            let sc = &secs[s];
             let mn = sc.rho * sc.area * l * 0.5;
             let jn = sc.rho * l * 0.5 * sc.inertia.max(sc.area * l * l / 8.0);
-            for &n in nd {
-                mass[n] += mn;
-                inertia[n] += jn;
-                used[n] = true;
+            for &n in &nd {
+                lump.add(n, mn, jn);
             }
-            nodes.push([nd[0] as u32, nd[1] as u32]);
-            sec.push(*s as u16);
             l0.push(l);
             dir.push(d / l);
         }
-        for &(n, m, j) in &self.point_masses {
-            if n >= nn {
-                return Err(FeError::BadNode { node: n, why: "point mass on a node that does not exist".into() });
-            }
-            if !(m >= 0.0 && j >= 0.0) {
-                return Err(FeError::BadNode { node: n, why: "negative point mass or inertia".into() });
-            }
-            mass[n] += m;
-            inertia[n] += j;
-            used[n] |= m > 0.0;
-        }
-        let mut rigid_of = vec![NONE; nn];
-        let mut rigid = Vec::with_capacity(self.rigids.len());
-        for (bi, r) in self.rigids.iter().enumerate() {
-            let bad = |node: usize, why: &str| FeError::BadNode { node, why: format!("rigid body {bi}: {why}") };
-            if r.nodes.is_empty() {
-                return Err(bad(usize::MAX, "no nodes"));
-            }
-            for &n in &r.nodes {
-                if n >= nn {
-                    return Err(bad(n, "no such node"));
-                }
-                if rigid_of[n] != NONE {
-                    return Err(bad(n, &format!("node also in rigid body {}", rigid_of[n])));
-                }
-                rigid_of[n] = bi as u32;
-                used[n] = true;
-            }
-            let ms: f64 = r.nodes.iter().map(|&n| mass[n]).sum();
-            let mtot = r.mass.unwrap_or(ms);
-            if !(mtot > 0.0 && mtot.is_finite()) {
-                return Err(bad(r.nodes[0], "no mass"));
-            }
-            let centre = match r.centre {
-                Some(c) => DVec2::from_array(c),
-                None if ms > 0.0 => r.nodes.iter().map(|&n| self.nodes[n] * mass[n]).sum::<DVec2>() / ms,
-                None => r.nodes.iter().map(|&n| self.nodes[n]).sum::<DVec2>() / r.nodes.len() as f64,
-            };
-            let j = r.inertia.unwrap_or_else(|| {
-                r.nodes.iter().map(|&n| mass[n] * (self.nodes[n] - centre).length_squared() + inertia[n]).sum()
-            });
-            if !(j > 0.0 && j.is_finite()) {
-                return Err(bad(r.nodes[0], &format!("rotational inertia {j} (give `inertia`)")));
-            }
-            let nodes: Vec<u32> = r.nodes.iter().map(|&n| n as u32).collect();
-            integrator::rigid_shares(&nodes, mtot, &mut mass);
-            rigid.push(RigidBody::<Plane>::new(nodes, mtot, centre, j, 0.0, &self.nodes));
-        }
-        let mut rigid_segments = Vec::with_capacity(self.rigid_segments.len());
-        for &(bi, s) in &self.rigid_segments {
-            integrator::check_rigid_facet(bi, &s, &rigid_of, rigid.len())?;
-            if s[0] == s[1] || self.nodes[s[0]] == self.nodes[s[1]] {
-                return Err(FeError::BadNode { node: s[0], why: format!("rigid segment {s:?} of zero length") });
-            }
-            rigid_segments.push(s.map(|n| n as u32));
-        }
-        if let Some(n) = (0..nn).find(|&n| !used[n] || (rigid_of[n] == NONE && !(mass[n] > 0.0))) {
-            return Err(FeError::UnusedNode { node: n });
-        }
-        let mut fixed = vec![0u8; nn];
-        for n in 0..nn {
-            if inertia[n] == 0.0 {
-                inertia[n] = 1.0;
-                fixed[n] |= dof2::R;
-            }
-        }
-        let mut f = Frame2d {
-            nodal: Nodal::new(self.nodes, (mass, inertia, fixed), rigid, rigid_of),
-            th: vec![0.0; nn],
-            materials,
-            secs,
-            nodes,
-            sec,
-            l0,
-            dir,
-            phi: vec![0.0; ne],
-            sig: vec![[0.0; 2]; ne * MAX_IP],
-            ep: vec![0.0; ne * MAX_IP],
-            eps: vec![0.0; ne * MAX_IP],
-            forces: vec![[0.0; 3]; ne],
-            shear_e: vec![0.0; ne],
-            rigid_segments,
-        };
-        f.element_pass()?;
-        Ok(f)
+        let (nodes, sec) = assembly::connectivity(&self.beams);
+        Ok((nodes, sec, l0, dir))
     }
 }
 
@@ -498,6 +391,33 @@ pub(crate) struct SecConstPub<'a> {
 
 impl Frame2d {
     nodal_methods!(DVec2, f64);
+    /// A frame at rest on `nodal` with unstressed beams.
+    fn at_rest(
+        nodal: Nodal<Plane>,
+        materials: Vec<Material>,
+        secs: Vec<SecConst>,
+        (nodes, sec, l0, dir): BeamLines,
+        rigid_segments: Vec<[u32; 2]>,
+    ) -> Self {
+        let (nn, ne) = (nodal.x.len(), nodes.len());
+        Frame2d {
+            nodal,
+            th: vec![0.0; nn],
+            materials,
+            secs,
+            nodes,
+            sec,
+            l0,
+            dir,
+            phi: vec![0.0; ne],
+            sig: vec![[0.0; 2]; ne * MAX_IP],
+            ep: vec![0.0; ne * MAX_IP],
+            eps: vec![0.0; ne * MAX_IP],
+            forces: vec![[0.0; 3]; ne],
+            shear_e: vec![0.0; ne],
+            rigid_segments,
+        }
+    }
     /// Beam count.
     pub fn n_beams(&self) -> usize {
         self.nodes.len()

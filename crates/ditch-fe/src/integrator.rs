@@ -384,6 +384,13 @@ pub(crate) trait Space {
     fn gyroscopic(w: Self::W, i: &Self::I) -> Self::W;
     /// Velocity `w x r` of a point at arm `r` turning at `w`.
     fn spin(w: Self::W, r: Self::V) -> Self::V;
+    /// The reference orientation.
+    const UNTURNED: Self::Rot;
+    /// Inertia about `centre` of the nodes `nodes` at `x` with masses `mass` and rotary
+    /// inertias `inertia` (the inertia of a rigid body from its lumped values).
+    fn lumped_inertia(x: &[Self::V], nodes: &[usize], centre: Self::V, mass: &[f64], inertia: &[f64]) -> Self::I0;
+    /// Why `i0` cannot be the inertia of a body, if it cannot.
+    fn bad_inertia(i0: Self::I0) -> Option<String>;
 }
 
 /// The x-z plane: rotation angle from +x towards +z.
@@ -419,6 +426,13 @@ impl Space for Plane {
     #[inline]
     fn spin(w: f64, r: DVec2) -> DVec2 {
         r.perp() * w
+    }
+    const UNTURNED: f64 = 0.0;
+    fn lumped_inertia(x: &[DVec2], nodes: &[usize], centre: DVec2, mass: &[f64], inertia: &[f64]) -> f64 {
+        nodes.iter().map(|&n| mass[n] * (x[n] - centre).length_squared() + inertia[n]).sum()
+    }
+    fn bad_inertia(j: f64) -> Option<String> {
+        (!(j > 0.0 && j.is_finite())).then(|| format!("rotational inertia {j} (give `inertia`)"))
     }
 }
 
@@ -456,6 +470,19 @@ impl Space for Space3 {
     #[inline]
     fn spin(w: DVec3, r: DVec3) -> DVec3 {
         w.cross(r)
+    }
+    const UNTURNED: DMat3 = DMat3::IDENTITY;
+    fn lumped_inertia(x: &[DVec3], nodes: &[usize], centre: DVec3, mass: &[f64], inertia: &[f64]) -> DMat3 {
+        let mut t = DMat3::ZERO;
+        for &n in nodes {
+            let d = x[n] - centre;
+            t += (DMat3::IDENTITY * d.length_squared() - DMat3::from_cols(d * d.x, d * d.y, d * d.z)) * mass[n]
+                + DMat3::IDENTITY * inertia[n];
+        }
+        t
+    }
+    fn bad_inertia(t: DMat3) -> Option<String> {
+        (!(t.determinant() > 0.0)).then(|| "singular inertia tensor (give `inertia`)".into())
     }
 }
 
@@ -632,35 +659,4 @@ pub(crate) fn kinetic<S: Space>(
         .map(|i| 0.5 * (mass[i] * v[i].dot(v[i]) + inertia[i] * w[i].dot(w[i])))
         .sum();
     nodes + bodies.iter().map(RigidBody::kinetic).sum::<f64>()
-}
-
-/// Node masses of a rigid body's nodes become their shares of the body mass `m`: in
-/// proportion to their lumped masses if every node has one, else equal shares (what
-/// `node_mass` reports, e.g. for a contact's penalty scaling; the motion uses the body's).
-pub(crate) fn rigid_shares(nodes: &[u32], m: f64, mass: &mut [f64]) {
-    let sum: f64 = nodes.iter().map(|&n| mass[n as usize]).sum();
-    let all = nodes.iter().all(|&n| mass[n as usize] > 0.0);
-    for &n in nodes {
-        let n = n as usize;
-        mass[n] = if all { m * (mass[n] / sum) } else { m / nodes.len() as f64 };
-    }
-}
-
-/// A contact facet of rigid body `body` must exist and use nodes of that body only.
-pub(crate) fn check_rigid_facet(
-    body: usize,
-    nodes: &[usize],
-    rigid_of: &[u32],
-    n_bodies: usize,
-) -> Result<(), FeError> {
-    if body >= n_bodies {
-        return Err(FeError::BadNode {
-            node: nodes[0],
-            why: format!("facet {nodes:?} of rigid body {body}, which does not exist ({n_bodies} bodies)"),
-        });
-    }
-    match nodes.iter().find(|&&n| rigid_of.get(n).is_none_or(|&b| b as usize != body)) {
-        Some(&n) => Err(FeError::BadNode { node: n, why: format!("facet {nodes:?}: not a node of rigid body {body}") }),
-        None => Ok(()),
-    }
 }

@@ -67,6 +67,7 @@
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod assembly;
 pub mod beam3d;
 pub mod discrete;
 mod elements;

@@ -3,15 +3,16 @@
 use ditch_math::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
+use crate::assembly::{self, BodyGiven, Lumped, Parts, builder_methods, push};
 use crate::beam3d::{self, Beam3Const, BeamSection3d};
 use crate::discrete::{LinkSpec, RigidBodySpec, SpringSpec};
 use crate::elements::{Beams, Hexes, Link, Shells, Springs, links_pass};
 use crate::error::FeError;
 use crate::hex::{self, HexConst};
-use crate::integrator::{self, Explicit, NONE, Pass, RigidBody, Space3, StepCoef, Sums};
-use crate::material::Material;
+use crate::integrator::{Explicit, Pass, Space3, StepCoef, Sums};
+use crate::material::{Material, MaterialModel};
 use crate::nodal::{Nodal, nodal_methods};
-use crate::shell::{self, Hourglass, MAX_IP, ShellConst, ShellStateMut};
+use crate::shell::{self, Hourglass, MAX_IP, QuadGeom, ShellConst, ShellStateMut};
 
 /// DOF bit masks for [`Model::fix`] (global axes).
 pub mod dof {
@@ -93,16 +94,13 @@ impl Energies {
 /// Builds a [`Model`]: nodes, materials, sections, elements; `build` checks them.
 #[derive(Clone, Debug, Default)]
 pub struct ModelBuilder {
-    nodes: Vec<DVec3>,
-    materials: Vec<Material>,
+    parts: Parts<DVec3, RigidBodySpec>,
     sections: Vec<ShellSection>,
     shells: Vec<([usize; 4], usize)>,
     solid_materials: Vec<(String, Hourglass)>,
     hexes: Vec<([usize; 8], usize)>,
-    point_masses: Vec<(usize, f64, f64)>,
     springs: Vec<SpringSpec>,
     links: Vec<LinkSpec>,
-    rigids: Vec<RigidBodySpec>,
     rigid_faces: Vec<(usize, [usize; 4])>,
     mass_scaling: Option<f64>,
     beam_sections: Vec<BeamSection3d>,
@@ -110,81 +108,14 @@ pub struct ModelBuilder {
 }
 
 impl ModelBuilder {
-    /// Add an axial spring-damper; returns its index among springs (element id:
-    /// shells + hexes + index).
-    pub fn add_spring(&mut self, s: SpringSpec) -> usize {
-        self.springs.push(s);
-        self.springs.len() - 1
-    }
-    /// Add a 6-DOF point link; returns its index among links (element id: shells +
-    /// hexes + springs + index).
-    pub fn add_link(&mut self, l: LinkSpec) -> usize {
-        self.links.push(l);
-        self.links.len() - 1
-    }
-    /// Mass scaling (off by default): shells and hexes whose stable step is below
-    /// `target_dt` get their density raised by `(target_dt / dt)^2`; the added mass is
-    /// reported by [`Model::added_mass`]. Changes the dynamics: use it for quasi-static
-    /// runs or after measuring its effect.
-    pub fn set_mass_scaling(&mut self, target_dt: Option<f64>) {
-        self.mass_scaling = target_dt;
-    }
-    /// Add a 3D beam section; returns its id.
-    pub fn add_beam_section(&mut self, s: BeamSection3d) -> usize {
-        self.beam_sections.push(s);
-        self.beam_sections.len() - 1
-    }
-    /// Add a 3D beam; `orientation` is any vector in the local e1-e2 plane (not along
-    /// the beam). Returns its index among beams (element id: shells + hexes + springs +
-    /// links + index).
-    pub fn add_beam(&mut self, nodes: [usize; 2], section: usize, orientation: DVec3) -> usize {
-        self.beams.push((nodes, section, orientation));
-        self.beams.len() - 1
-    }
-    /// Add a rigid body; returns its index.
-    pub fn add_rigid_body(&mut self, r: RigidBodySpec) -> usize {
-        self.rigids.push(r);
-        self.rigids.len() - 1
-    }
-    /// Add a contact facet to rigid body `body`: a quad of its nodes (a triangle
-    /// repeats its last node), counter-clockwise seen from outside, so that its normal
-    /// `(x3 - x1) x (x4 - x2)` points out of the body (as hex faces). It is no element:
-    /// [`Model::outer_faces`] lists it after the shells and hex faces, with half
-    /// thickness 0 (a one-sided outer face). Returns its index among rigid facets.
-    pub fn add_rigid_face(&mut self, body: usize, nodes: [usize; 4]) -> usize {
-        self.rigid_faces.push((body, nodes));
-        self.rigid_faces.len() - 1
-    }
-    /// An empty builder.
-    pub fn new() -> Self {
-        Self::default()
-    }
-    /// Add a node; returns its id.
-    pub fn add_node(&mut self, p: DVec3) -> usize {
-        self.nodes.push(p);
-        self.nodes.len() - 1
-    }
-    /// Number of nodes so far.
-    pub fn n_nodes(&self) -> usize {
-        self.nodes.len()
-    }
-    /// Node position.
-    pub fn node(&self, i: usize) -> DVec3 {
-        self.nodes[i]
-    }
-    /// Define a material (names shadow presets).
-    pub fn add_material(&mut self, m: Material) {
-        self.materials.push(m);
-    }
+    builder_methods!(DVec3, RigidBodySpec);
     /// Add a shell section; returns its id.
     pub fn add_shell_section(&mut self, s: ShellSection) -> usize {
-        self.sections.push(s);
-        self.sections.len() - 1
+        push(&mut self.sections, s)
     }
     /// Add a 4-node shell (nodes counter-clockwise about the normal); returns its id.
     pub fn add_shell(&mut self, nodes: [usize; 4], section: usize) -> usize {
-        self.shells.push((nodes, section));
-        self.shells.len() - 1
+        push(&mut self.shells, (nodes, section))
     }
     /// Add a 3-node shell (counter-clockwise); stored as a Belytschko-Tsay quad with
     /// its last node repeated (see [`crate::shell`]); returns its shell id.
@@ -193,324 +124,253 @@ impl ModelBuilder {
     }
     /// Add a solid section (material name, hourglass); returns its id.
     pub fn add_solid_section(&mut self, material: &str, hourglass: Hourglass) -> usize {
-        self.solid_materials.push((material.into(), hourglass));
-        self.solid_materials.len() - 1
+        push(&mut self.solid_materials, (material.into(), hourglass))
     }
     /// Add an 8-node hexahedron (nodes 0-3 bottom counter-clockwise seen from the top,
     /// 4-7 above them); returns its id among hexes.
     pub fn add_hex(&mut self, nodes: [usize; 8], section: usize) -> usize {
-        self.hexes.push((nodes, section));
-        self.hexes.len() - 1
+        push(&mut self.hexes, (nodes, section))
     }
-    /// Add a concentrated mass and rotary inertia at a node.
-    pub fn add_point_mass(&mut self, node: usize, mass: f64, inertia: f64) {
-        self.point_masses.push((node, mass, inertia));
+    /// Add an axial spring-damper; returns its index among springs (element id:
+    /// shells + hexes + index).
+    pub fn add_spring(&mut self, s: SpringSpec) -> usize {
+        push(&mut self.springs, s)
     }
-
-    fn material(&self, name: &str) -> Result<Material, FeError> {
-        if let Some(m) = self.materials.iter().rev().find(|m| m.name == name) {
-            return Ok(m.clone());
-        }
-        Material::preset(name)
+    /// Add a 6-DOF point link; returns its index among links (element id: shells +
+    /// hexes + springs + index).
+    pub fn add_link(&mut self, l: LinkSpec) -> usize {
+        push(&mut self.links, l)
+    }
+    /// Add a 3D beam section; returns its id.
+    pub fn add_beam_section(&mut self, s: BeamSection3d) -> usize {
+        push(&mut self.beam_sections, s)
+    }
+    /// Add a 3D beam; `orientation` is any vector in the local e1-e2 plane (not along
+    /// the beam). Returns its index among beams (element id: shells + hexes + springs +
+    /// links + index).
+    pub fn add_beam(&mut self, nodes: [usize; 2], section: usize, orientation: DVec3) -> usize {
+        push(&mut self.beams, (nodes, section, orientation))
+    }
+    /// Add a contact facet to rigid body `body`: a quad of its nodes (a triangle
+    /// repeats its last node), counter-clockwise seen from outside, so that its normal
+    /// `(x3 - x1) x (x4 - x2)` points out of the body (as hex faces). It is no element:
+    /// [`Model::outer_faces`] lists it after the shells and hex faces, with half
+    /// thickness 0 (a one-sided outer face). Returns its index among rigid facets.
+    pub fn add_rigid_face(&mut self, body: usize, nodes: [usize; 4]) -> usize {
+        push(&mut self.rigid_faces, (body, nodes))
+    }
+    /// Mass scaling (off by default): shells and hexes whose stable step is below
+    /// `target_dt` get their density raised by `(target_dt / dt)^2`; the added mass is
+    /// reported by [`Model::added_mass`]. Changes the dynamics: use it for quasi-static
+    /// runs or after measuring its effect.
+    pub fn set_mass_scaling(&mut self, target_dt: Option<f64>) {
+        self.mass_scaling = target_dt;
     }
 
     /// Check everything and build the model: unknown materials, bad sections,
     /// missing nodes, degenerate/inverted elements and unused nodes are errors.
     pub fn build(self) -> Result<Model, FeError> {
-        let nn = self.nodes.len();
-        let mut materials: Vec<Material> = Vec::new();
-        let mut mat_index = |m: Material| -> usize {
-            if let Some(i) = materials.iter().position(|x| *x == m) {
-                i
-            } else {
-                materials.push(m);
-                materials.len() - 1
-            }
+        let mut materials = Vec::new();
+        let shell_secs = self.shell_sections(&mut materials)?;
+        let hex_consts = self.solid_sections(&mut materials)?;
+        let mut lump = Lumped::new(self.parts.nodes.len());
+        let mut scaling = MassScaling { target: self.mass_scaling, added: 0.0 };
+        let shells = self.lump_shells(shell_secs, &mut lump, &mut scaling)?;
+        let hexes = self.lump_hexes(hex_consts, &mut lump, &mut scaling)?;
+        self.parts.add_point_masses(&mut lump)?;
+        let (rigid, rigid_of) = assembly::rigid_bodies(self.rigid_bodies(), &self.parts.nodes, &mut lump)?;
+        let rigid_faces = assembly::rigid_facets(&self.rigid_faces, &rigid_of, rigid.len(), repeated_nodes)?;
+        let first = shells.nodes.len() + hexes.nodes.len();
+        let springs = self.springs(first)?;
+        let links = self.links(first + springs.nodes.len())?;
+        let beams = self.lump_beams(first + springs.nodes.len() + links.len(), &mut lump)?;
+        let f_load = vec![DVec3::ZERO; self.parts.nodes.len()];
+        let mut model = Model {
+            nodal: lump.into_nodal(self.parts.nodes, rigid, rigid_of)?,
+            f_load,
+            materials,
+            shells,
+            hexes,
+            springs,
+            links,
+            beams,
+            added_mass: scaling.added,
+            mass_scaling: self.mass_scaling,
+            rigid_faces,
         };
-        // shell sections
-        let mut sec_const = Vec::new();
-        let mut sec_mat = Vec::new();
+        model.element_pass()?;
+        Ok(model)
+    }
+
+    /// The constants and the material (index into `materials`) of each shell section
+    /// (errors name its first shell).
+    fn shell_sections(&self, materials: &mut Vec<Material>) -> Result<(Vec<ShellConst>, Vec<usize>), FeError> {
+        let (mut consts, mut mats) = (Vec::new(), Vec::new());
         for (si, s) in self.sections.iter().enumerate() {
             let first = self.shells.iter().position(|e| e.1 == si).unwrap_or(usize::MAX);
-            let m = self.material(&s.material)?;
+            let m = self.parts.material(&s.material)?;
             m.validate()?;
-            if matches!(m.model, crate::material::MaterialModel::ElasticFluid { .. }) {
+            if matches!(m.model, MaterialModel::ElasticFluid { .. }) {
                 return Err(FeError::BadSection {
                     element: first,
                     why: format!("material `{}` is a fluid; shells need a solid", m.name),
                 });
             }
-            if !(s.thickness > 0.0 && s.thickness.is_finite()) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("thickness {} must be > 0", s.thickness),
-                });
-            }
-            if !(1..=MAX_IP).contains(&s.integration_points) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("{} integration points (1..={MAX_IP})", s.integration_points),
-                });
-            }
-            sec_const.push(ShellConst::new(s.thickness, s.integration_points, &m, s.hourglass));
-            sec_mat.push(mat_index(m));
+            assembly::check_positive(first, "thickness", s.thickness)?;
+            assembly::check_points(first, s.integration_points)?;
+            consts.push(ShellConst::new(s.thickness, s.integration_points, &m, s.hourglass));
+            mats.push(assembly::material_index(materials, m));
         }
-        let mut hex_const = Vec::new();
-        for (hi, (name, hg)) in self.solid_materials.iter().enumerate() {
-            let first = self.hexes.iter().position(|e| e.1 == hi).unwrap_or(usize::MAX);
-            let m = self.material(name).map_err(|e| match e {
+        Ok((consts, mats))
+    }
+
+    /// The constants of each solid section; its material joins `materials` (errors
+    /// name its first hex).
+    fn solid_sections(&self, materials: &mut Vec<Material>) -> Result<Vec<HexConst>, FeError> {
+        let mut consts = Vec::new();
+        for (si, (name, hg)) in self.solid_materials.iter().enumerate() {
+            let first = self.hexes.iter().position(|e| e.1 == si).unwrap_or(usize::MAX);
+            let m = self.parts.material(name).map_err(|e| match e {
                 FeError::UnknownMaterial { name, known } => {
                     FeError::UnknownMaterial { name: format!("{name} (hex {first})"), known }
                 }
                 e => e,
             })?;
             m.validate()?;
-            hex_const.push(HexConst::new(&m, *hg));
-            mat_index(m);
+            consts.push(HexConst::new(&m, *hg));
+            assembly::material_index(materials, m);
         }
-        let mut used = vec![false; nn];
-        let mut added_mass = 0.0;
-        let mut shell_dt_scale = Vec::with_capacity(self.shells.len());
-        let mut hex_dt_scale = Vec::with_capacity(self.hexes.len());
-        let mut mass = vec![0.0; nn];
-        let mut inertia = vec![0.0; nn];
-        let ns = self.shells.len();
-        let mut shell_nodes = Vec::with_capacity(ns);
-        let mut shell_sec = Vec::with_capacity(ns);
-        for (e, (nd, s)) in self.shells.iter().enumerate() {
-            if *s >= sec_const.len() {
-                return Err(FeError::BadSection { element: e, why: format!("section {s} does not exist") });
-            }
-            for &n in nd {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: e, node: n, n_nodes: nn });
-                }
-            }
-            let x = [self.nodes[nd[0]], self.nodes[nd[1]], self.nodes[nd[2]], self.nodes[nd[3]]];
-            let g = shell::quad_geom(&x).ok_or_else(|| FeError::BadElement {
-                element: e,
-                why: "shell with zero area, a repeated node, non-convex or bow-tie corners".into(),
-            })?;
-            let sc = &sec_const[*s];
+        Ok(consts)
+    }
+
+    /// The shells with their lumped masses and scaled rotary inertias.
+    fn lump_shells(
+        &self,
+        secs: (Vec<ShellConst>, Vec<usize>),
+        lump: &mut Lumped,
+        scaling: &mut MassScaling,
+    ) -> Result<Shells, FeError> {
+        let mut dt_scale = Vec::with_capacity(self.shells.len());
+        for (e, &(nd, s)) in self.shells.iter().enumerate() {
+            assembly::check_section(e, s, secs.0.len(), "section")?;
+            assembly::check_nodes(e, &nd, self.parts.nodes.len())?;
+            let x = nd.map(|n| self.parts.nodes[n]);
+            let g = checked_shell(e, &nd, &x)?;
             let tri = nd[2] == nd[3];
-            if tri != g.tri || (tri && (nd[0] == nd[1] || nd[1] == nd[2] || nd[0] == nd[2])) {
-                return Err(FeError::BadElement {
-                    element: e,
-                    why: "repeated nodes (a triangle repeats only its last node)".into(),
-                });
-            }
-            let nodes_distinct: &[usize] = if tri { &nd[..3] } else { &nd[..] };
-            let mut mn = sc.rho * sc.t * g.area / nodes_distinct.len() as f64;
-            // mass scaling: raise the element's density so that its step reaches the target
+            let distinct = if tri { &nd[..3] } else { &nd[..] };
+            let sc = &secs.0[s];
             let lmax = (0..4).map(|i| (x[(i + 1) % 4] - x[i]).length()).fold(0.0, f64::max);
             let dte = if tri { 2.0 } else { 1.0 } * g.area / lmax / sc.c_wave;
-            let mut scale = 1.0;
-            if let Some(target) = self.mass_scaling {
-                if dte < target {
-                    scale = (target / dte).powi(2);
-                    added_mass += (scale - 1.0) * mn * nodes_distinct.len() as f64;
-                    mn *= scale;
-                }
-            }
-            shell_dt_scale.push(scale.sqrt());
-            for &n in nodes_distinct {
-                used[n] = true;
-                mass[n] += mn;
+            let (mn, dt_factor) = scaling.scale(sc.rho * sc.t * g.area / distinct.len() as f64, distinct.len(), dte);
+            dt_scale.push(dt_factor);
+            for &n in distinct {
                 // scaled rotary inertia (BL&T 1984 Sec. 5: rotary inertia scaled so that
                 // the translational modes govern the stable step)
-                inertia[n] += mn * (sc.t * sc.t / 12.0 + g.area / 8.0);
+                lump.add(n, mn, mn * (sc.t * sc.t / 12.0 + g.area / 8.0));
             }
-            shell_nodes.push([nd[0] as u32, nd[1] as u32, nd[2] as u32, nd[3] as u32]);
-            shell_sec.push(*s as u16);
         }
-        let nh = self.hexes.len();
-        let mut hex_nodes = Vec::with_capacity(nh);
-        let mut hex_sec = Vec::with_capacity(nh);
-        for (e, (nd, s)) in self.hexes.iter().enumerate() {
-            let id = ns + e;
-            if *s >= hex_const.len() {
-                return Err(FeError::BadSection { element: id, why: format!("solid section {s} does not exist") });
-            }
-            for &n in nd {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: id, node: n, n_nodes: nn });
-                }
-            }
-            let x: [DVec3; 8] = std::array::from_fn(|i| self.nodes[nd[i]]);
+        let (nodes, sec) = assembly::connectivity(&self.shells);
+        Ok(Shells::new(secs, nodes, sec, dt_scale))
+    }
+
+    /// The hexes with their lumped masses (solids carry no rotary inertia).
+    fn lump_hexes(
+        &self,
+        consts: Vec<HexConst>,
+        lump: &mut Lumped,
+        scaling: &mut MassScaling,
+    ) -> Result<Hexes, FeError> {
+        let mut dt_scale = Vec::with_capacity(self.hexes.len());
+        for (e, &(nd, s)) in self.hexes.iter().enumerate() {
+            let id = self.shells.len() + e;
+            assembly::check_section(id, s, consts.len(), "solid section")?;
+            assembly::check_nodes(id, &nd, self.parts.nodes.len())?;
+            let x: [DVec3; 8] = std::array::from_fn(|i| self.parts.nodes[nd[i]]);
             let vol = hex::check_initial(&x).map_err(|why| FeError::BadElement { element: id, why: why.into() })?;
-            let mut mn = hex_const[*s].rho * vol / 8.0;
             let mut amax: f64 = 0.0;
             for fc in hex::FACES {
                 amax = amax.max(0.5 * (x[fc[2]] - x[fc[0]]).cross(x[fc[3]] - x[fc[1]]).length());
             }
-            let dte = vol / amax / hex_const[*s].c_wave;
-            let mut scale = 1.0;
-            if let Some(target) = self.mass_scaling {
-                if dte < target {
-                    scale = (target / dte).powi(2);
-                    added_mass += (scale - 1.0) * mn * 8.0;
-                    mn *= scale;
-                }
-            }
-            hex_dt_scale.push(scale.sqrt());
-            for &n in nd {
-                used[n] = true;
-                mass[n] += mn;
-            }
-            hex_nodes.push(std::array::from_fn(|i| nd[i] as u32));
-            hex_sec.push(*s as u16);
-        }
-        for &(n, m, j) in &self.point_masses {
-            if n >= nn {
-                return Err(FeError::BadNode { node: n, why: "point mass on a node that does not exist".into() });
-            }
-            if !(m >= 0.0 && j >= 0.0) {
-                return Err(FeError::BadNode { node: n, why: "negative point mass or inertia".into() });
-            }
-            mass[n] += m;
-            inertia[n] += j;
-            if m > 0.0 {
-                used[n] = true;
+            let dte = vol / amax / consts[s].c_wave;
+            let (mn, dt_factor) = scaling.scale(consts[s].rho * vol / 8.0, 8, dte);
+            dt_scale.push(dt_factor);
+            for &n in &nd {
+                lump.add(n, mn, 0.0);
             }
         }
-        // rigid bodies
-        let mut rigid_of = vec![NONE; nn];
-        let mut rigid = Vec::new();
-        for (bi, r) in self.rigids.iter().enumerate() {
-            if r.nodes.is_empty() {
-                return Err(FeError::BadNode { node: usize::MAX, why: format!("rigid body {bi} has no nodes") });
-            }
-            for &n in &r.nodes {
-                if n >= nn {
-                    return Err(FeError::BadNode { node: n, why: format!("rigid body {bi}: no such node") });
-                }
-                if rigid_of[n] != NONE {
-                    return Err(FeError::BadNode { node: n, why: format!("in rigid bodies {} and {bi}", rigid_of[n]) });
-                }
-                rigid_of[n] = bi as u32;
-                used[n] = true;
-            }
-            let mtot: f64 = r.mass.unwrap_or_else(|| r.nodes.iter().map(|&n| mass[n]).sum());
-            if !(mtot > 0.0) {
-                return Err(FeError::BadNode { node: r.nodes[0], why: format!("rigid body {bi} has no mass") });
-            }
-            let centre = match r.centre {
-                Some(c) => DVec3::from_array(c),
-                None => {
-                    let ms: f64 = r.nodes.iter().map(|&n| mass[n]).sum();
-                    if ms > 0.0 {
-                        r.nodes.iter().map(|&n| self.nodes[n] * mass[n]).fold(DVec3::ZERO, |a, b| a + b) / ms
-                    } else {
-                        r.nodes.iter().map(|&n| self.nodes[n]).fold(DVec3::ZERO, |a, b| a + b) / r.nodes.len() as f64
-                    }
-                }
-            };
-            let inertia0 = match r.inertia {
-                Some(t) => DMat3::from_cols_array_2d(&t).transpose(),
-                None => {
-                    let mut t = DMat3::ZERO;
-                    for &n in &r.nodes {
-                        let d = self.nodes[n] - centre;
-                        t += (DMat3::IDENTITY * d.length_squared() - DMat3::from_cols(d * d.x, d * d.y, d * d.z))
-                            * mass[n]
-                            + DMat3::IDENTITY * inertia[n];
-                    }
-                    t
-                }
-            };
-            if !(inertia0.determinant() > 0.0) {
-                return Err(FeError::BadNode {
-                    node: r.nodes[0],
-                    why: format!("rigid body {bi}: singular inertia tensor (give `inertia`)"),
-                });
-            }
-            let nodes = r.nodes.iter().map(|&n| n as u32).collect();
-            rigid.push(RigidBody::<Space3>::new(nodes, mtot, centre, inertia0, DMat3::IDENTITY, &self.nodes));
-        }
-        let mut rigid_faces = Vec::with_capacity(self.rigid_faces.len());
-        for &(bi, f) in &self.rigid_faces {
-            integrator::check_rigid_facet(bi, &f, &rigid_of, rigid.len())?;
-            if f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || f[3] == f[0] || (f[3] == f[1] && f[3] != f[2]) {
-                return Err(FeError::BadNode { node: f[0], why: format!("rigid face {f:?}: repeated nodes") });
-            }
-            rigid_faces.push(f.map(|n| n as u32));
-        }
-        // discrete elements
-        let n_el0 = ns + nh;
-        let mut spring_nodes = Vec::new();
-        let mut spring_kc = Vec::new();
-        let mut spring_l0 = Vec::new();
+        let (nodes, sec) = assembly::connectivity(&self.hexes);
+        Ok(Hexes::new(consts, nodes, sec, dt_scale))
+    }
+
+    /// The rigid bodies as given, the inertia tensors in global axes.
+    fn rigid_bodies(&self) -> impl Iterator<Item = BodyGiven<'_, Space3>> {
+        self.parts.rigids.iter().map(|r| {
+            let inertia = r.inertia.map(|t| DMat3::from_cols_array_2d(&t).transpose());
+            (&r.nodes[..], r.mass, r.centre.map(DVec3::from_array), inertia)
+        })
+    }
+
+    /// The spring-dampers; `first` is the element id of the first.
+    fn springs(&self, first: usize) -> Result<Springs, FeError> {
+        let mut out = Springs::default();
         for (i, sp) in self.springs.iter().enumerate() {
-            for &n in &sp.nodes {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: n_el0 + i, node: n, n_nodes: nn });
-                }
-            }
+            let id = first + i;
+            assembly::check_nodes(id, &sp.nodes, self.parts.nodes.len())?;
             if !(sp.stiffness >= 0.0 && sp.damping >= 0.0) || sp.nodes[0] == sp.nodes[1] {
-                return Err(FeError::BadElement {
-                    element: n_el0 + i,
-                    why: "spring needs two nodes, k >= 0, c >= 0".into(),
-                });
+                return Err(FeError::BadElement { element: id, why: "spring needs two nodes, k >= 0, c >= 0".into() });
             }
-            let l0 = (self.nodes[sp.nodes[1]] - self.nodes[sp.nodes[0]]).length();
+            let l0 = (self.parts.nodes[sp.nodes[1]] - self.parts.nodes[sp.nodes[0]]).length();
             if !(l0 > 0.0) {
-                return Err(FeError::BadElement {
-                    element: n_el0 + i,
-                    why: "spring of zero length (use a link)".into(),
-                });
+                return Err(FeError::BadElement { element: id, why: "spring of zero length (use a link)".into() });
             }
-            spring_nodes.push([sp.nodes[0] as u32, sp.nodes[1] as u32]);
-            spring_kc.push([sp.stiffness, sp.damping]);
-            spring_l0.push(l0);
+            out.nodes.push(sp.nodes.map(|n| n as u32));
+            out.kc.push([sp.stiffness, sp.damping]);
+            out.l0.push(l0);
+            out.e.push(0.0);
         }
-        let mut links = Vec::new();
-        for (i, l) in self.links.iter().enumerate() {
-            let id = n_el0 + self.springs.len() + i;
-            for &n in &l.nodes {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: id, node: n, n_nodes: nn });
-                }
-            }
+        Ok(out)
+    }
+
+    /// The 6-DOF links, unloaded; `first` is the element id of the first.
+    fn links(&self, first: usize) -> Result<Vec<Link>, FeError> {
+        let link = |(i, l): (usize, &LinkSpec)| {
+            let id = first + i;
+            assembly::check_nodes(id, &l.nodes, self.parts.nodes.len())?;
             let all = [l.stiffness, l.rotational_stiffness, l.damping, l.rotational_damping];
             if all.iter().flatten().any(|v| !(*v >= 0.0)) || l.nodes[0] == l.nodes[1] {
-                return Err(FeError::BadElement {
-                    element: id,
-                    why: "link needs two nodes and non-negative constants".into(),
-                });
+                let why = "link needs two nodes and non-negative constants".into();
+                return Err(FeError::BadElement { element: id, why });
             }
-            links.push(Link {
-                nodes: [l.nodes[0] as u32, l.nodes[1] as u32],
+            Ok(Link {
+                nodes: l.nodes.map(|n| n as u32),
                 k: DVec3::from_array(l.stiffness),
                 kr: DVec3::from_array(l.rotational_stiffness),
                 c: DVec3::from_array(l.damping),
                 cr: DVec3::from_array(l.rotational_damping),
                 f: DVec3::ZERO,
                 m: DVec3::ZERO,
-            });
-        }
-        let mut beam_const = Vec::new();
+            })
+        };
+        self.links.iter().enumerate().map(link).collect()
+    }
+
+    /// The constants of each 3D beam section (errors name its first beam; `first` is
+    /// the element id of beam 0).
+    fn beam_sections(&self, first: usize) -> Result<Vec<Beam3Const>, FeError> {
+        let mut consts = Vec::new();
         for (si, bs) in self.beam_sections.iter().enumerate() {
-            let first = self
-                .beams
-                .iter()
-                .position(|b| b.1 == si)
-                .map(|i| n_el0 + self.springs.len() + self.links.len() + i)
-                .unwrap_or(usize::MAX);
-            let m = self.material(&bs.material)?;
+            let element = self.beams.iter().position(|b| b.1 == si).map_or(usize::MAX, |i| first + i);
+            let m = self.parts.material(&bs.material)?;
             m.validate()?;
-            if m.model != crate::material::MaterialModel::Elastic {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("3D beams are elastic; material `{}` is not", m.name),
-                });
+            if m.model != MaterialModel::Elastic {
+                let why = format!("3D beams are elastic; material `{}` is not", m.name);
+                return Err(FeError::BadSection { element, why });
             }
             if [bs.area, bs.i2, bs.i3, bs.j, bs.shear_factor].iter().any(|v| !(*v > 0.0)) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: "beam area, i2, i3, j and shear_factor must be > 0".into(),
-                });
+                let why = "beam area, i2, i3, j and shear_factor must be > 0".into();
+                return Err(FeError::BadSection { element, why });
             }
-            beam_const.push(Beam3Const {
+            consts.push(Beam3Const {
                 ea: m.young * bs.area,
                 gas: bs.shear_factor * m.shear_modulus() * bs.area,
                 gj: m.shear_modulus() * bs.j,
@@ -521,74 +381,84 @@ impl ModelBuilder {
                 c: m.bar_wave_speed(),
             });
         }
-        let mut beam_nodes = Vec::new();
-        let mut beam_sec = Vec::new();
-        let mut beam_e2 = Vec::new();
-        for (i, (nd, si, o)) in self.beams.iter().enumerate() {
-            let id = n_el0 + self.springs.len() + self.links.len() + i;
-            for &n in nd {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: id, node: n, n_nodes: nn });
-                }
-            }
-            if *si >= beam_const.len() {
-                return Err(FeError::BadSection { element: id, why: format!("beam section {si} does not exist") });
-            }
-            let d = self.nodes[nd[1]] - self.nodes[nd[0]];
+        Ok(consts)
+    }
+
+    /// The 3D beams with their lumped masses and scaled rotary inertias (as the
+    /// Belytschko-Schwer beam, [`crate::beam3d`]); `first` is the element id of the first.
+    fn lump_beams(&self, first: usize, lump: &mut Lumped) -> Result<Beams, FeError> {
+        let mut out = Beams { consts: self.beam_sections(first)?, ..Default::default() };
+        for (i, &(nd, si, o)) in self.beams.iter().enumerate() {
+            let id = first + i;
+            assembly::check_nodes(id, &nd, self.parts.nodes.len())?;
+            assembly::check_section(id, si, out.consts.len(), "beam section")?;
+            let d = self.parts.nodes[nd[1]] - self.parts.nodes[nd[0]];
             let l = d.length();
             if !(l > 0.0) {
                 return Err(FeError::BadElement { element: id, why: "beam of zero length".into() });
             }
             let e1 = d / l;
-            let p = *o - e1 * o.dot(e1);
+            let p = o - e1 * o.dot(e1);
             if !(p.length() > 1e-6 * o.length()) {
                 return Err(FeError::BadElement { element: id, why: "beam orientation vector along the beam".into() });
             }
-            let bc = &beam_const[*si];
-            for &n in nd {
-                used[n] = true;
-                mass[n] += 0.5 * bc.rho_a * l;
-                inertia[n] += 0.5 * l * (bc.rho_i.max(bc.rho_a * l * l / 8.0));
+            let bc = &out.consts[si];
+            let (mn, jn) = (0.5 * bc.rho_a * l, 0.5 * l * (bc.rho_i.max(bc.rho_a * l * l / 8.0)));
+            for &n in &nd {
+                lump.add(n, mn, jn);
             }
-            beam_nodes.push([nd[0] as u32, nd[1] as u32]);
-            beam_sec.push(*si as u16);
-            beam_e2.push(p.normalize());
+            out.nodes.push(nd.map(|n| n as u32));
+            out.sec.push(si as u16);
+            out.e2.push(p.normalize());
+            out.res.push([0.0; 6]);
         }
-        for body in &rigid {
-            integrator::rigid_shares(&body.nodes, body.mass, &mut mass);
-        }
-        if let Some(n) = (0..nn).find(|&n| !used[n] || (rigid_of[n] == NONE && !(mass[n] > 0.0))) {
-            return Err(FeError::UnusedNode { node: n });
-        }
-        // nodes with only solids carry no rotary inertia: fix their rotations
-        let mut fixed = vec![0u8; nn];
-        for n in 0..nn {
-            if inertia[n] == 0.0 {
-                fixed[n] |= dof::ROT;
-                inertia[n] = 1.0;
-            }
-        }
-        let mut model = Model {
-            nodal: Nodal::new(self.nodes, (mass, inertia, fixed), rigid, rigid_of),
-            f_load: vec![DVec3::ZERO; nn],
-            materials,
-            shells: Shells::new((sec_const, sec_mat), shell_nodes, shell_sec, shell_dt_scale),
-            hexes: Hexes::new(hex_const, hex_nodes, hex_sec, hex_dt_scale),
-            springs: Springs { e: vec![0.0; spring_nodes.len()], nodes: spring_nodes, kc: spring_kc, l0: spring_l0 },
-            links,
-            beams: Beams {
-                res: vec![[0.0; 6]; beam_nodes.len()],
-                consts: beam_const,
-                nodes: beam_nodes,
-                sec: beam_sec,
-                e2: beam_e2,
-            },
-            added_mass,
-            mass_scaling: self.mass_scaling,
-            rigid_faces,
+        Ok(out)
+    }
+}
+
+/// The geometry of shell e on nodes `nd` at `x`, checked: not degenerate, and a
+/// triangle repeats only its last node.
+fn checked_shell(e: usize, nd: &[usize; 4], x: &[DVec3; 4]) -> Result<QuadGeom, FeError> {
+    let g = shell::quad_geom(x).ok_or_else(|| FeError::BadElement {
+        element: e,
+        why: "shell with zero area, a repeated node, non-convex or bow-tie corners".into(),
+    })?;
+    let tri = nd[2] == nd[3];
+    if tri != g.tri || (tri && (nd[0] == nd[1] || nd[1] == nd[2] || nd[0] == nd[2])) {
+        return Err(FeError::BadElement {
+            element: e,
+            why: "repeated nodes (a triangle repeats only its last node)".into(),
+        });
+    }
+    Ok(g)
+}
+
+/// Why rigid face `f` is degenerate, if it is: a repeated node (other than a
+/// triangle's last).
+fn repeated_nodes(f: &[usize; 4]) -> Option<String> {
+    let repeated = f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || f[3] == f[0] || (f[3] == f[1] && f[3] != f[2]);
+    repeated.then(|| format!("rigid face {f:?}: repeated nodes"))
+}
+
+/// Mass scaling of the elements as they are lumped: an element whose stable step is
+/// below the target gets its density raised so that its step reaches it.
+struct MassScaling {
+    /// The target step (`None`: off).
+    target: Option<f64>,
+    /// Mass added so far.
+    added: f64,
+}
+
+impl MassScaling {
+    /// The nodal mass `mn` of an element of `count` nodes with stable step `dte`, scaled,
+    /// and the factor on its stable step.
+    fn scale(&mut self, mn: f64, count: usize, dte: f64) -> (f64, f64) {
+        let Some(target) = self.target.filter(|&t| dte < t) else {
+            return (mn, 1.0);
         };
-        model.element_pass()?;
-        Ok(model)
+        let scale = (target / dte).powi(2);
+        self.added += (scale - 1.0) * mn * count as f64;
+        (mn * scale, scale.sqrt())
     }
 }
 
