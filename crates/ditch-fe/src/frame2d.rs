@@ -35,10 +35,11 @@
 use ditch_math::{DVec2, Segment};
 use serde::{Deserialize, Serialize};
 
+use crate::assembly::{self, Lumped, Parts, builder_methods, push};
 use crate::error::FeError;
-use crate::integrator::{self, Clock, Explicit, Loads, NONE, Nodes, Plane, RigidBody, StepCoef, Sums};
+use crate::integrator::{Explicit, Pass, Plane, StepCoef, Sums};
 use crate::material::{ElasticConst, Material, MaterialModel};
-use crate::model::Energies;
+use crate::nodal::{Nodal, nodal_methods};
 use crate::shell::{MAX_IP, gauss};
 
 /// How the fibres of a beam section behave.
@@ -113,50 +114,67 @@ struct SecConst {
     c: f64,
 }
 
+impl SecConst {
+    /// The constants of section `s` of material `m` (material `mat` of the frame).
+    fn new(s: &BeamSection2d, m: &Material, mat: usize) -> Self {
+        let (p, w) = gauss(s.integration_points);
+        let mut z = [0.0; MAX_IP];
+        let mut wz = [0.0; MAX_IP];
+        for i in 0..s.integration_points {
+            z[i] = 0.5 * s.thickness * p[i];
+            wz[i] = 0.5 * s.thickness * w[i] * s.width;
+        }
+        let area = s.thickness * s.width;
+        let e_eff = match s.kind {
+            BeamKind::Beam => m.young,
+            BeamKind::PlateStrip => m.young / (1.0 - m.poisson * m.poisson),
+        };
+        Self {
+            mat,
+            k: m.constants(),
+            kind: s.kind,
+            thickness: s.thickness,
+            nip: s.integration_points,
+            z,
+            wz,
+            area,
+            inertia: s.width * s.thickness.powi(3) / 12.0,
+            shear_stiff: 5.0 / 6.0 * m.shear_modulus() * area,
+            rho: m.density,
+            c: (e_eff / m.density).sqrt(),
+        }
+    }
+}
+
 /// Builder of a [`Frame2d`].
 #[derive(Clone, Debug, Default)]
 pub struct Frame2dBuilder {
-    nodes: Vec<DVec2>,
-    materials: Vec<Material>,
+    parts: Parts<DVec2, RigidBody2dSpec>,
     sections: Vec<BeamSection2d>,
     beams: Vec<([usize; 2], usize)>,
-    point_masses: Vec<(usize, f64, f64)>,
-    rigids: Vec<RigidBody2dSpec>,
     rigid_segments: Vec<(usize, [usize; 2])>,
 }
 
+/// The beams of a frame as built: nodes, section, initial length and direction.
+type BeamLines = (Vec<[u32; 2]>, Vec<u16>, Vec<f64>, Vec<DVec2>);
+
 impl Frame2dBuilder {
-    /// Empty builder.
-    pub fn new() -> Self {
-        Self::default()
-    }
-    /// Add a node at (x, z); returns its id.
-    pub fn add_node(&mut self, p: DVec2) -> usize {
-        self.nodes.push(p);
-        self.nodes.len() - 1
-    }
-    /// Define a material (shadows presets of the same name).
-    pub fn add_material(&mut self, m: Material) {
-        self.materials.push(m);
-    }
+    builder_methods!(DVec2, RigidBody2dSpec);
     /// Add a section; returns its id.
     pub fn add_section(&mut self, s: BeamSection2d) -> usize {
-        self.sections.push(s);
-        self.sections.len() - 1
+        push(&mut self.sections, s)
+    }
+    /// A straight line of `n` beams from `a` to `b`; returns the node ids.
+    pub fn add_line(&mut self, a: DVec2, b: DVec2, n: usize, section: usize) -> Vec<usize> {
+        let ids: Vec<usize> = (0..=n).map(|i| self.add_node(a + (b - a) * (i as f64 / n as f64))).collect();
+        for i in 0..n {
+            self.add_beam([ids[i], ids[i + 1]], section);
+        }
+        ids
     }
     /// Add a beam between two nodes; returns its id.
     pub fn add_beam(&mut self, nodes: [usize; 2], section: usize) -> usize {
-        self.beams.push((nodes, section));
-        self.beams.len() - 1
-    }
-    /// Concentrated mass and rotary inertia at a node.
-    pub fn add_point_mass(&mut self, node: usize, mass: f64, inertia: f64) {
-        self.point_masses.push((node, mass, inertia));
-    }
-    /// Add a rigid body; returns its index.
-    pub fn add_rigid_body(&mut self, r: RigidBody2dSpec) -> usize {
-        self.rigids.push(r);
-        self.rigids.len() - 1
+        push(&mut self.beams, (nodes, section))
     }
     /// Add a contact facet to rigid body `body`: the segment from node `nodes[0]` to
     /// `nodes[1]` of the body, normal [`Segment::normal`] (to the left of a -> b: a
@@ -164,8 +182,7 @@ impl Frame2dBuilder {
     /// [`Frame2d::segments`] lists it after the beams, with half thickness 0 (a
     /// one-sided outer face). Returns its index among rigid segments.
     pub fn add_rigid_segment(&mut self, body: usize, nodes: [usize; 2]) -> usize {
-        self.rigid_segments.push((body, nodes));
-        self.rigid_segments.len() - 1
+        push(&mut self.rigid_segments, (body, nodes))
     }
     /// A rigid part outlined by `points` (closed: the last point joins the first),
     /// with total mass `mass`: new nodes at the points, a rigid body of them and its
@@ -182,7 +199,7 @@ impl Frame2dBuilder {
         mass: f64,
         inertia: Option<f64>,
     ) -> Result<(usize, Vec<usize>), FeError> {
-        let first = self.nodes.len();
+        let first = self.parts.nodes.len();
         let bad = |why: String| FeError::BadNode { node: first, why: format!("rigid polyline: {why}") };
         if !(mass > 0.0 && mass.is_finite()) {
             return Err(bad(format!("mass {mass} must be > 0")));
@@ -202,211 +219,69 @@ impl Frame2dBuilder {
         }
         Ok((body, ids))
     }
-    /// A straight line of `n` beams from `a` to `b`; returns the node ids.
-    pub fn add_line(&mut self, a: DVec2, b: DVec2, n: usize, section: usize) -> Vec<usize> {
-        let ids: Vec<usize> = (0..=n).map(|i| self.add_node(a + (b - a) * (i as f64 / n as f64))).collect();
-        for i in 0..n {
-            self.add_beam([ids[i], ids[i + 1]], section);
-        }
-        ids
-    }
 
     /// Check and build.
     pub fn build(self) -> Result<Frame2d, FeError> {
-        let nn = self.nodes.len();
-        let mut materials: Vec<Material> = Vec::new();
+        let (materials, secs) = self.section_constants()?;
+        let mut lump = Lumped::new(self.parts.nodes.len());
+        let lines = self.lump_beams(&secs, &mut lump)?;
+        self.parts.add_point_masses(&mut lump)?;
+        let given =
+            self.parts.rigids.iter().map(|r| (&r.nodes[..], r.mass, r.centre.map(DVec2::from_array), r.inertia));
+        let (rigid, rigid_of) = assembly::rigid_bodies(given, &self.parts.nodes, &mut lump)?;
+        let x = &self.parts.nodes;
+        let zero_length = |s: &[usize; 2]| {
+            (s[0] == s[1] || x[s[0]] == x[s[1]]).then(|| format!("rigid segment {s:?} of zero length"))
+        };
+        let rigid_segments = assembly::rigid_facets(&self.rigid_segments, &rigid_of, rigid.len(), zero_length)?;
+        let nodal = lump.into_nodal(self.parts.nodes, rigid, rigid_of)?;
+        let mut f = Frame2d::at_rest(nodal, materials, secs, lines, rigid_segments);
+        f.element_pass()?;
+        Ok(f)
+    }
+
+    /// The material and the constants of each section (errors name its first beam).
+    fn section_constants(&self) -> Result<(Vec<Material>, Vec<SecConst>), FeError> {
+        let mut materials = Vec::new();
         let mut secs = Vec::new();
         for (si, s) in self.sections.iter().enumerate() {
             let first = self.beams.iter().position(|e| e.1 == si).unwrap_or(usize::MAX);
-            let m = match self.materials.iter().rev().find(|m| m.name == s.material) {
-                Some(m) => m.clone(),
-                None => Material::preset(&s.material)?,
-            };
+            let m = self.parts.material(&s.material)?;
             m.validate()?;
             if matches!(m.model, MaterialModel::ElasticFluid { .. }) {
                 return Err(FeError::BadSection { element: first, why: "beams need a solid material".into() });
             }
-            if !(s.thickness > 0.0 && s.thickness.is_finite()) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("thickness {} must be > 0", s.thickness),
-                });
-            }
-            if !(s.width > 0.0 && s.width.is_finite()) {
-                return Err(FeError::BadSection { element: first, why: format!("width {} must be > 0", s.width) });
-            }
-            if !(1..=MAX_IP).contains(&s.integration_points) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("{} integration points (1..={MAX_IP})", s.integration_points),
-                });
-            }
-            let (p, w) = gauss(s.integration_points);
-            let mut z = [0.0; MAX_IP];
-            let mut wz = [0.0; MAX_IP];
-            for i in 0..s.integration_points {
-                z[i] = 0.5 * s.thickness * p[i];
-                wz[i] = 0.5 * s.thickness * w[i] * s.width;
-            }
-            let area = s.thickness * s.width;
-            let e_eff = match s.kind {
-                BeamKind::Beam => m.young,
-                BeamKind::PlateStrip => m.young / (1.0 - m.poisson * m.poisson),
-            };
-            secs.push(SecConst {
-                mat: materials.len(),
-                k: m.constants(),
-                kind: s.kind,
-                thickness: s.thickness,
-                nip: s.integration_points,
-                z,
-                wz,
-                area,
-                inertia: s.width * s.thickness.powi(3) / 12.0,
-                shear_stiff: 5.0 / 6.0 * m.shear_modulus() * area,
-                rho: m.density,
-                c: (e_eff / m.density).sqrt(),
-            });
+            assembly::check_positive(first, "thickness", s.thickness)?;
+            assembly::check_positive(first, "width", s.width)?;
+            assembly::check_points(first, s.integration_points)?;
+            secs.push(SecConst::new(s, &m, materials.len()));
             materials.push(m);
         }
-        let ne = self.beams.len();
-        let mut mass = vec![0.0; nn];
-        let mut inertia = vec![0.0; nn];
-        let mut used = vec![false; nn];
-        let mut nodes = Vec::with_capacity(ne);
-        let mut sec = Vec::with_capacity(ne);
-        let mut l0 = Vec::with_capacity(ne);
-        let mut dir = Vec::with_capacity(ne);
-        for (e, (nd, s)) in self.beams.iter().enumerate() {
-            if *s >= secs.len() {
-                return Err(FeError::BadSection { element: e, why: format!("section {s} does not exist") });
-            }
-            for &n in nd {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: e, node: n, n_nodes: nn });
-                }
-            }
-            let d = self.nodes[nd[1]] - self.nodes[nd[0]];
+        Ok((materials, secs))
+    }
+
+    /// The beams with their lumped masses and scaled rotary inertias (module docs).
+    fn lump_beams(&self, secs: &[SecConst], lump: &mut Lumped) -> Result<BeamLines, FeError> {
+        let (mut l0, mut dir) = (Vec::with_capacity(self.beams.len()), Vec::with_capacity(self.beams.len()));
+        for (e, &(nd, s)) in self.beams.iter().enumerate() {
+            assembly::check_section(e, s, secs.len(), "section")?;
+            assembly::check_nodes(e, &nd, self.parts.nodes.len())?;
+            let d = self.parts.nodes[nd[1]] - self.parts.nodes[nd[0]];
             let l = d.length();
             if !(l > 0.0) || nd[0] == nd[1] {
                 return Err(FeError::BadElement { element: e, why: "beam of zero length".into() });
             }
-            let sc = &secs[*s];
+            let sc = &secs[s];
             let mn = sc.rho * sc.area * l * 0.5;
             let jn = sc.rho * l * 0.5 * sc.inertia.max(sc.area * l * l / 8.0);
-            for &n in nd {
-                mass[n] += mn;
-                inertia[n] += jn;
-                used[n] = true;
+            for &n in &nd {
+                lump.add(n, mn, jn);
             }
-            nodes.push([nd[0] as u32, nd[1] as u32]);
-            sec.push(*s as u16);
             l0.push(l);
             dir.push(d / l);
         }
-        for &(n, m, j) in &self.point_masses {
-            if n >= nn {
-                return Err(FeError::BadNode { node: n, why: "point mass on a node that does not exist".into() });
-            }
-            if !(m >= 0.0 && j >= 0.0) {
-                return Err(FeError::BadNode { node: n, why: "negative point mass or inertia".into() });
-            }
-            mass[n] += m;
-            inertia[n] += j;
-            used[n] |= m > 0.0;
-        }
-        let mut rigid_of = vec![NONE; nn];
-        let mut rigid = Vec::with_capacity(self.rigids.len());
-        for (bi, r) in self.rigids.iter().enumerate() {
-            let bad = |node: usize, why: &str| FeError::BadNode { node, why: format!("rigid body {bi}: {why}") };
-            if r.nodes.is_empty() {
-                return Err(bad(usize::MAX, "no nodes"));
-            }
-            for &n in &r.nodes {
-                if n >= nn {
-                    return Err(bad(n, "no such node"));
-                }
-                if rigid_of[n] != NONE {
-                    return Err(bad(n, &format!("node also in rigid body {}", rigid_of[n])));
-                }
-                rigid_of[n] = bi as u32;
-                used[n] = true;
-            }
-            let ms: f64 = r.nodes.iter().map(|&n| mass[n]).sum();
-            let mtot = r.mass.unwrap_or(ms);
-            if !(mtot > 0.0 && mtot.is_finite()) {
-                return Err(bad(r.nodes[0], "no mass"));
-            }
-            let centre = match r.centre {
-                Some(c) => DVec2::from_array(c),
-                None if ms > 0.0 => r.nodes.iter().map(|&n| self.nodes[n] * mass[n]).sum::<DVec2>() / ms,
-                None => r.nodes.iter().map(|&n| self.nodes[n]).sum::<DVec2>() / r.nodes.len() as f64,
-            };
-            let j = r.inertia.unwrap_or_else(|| {
-                r.nodes.iter().map(|&n| mass[n] * (self.nodes[n] - centre).length_squared() + inertia[n]).sum()
-            });
-            if !(j > 0.0 && j.is_finite()) {
-                return Err(bad(r.nodes[0], &format!("rotational inertia {j} (give `inertia`)")));
-            }
-            let nodes: Vec<u32> = r.nodes.iter().map(|&n| n as u32).collect();
-            integrator::rigid_shares(&nodes, mtot, &mut mass);
-            rigid.push(RigidBody::<Plane>::new(nodes, mtot, centre, j, 0.0, &self.nodes));
-        }
-        let mut rigid_segments = Vec::with_capacity(self.rigid_segments.len());
-        for &(bi, s) in &self.rigid_segments {
-            integrator::check_rigid_facet(bi, &s, &rigid_of, rigid.len())?;
-            if s[0] == s[1] || self.nodes[s[0]] == self.nodes[s[1]] {
-                return Err(FeError::BadNode { node: s[0], why: format!("rigid segment {s:?} of zero length") });
-            }
-            rigid_segments.push(s.map(|n| n as u32));
-        }
-        if let Some(n) = (0..nn).find(|&n| !used[n] || (rigid_of[n] == NONE && !(mass[n] > 0.0))) {
-            return Err(FeError::UnusedNode { node: n });
-        }
-        let mut fixed = vec![0u8; nn];
-        for n in 0..nn {
-            if inertia[n] == 0.0 {
-                inertia[n] = 1.0;
-                fixed[n] |= dof2::R;
-            }
-        }
-        let z2 = vec![DVec2::ZERO; nn];
-        let mut f = Frame2d {
-            x0: self.nodes.clone(),
-            x_prev: self.nodes.clone(),
-            x: self.nodes,
-            v: z2.clone(),
-            th: vec![0.0; nn],
-            w: vec![0.0; nn],
-            mass,
-            inertia,
-            f_ext: z2.clone(),
-            m_ext: vec![0.0; nn],
-            f_int: z2,
-            m_int: vec![0.0; nn],
-            fixed,
-            pres: vec![0; nn],
-            vpres: vec![[0.0; 3]; nn],
-            materials,
-            secs,
-            nodes,
-            sec,
-            l0,
-            dir,
-            phi: vec![0.0; ne],
-            sig: vec![[0.0; 2]; ne * MAX_IP],
-            ep: vec![0.0; ne * MAX_IP],
-            eps: vec![0.0; ne * MAX_IP],
-            forces: vec![[0.0; 3]; ne],
-            shear_e: vec![0.0; ne],
-            rigid,
-            rigid_of,
-            rigid_segments,
-            gravity: DVec2::ZERO,
-            clock: Clock::default(),
-        };
-        f.element_pass()?;
-        Ok(f)
+        let (nodes, sec) = assembly::connectivity(&self.beams);
+        Ok((nodes, sec, l0, dir))
     }
 }
 
@@ -415,21 +290,8 @@ impl Frame2dBuilder {
 /// Same time loop as [`crate::Model`]: `clear_forces`, `add_force`, `step(dt)`.
 #[derive(Clone, Debug)]
 pub struct Frame2d {
-    x0: Vec<DVec2>,
-    x: Vec<DVec2>,
-    x_prev: Vec<DVec2>,
-    v: Vec<DVec2>,
+    nodal: Nodal<Plane>,
     th: Vec<f64>,
-    w: Vec<f64>,
-    mass: Vec<f64>,
-    inertia: Vec<f64>,
-    f_ext: Vec<DVec2>,
-    m_ext: Vec<f64>,
-    f_int: Vec<DVec2>,
-    m_int: Vec<f64>,
-    fixed: Vec<u8>,
-    pres: Vec<u8>,
-    vpres: Vec<[f64; 3]>,
     materials: Vec<Material>,
     secs: Vec<SecConst>,
     nodes: Vec<[u32; 2]>,
@@ -442,11 +304,7 @@ pub struct Frame2d {
     eps: Vec<f64>,
     forces: Vec<[f64; 3]>,
     shear_e: Vec<f64>,
-    rigid: Vec<RigidBody<Plane>>,
-    rigid_of: Vec<u32>,
     rigid_segments: Vec<[u32; 2]>,
-    gravity: DVec2,
-    clock: Clock,
 }
 
 /// Output of one beam evaluation.
@@ -532,61 +390,41 @@ pub(crate) struct SecConstPub<'a> {
 }
 
 impl Frame2d {
-    /// Node count.
-    pub fn n_nodes(&self) -> usize {
-        self.x.len()
+    nodal_methods!(DVec2, f64);
+    /// A frame at rest on `nodal` with unstressed beams.
+    fn at_rest(
+        nodal: Nodal<Plane>,
+        materials: Vec<Material>,
+        secs: Vec<SecConst>,
+        (nodes, sec, l0, dir): BeamLines,
+        rigid_segments: Vec<[u32; 2]>,
+    ) -> Self {
+        let (nn, ne) = (nodal.x.len(), nodes.len());
+        Frame2d {
+            nodal,
+            th: vec![0.0; nn],
+            materials,
+            secs,
+            nodes,
+            sec,
+            l0,
+            dir,
+            phi: vec![0.0; ne],
+            sig: vec![[0.0; 2]; ne * MAX_IP],
+            ep: vec![0.0; ne * MAX_IP],
+            eps: vec![0.0; ne * MAX_IP],
+            forces: vec![[0.0; 3]; ne],
+            shear_e: vec![0.0; ne],
+            rigid_segments,
+        }
     }
     /// Beam count.
     pub fn n_beams(&self) -> usize {
         self.nodes.len()
     }
-    /// Positions (x, z).
-    pub fn positions(&self) -> &[DVec2] {
-        &self.x
-    }
-    /// Velocities (half step).
-    pub fn velocities(&self) -> &[DVec2] {
-        &self.v
-    }
-    /// Position of node i.
-    pub fn position(&self, i: usize) -> DVec2 {
-        self.x[i]
-    }
-    /// Velocity of node i.
-    pub fn velocity(&self, i: usize) -> DVec2 {
-        self.v[i]
-    }
-    /// Displacement of node i.
-    pub fn displacement(&self, i: usize) -> DVec2 {
-        self.x[i] - self.x0[i]
-    }
     /// Rotation of node i (rad, from +x towards +z).
     pub fn rotation(&self, i: usize) -> f64 {
         self.th[i]
-    }
-    /// Angular velocity of node i.
-    pub fn angular_velocity(&self, i: usize) -> f64 {
-        self.w[i]
-    }
-    /// Lumped mass of node i.
-    pub fn mass(&self, i: usize) -> f64 {
-        self.mass[i]
-    }
-    /// Lumped masses.
-    pub fn masses(&self) -> &[f64] {
-        &self.mass
-    }
-    /// Simulated time.
-    pub fn time(&self) -> f64 {
-        self.clock.time
-    }
-    /// Steps taken.
-    pub fn steps(&self) -> u64 {
-        self.clock.steps
-    }
-    /// Energies.
-    pub fn energies(&self) -> Energies {
-        self.clock.energy
     }
     /// Nodes of beam e.
     pub fn beam_nodes(&self, e: usize) -> [usize; 2] {
@@ -610,7 +448,7 @@ impl Frame2d {
     /// [`Segment::normal`]).
     pub fn segment(&self, i: usize) -> Segment {
         let [a, b] = self.segment_nodes(i);
-        Segment::new(self.x[a], self.x[b])
+        Segment::new(self.nodal.x[a], self.nodal.x[b])
     }
     /// Half thickness of each segment of [`Frame2d::segments`], same order: half the
     /// section depth for beams and plate strips (mid-surfaces, two-sided), 0 for
@@ -619,73 +457,14 @@ impl Frame2d {
         let beams = self.sec.iter().map(|&s| 0.5 * self.secs[s as usize].thickness);
         beams.chain(self.rigid_segments.iter().map(|_| 0.0)).collect()
     }
-    /// Number of rigid bodies.
-    pub fn n_rigid_bodies(&self) -> usize {
-        self.rigid.len()
-    }
-    /// Nodes of rigid body b.
-    pub fn rigid_body_nodes(&self, b: usize) -> Vec<usize> {
-        self.rigid[b].nodes.iter().map(|&n| n as usize).collect()
-    }
-    /// Mass of rigid body b.
-    pub fn rigid_body_mass(&self, b: usize) -> f64 {
-        self.rigid[b].mass
-    }
     /// Rotational inertia of rigid body b about its centre.
     pub fn rigid_body_inertia(&self, b: usize) -> f64 {
-        self.rigid[b].inertia0
-    }
-    /// Centre of mass of rigid body b, x(n+1).
-    pub fn rigid_body_centre(&self, b: usize) -> DVec2 {
-        self.rigid[b].centre
+        self.nodal.rigid[b].inertia0
     }
     /// Rotation angle of rigid body b from its initial orientation (rad, from +x
     /// towards +z).
     pub fn rigid_body_angle(&self, b: usize) -> f64 {
-        self.rigid[b].rot
-    }
-    /// Velocity of the centre of rigid body b (half step).
-    pub fn rigid_body_velocity(&self, b: usize) -> DVec2 {
-        self.rigid[b].v
-    }
-    /// Angular velocity of rigid body b (rad/s, half step).
-    pub fn rigid_body_angular_velocity(&self, b: usize) -> f64 {
-        self.rigid[b].w
-    }
-    /// Force and moment about the centre on rigid body b in the last step: the sum of
-    /// the external nodal forces and moments (contact, loads) and of the element forces
-    /// of attached beams; gravity and constraint reactions excluded.
-    pub fn rigid_body_force(&self, b: usize) -> (DVec2, f64) {
-        self.rigid[b].force
-    }
-    /// Fix DOFs of rigid body b ([`dof2`] mask: translations of the centre, rotation).
-    pub fn fix_rigid_body(&mut self, b: usize, mask: u8) {
-        self.rigid[b].fixed |= mask;
-    }
-    /// Prescribe the velocity of DOF d (0 x, 1 z of the centre, 2 rotation) of rigid
-    /// body b, from the next step on. Panics if d > 2.
-    pub fn prescribe_rigid_velocity(&mut self, b: usize, d: usize, value: f64) {
-        assert!(d < 3, "rigid body {b}: no DOF {d} in 2D");
-        self.rigid[b].pres |= 1 << d;
-        self.rigid[b].vpres[d] = value;
-    }
-    /// Initial velocity of the centre and angular velocity of rigid body b (sets its
-    /// nodes too).
-    pub fn set_rigid_velocity(&mut self, b: usize, v: DVec2, w: f64) {
-        let r = &mut self.rigid[b];
-        r.v = v;
-        r.w = w;
-        for &n in &r.nodes {
-            let n = n as usize;
-            self.v[n] = v + (self.x[n] - r.centre).perp() * w;
-            self.w[n] = w;
-        }
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    fn kinetic_energy_now(&self) -> f64 {
-        integrator::kinetic(&self.mass, &self.inertia, &self.v, &self.w, &self.rigid_of, &self.rigid)
+        self.nodal.rigid[b].rot
     }
     /// Section forces of beam e at its centre: [N, V, M] (N, N, N m).
     pub fn section_forces(&self, e: usize) -> [f64; 3] {
@@ -716,146 +495,25 @@ impl Frame2d {
     pub fn fibre_z(&self, e: usize, k: usize) -> f64 {
         self.secs[self.sec[e] as usize].z[k]
     }
-    /// Zero external forces and moments.
-    pub fn clear_forces(&mut self) {
-        self.f_ext.iter_mut().for_each(|f| *f = DVec2::ZERO);
-        self.m_ext.iter_mut().for_each(|f| *f = 0.0);
-    }
-    /// Add an external force.
-    #[inline]
-    pub fn add_force(&mut self, node: usize, f: DVec2) {
-        self.f_ext[node] += f;
-    }
-    /// Add an external moment.
-    #[inline]
-    pub fn add_moment(&mut self, node: usize, m: f64) {
-        self.m_ext[node] += m;
-    }
-    /// Internal forces of the last element pass.
-    pub fn internal_forces(&self) -> &[DVec2] {
-        &self.f_int
-    }
-    /// Fix DOFs ([`dof2`] mask).
-    pub fn fix(&mut self, node: usize, mask: u8) {
-        self.fixed[node] |= mask;
-        self.constrain_now(node);
-    }
-    /// Prescribe the velocity of DOF d (0 x, 1 z, 2 rotation).
-    pub fn prescribe_velocity(&mut self, node: usize, d: usize, value: f64) -> Result<(), FeError> {
-        if node >= self.x.len() || d > 2 {
-            return Err(FeError::BadNode { node, why: format!("cannot prescribe DOF {d}") });
-        }
-        self.pres[node] |= 1 << d;
-        self.vpres[node][d] = value;
-        self.constrain_now(node);
-        Ok(())
-    }
-    /// Before the first step, make the stored velocity obey the constraints; later the
-    /// new values take effect in the next velocity update (the stored v(n-1/2) is
-    /// still needed by the stress update).
-    fn constrain_now(&mut self, n: usize) {
-        if self.clock.started {
-            return;
-        }
-        for d in 0..2 {
-            if self.fixed[n] & (1 << d) != 0 {
-                self.v[n][d] = 0.0;
-            } else if self.pres[n] & (1 << d) != 0 {
-                self.v[n][d] = self.vpres[n][d];
-            }
-        }
-        if self.fixed[n] & 4 != 0 {
-            self.w[n] = 0.0;
-        } else if self.pres[n] & 4 != 0 {
-            self.w[n] = self.vpres[n][2];
-        }
-    }
-    /// Set an initial velocity.
-    pub fn set_velocity(&mut self, node: usize, v: DVec2) {
-        self.v[node] = v;
-        self.constrain_now(node);
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    /// Set an initial angular velocity.
-    pub fn set_angular_velocity(&mut self, node: usize, w: f64) {
-        self.w[node] = w;
-        self.constrain_now(node);
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    /// Gravity (m/s^2) in the x-z plane, e.g. (0, -9.81): a body force m g on every
-    /// node, counted in the external work.
-    pub fn set_gravity(&mut self, g: DVec2) {
-        self.gravity = g;
-    }
-    /// Mass-proportional damping (1/s).
-    pub fn set_damping(&mut self, alpha: f64) {
-        self.clock.damping = alpha;
-    }
-    /// Floor of the stable step.
-    pub fn set_dt_floor(&mut self, floor: f64) {
-        self.clock.dt_floor = floor;
-    }
-    /// Smallest element stable step L / c.
-    pub fn stable_dt(&self) -> f64 {
-        self.clock.dt_stable
-    }
 
-    fn element_pass(&mut self) -> Result<(), FeError> {
-        self.f_int.iter_mut().for_each(|f| *f = DVec2::ZERO);
-        self.m_int.iter_mut().for_each(|f| *f = 0.0);
-        let (mut de, mut dp) = (0.0, 0.0);
-        let mut dtm = f64::INFINITY;
-        let mut dte = 0;
-        for e in 0..self.nodes.len() {
-            let [a, b] = self.nodes[e].map(|n| n as usize);
-            let s = &self.secs[self.sec[e] as usize];
-            let sp = SecConstPub { s, mat: &self.materials[s.mat] };
-            let r = e * MAX_IP..(e + 1) * MAX_IP;
-            let out = beam2d(
-                [self.x[a], self.x[b]],
-                [self.th[a], self.th[b]],
-                self.l0[e],
-                &mut self.dir[e],
-                &mut self.phi[e],
-                &sp,
-                &mut self.sig[r.clone()],
-                &mut self.ep[r.clone()],
-                &mut self.eps[r],
-            )
-            .ok_or(FeError::ElementInverted {
-                element: e,
-                step: self.clock.steps,
-                time: self.clock.time,
-            })?;
-            self.f_int[a] += out.f[0];
-            self.f_int[b] += out.f[1];
-            self.m_int[a] += out.m[0];
-            self.m_int[b] += out.m[1];
-            self.forces[e] = out.nvm;
-            // shear energy is total (elastic): add its change
-            let v_new = 0.5 * out.nvm[1] * out.nvm[1] / s.shear_stiff * self.l0[e];
-            de += out.de + v_new - self.shear_e[e];
-            dp += out.dp;
-            self.shear_e[e] = v_new;
-            let dt = (self.x[b] - self.x[a]).length() / s.c;
-            if dt < dtm {
-                dtm = dt;
-                dte = e;
-            }
-        }
-        self.clock.energy.internal += de;
-        self.clock.energy.plastic += dp;
-        self.clock.dt_stable = dtm;
-        self.clock.dt_element = dte;
-        Ok(())
-    }
-    /// One explicit step (central differences, as [`crate::Model::step`]).
-    pub fn step(&mut self, dt: f64) -> Result<(), FeError> {
-        integrator::step(self, dt)
+    /// Beam e at the current configuration: its kernel on the stored state.
+    fn beam(&mut self, e: usize) -> Result<BeamOut, FeError> {
+        let [a, b] = self.beam_nodes(e);
+        let s = &self.secs[self.sec[e] as usize];
+        let sp = SecConstPub { s, mat: &self.materials[s.mat] };
+        let r = e * MAX_IP..(e + 1) * MAX_IP;
+        beam2d(
+            [self.nodal.x[a], self.nodal.x[b]],
+            [self.th[a], self.th[b]],
+            self.l0[e],
+            &mut self.dir[e],
+            &mut self.phi[e],
+            &sp,
+            &mut self.sig[r.clone()],
+            &mut self.ep[r.clone()],
+            &mut self.eps[r],
+        )
+        .ok_or_else(|| self.nodal.clock.inverted(e))
     }
 
     /// Only the element pass at the current configuration (total co-rotational
@@ -876,7 +534,7 @@ impl Frame2d {
             let h = if j % 3 == 2 { 1e-7 } else { 1e-7 * l0 };
             let mut col = [[0.0; 6]; 2];
             for (side, sgn) in [(0, 1.0), (1, -1.0)] {
-                let mut x = [self.x[a], self.x[b]];
+                let mut x = [self.nodal.x[a], self.nodal.x[b]];
                 let mut th = [self.th[a], self.th[b]];
                 let (node, d) = (j / 3, j % 3);
                 if d < 2 {
@@ -898,50 +556,37 @@ impl Frame2d {
         }
         k
     }
-    /// Fixed and prescribed DOF masks (reference solves).
-    pub(crate) fn constrained_masks(&self) -> Vec<u8> {
-        self.fixed.iter().zip(&self.pres).map(|(a, b)| a | b).collect()
-    }
-    /// External forces and moments.
-    pub(crate) fn external_loads(&self) -> (&[DVec2], &[f64]) {
-        (&self.f_ext, &self.m_ext)
-    }
-
-    /// Run `n` steps of `safety * stable_dt()`.
-    pub fn run_steps(&mut self, n: usize, safety: f64) -> Result<(), FeError> {
-        for _ in 0..n {
-            let dt = safety * self.stable_dt();
-            self.step(dt)?;
-        }
-        Ok(())
-    }
 }
 
 impl Explicit for Frame2d {
-    fn clock(&mut self) -> &mut Clock {
-        &mut self.clock
+    type S = Plane;
+    fn nodal(&mut self) -> &mut Nodal<Plane> {
+        &mut self.nodal
     }
+    /// Internal forces of every beam at the current configuration (total co-rotational
+    /// strains, the fibres updated with their increments).
     fn element_pass(&mut self) -> Result<(), FeError> {
-        Frame2d::element_pass(self)
-    }
-    fn restore_positions(&mut self) {
-        self.x.clone_from(&self.x_prev);
+        self.nodal.clear_internal();
+        let mut p = Pass::default();
+        for e in 0..self.nodes.len() {
+            let out = self.beam(e)?;
+            self.nodal.add_internal(&self.nodes[e], &out.f, &out.m);
+            self.forces[e] = out.nvm;
+            let s = &self.secs[self.sec[e] as usize];
+            // shear energy is total (elastic): add its change
+            let v_new = 0.5 * out.nvm[1] * out.nvm[1] / s.shear_stiff * self.l0[e];
+            p.internal += out.de + v_new - self.shear_e[e];
+            p.plastic += out.dp;
+            self.shear_e[e] = v_new;
+            let [a, b] = self.beam_nodes(e);
+            p.limit((self.nodal.x[b] - self.nodal.x[a]).length() / s.c, e);
+        }
+        self.nodal.clock.book(p);
+        Ok(())
     }
     fn advance(&mut self, c: &StepCoef) -> Sums {
-        let mut sums = Sums::default();
-        let mut nd = Nodes::<Plane> { x: &mut self.x, x_prev: &mut self.x_prev, v: &mut self.v, w: &mut self.w };
-        let f_ext = &self.f_ext;
-        let ld = Loads::<Plane, _> {
-            ext: |i: usize| f_ext[i],
-            m_ext: &self.m_ext,
-            f_int: &self.f_int,
-            m_int: &self.m_int,
-            gravity: self.gravity,
-        };
-        integrator::advance_bodies(c, &mut self.rigid, &mut nd, &ld, &mut sums);
-        let cons = (&self.fixed[..], &self.pres[..], &self.vpres[..]);
-        integrator::advance_nodes(c, &mut nd, &ld, &self.mass, &self.inertia, cons, &self.rigid_of, &mut sums);
-        for (th, w) in self.th.iter_mut().zip(&self.w) {
+        let sums = self.nodal.advance(c, |f_ext, i| f_ext[i]);
+        for (th, w) in self.th.iter_mut().zip(&self.nodal.w) {
             *th += w * c.dt;
         }
         sums

@@ -18,13 +18,14 @@
 //! (Rodrigues); in 2D the rotation is an angle and `I` a scalar. Nodal velocities are
 //! `(x_i(n+1) - x_i(n)) / dt`.
 
-use std::ops::{Add, Div, Mul, Sub};
+use std::ops::{Add, AddAssign, Div, Mul, Sub};
 
 use ditch_math::{DMat3, DVec2, DVec3};
 
 use crate::discrete::exp_so3;
 use crate::error::FeError;
 use crate::model::Energies;
+use crate::nodal::Nodal;
 
 /// No rigid body (marker in `rigid_of`).
 pub(crate) const NONE: u32 = u32::MAX;
@@ -32,7 +33,7 @@ pub(crate) const NONE: u32 = u32::MAX;
 /// The velocity of one group of DOFs (translations or rotations): `f64` (a 2D
 /// rotation), `DVec2` or `DVec3`.
 pub(crate) trait Dof:
-    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<f64, Output = Self> + Div<f64, Output = Self>
+    Copy + Add<Output = Self> + AddAssign + Sub<Output = Self> + Mul<f64, Output = Self> + Div<f64, Output = Self>
 {
     /// Zero.
     const ZERO: Self;
@@ -193,15 +194,7 @@ fn update<R: Dof, I: Inertia<R>>(
 ) -> (R, Terms) {
     let vf = (vo * c.c1 + m.accel_dt(net, c.dt)) * c.c2;
     let mut vn = vf;
-    if fixed | pres != 0 {
-        for d in 0..R::N {
-            if fixed & (1 << d) != 0 {
-                vn.set(d, 0.0);
-            } else if pres & (1 << d) != 0 {
-                vn.set(d, vpres[d]);
-            }
-        }
-    }
+    constrain(&mut vn, fixed, pres, vpres);
     // reaction of the constraints: (vn - vf) m (1 + a dt / 2) / dt
     let ff = applied + m.force_of(vn - vf, c.dt * c.c2);
     let damp = if c.a != 0.0 {
@@ -211,6 +204,20 @@ fn update<R: Dof, I: Inertia<R>>(
         0.0
     };
     (vn, Terms { w_old: ff.dot(vo), w_new: ff.dot(vn), ke: m.product(vo, vn), damp })
+}
+
+/// Bit d of `fixed` zeroes component d of `v`, else bit d of `pres` sets it to `vpres[d]`.
+#[inline]
+pub(crate) fn constrain<R: Dof>(v: &mut R, fixed: u8, pres: u8, vpres: &[f64]) {
+    if fixed | pres != 0 {
+        for d in 0..R::N {
+            if fixed & (1 << d) != 0 {
+                v.set(d, 0.0);
+            } else if pres & (1 << d) != 0 {
+                v.set(d, vpres[d]);
+            }
+        }
+    }
 }
 
 /// The time state of a model: clock, step sizes, damping, energies.
@@ -256,14 +263,61 @@ impl Default for Clock {
     }
 }
 
+impl Clock {
+    /// The error of element `element` inverting in the coming step.
+    pub fn inverted(&self, element: usize) -> FeError {
+        FeError::ElementInverted { element, step: self.steps, time: self.time }
+    }
+    /// Book an element pass: its energy increments and its stable step.
+    pub fn book(&mut self, p: Pass) {
+        self.energy.internal += p.internal;
+        self.energy.plastic += p.plastic;
+        self.energy.hourglass += p.hourglass;
+        self.dt_stable = p.dt;
+        self.dt_element = p.element;
+    }
+}
+
+/// What an element pass sums up over the elements, in their order.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Pass {
+    /// Work of the stresses.
+    pub internal: f64,
+    /// Plastic dissipation (part of `internal`).
+    pub plastic: f64,
+    /// Hourglass work.
+    pub hourglass: f64,
+    /// Smallest stable step so far.
+    dt: f64,
+    /// Element controlling it.
+    element: usize,
+}
+
+impl Default for Pass {
+    fn default() -> Self {
+        Self { internal: 0.0, plastic: 0.0, hourglass: 0.0, dt: f64::INFINITY, element: 0 }
+    }
+}
+
+impl Pass {
+    /// Element `element` is stable up to `dt`.
+    #[inline]
+    pub fn limit(&mut self, dt: f64, element: usize) {
+        if dt < self.dt {
+            self.dt = dt;
+            self.element = element;
+        }
+    }
+}
+
 /// What the shared step needs of a model.
 pub(crate) trait Explicit {
-    /// The time state.
-    fn clock(&mut self) -> &mut Clock;
+    /// Its dimension.
+    type S: Space;
+    /// Its nodes, with the time state.
+    fn nodal(&mut self) -> &mut Nodal<Self::S>;
     /// Internal forces at the current positions (stress update over `dt_prev`).
     fn element_pass(&mut self) -> Result<(), FeError>;
-    /// Back to the positions before the last step (after a failed element pass).
-    fn restore_positions(&mut self);
     /// Velocity and position updates of every node and body; returns the energy sums.
     fn advance(&mut self, c: &StepCoef) -> Sums;
 }
@@ -272,15 +326,15 @@ pub(crate) trait Explicit {
 /// at x(n) (not before the first step: the builder made it), the dt-floor check, the
 /// updates, the energies.
 pub(crate) fn step<M: Explicit>(m: &mut M, dt: f64) -> Result<(), FeError> {
-    if m.clock().started {
+    if m.nodal().clock.started {
         if let Err(e) = m.element_pass() {
             // back to the last configuration in which every element was valid
             // (stresses of the elements before the failing one hold one more increment)
-            m.restore_positions();
+            m.nodal().restore_positions();
             return Err(e);
         }
     }
-    let ck = m.clock();
+    let ck = &mut m.nodal().clock;
     if ck.dt_stable < ck.dt_floor {
         return Err(FeError::TimeStepBelowFloor {
             element: ck.dt_element,
@@ -294,7 +348,7 @@ pub(crate) fn step<M: Explicit>(m: &mut M, dt: f64) -> Result<(), FeError> {
     let a = ck.damping;
     let c = StepCoef { dt, dtp: ck.dt_prev, a, c1: 1.0 - 0.5 * a * dt, c2: 1.0 / (1.0 + 0.5 * a * dt) };
     let s = m.advance(&c);
-    let ck = m.clock();
+    let ck = &mut m.nodal().clock;
     ck.energy.kinetic = s.ke;
     ck.energy.external_work += ck.pend_ext + s.w_old;
     ck.pend_ext = s.w_new;
@@ -328,6 +382,15 @@ pub(crate) trait Space {
     fn inertia(rot: Self::Rot, i0: Self::I0) -> Self::I;
     /// Gyroscopic moment `w x I w`.
     fn gyroscopic(w: Self::W, i: &Self::I) -> Self::W;
+    /// Velocity `w x r` of a point at arm `r` turning at `w`.
+    fn spin(w: Self::W, r: Self::V) -> Self::V;
+    /// The reference orientation.
+    const UNTURNED: Self::Rot;
+    /// Inertia about `centre` of the nodes `nodes` at `x` with masses `mass` and rotary
+    /// inertias `inertia` (the inertia of a rigid body from its lumped values).
+    fn lumped_inertia(x: &[Self::V], nodes: &[usize], centre: Self::V, mass: &[f64], inertia: &[f64]) -> Self::I0;
+    /// Why `i0` cannot be the inertia of a body, if it cannot.
+    fn bad_inertia(i0: Self::I0) -> Option<String>;
 }
 
 /// The x-z plane: rotation angle from +x towards +z.
@@ -359,6 +422,17 @@ impl Space for Plane {
     #[inline]
     fn gyroscopic(_: f64, _: &f64) -> f64 {
         0.0
+    }
+    #[inline]
+    fn spin(w: f64, r: DVec2) -> DVec2 {
+        r.perp() * w
+    }
+    const UNTURNED: f64 = 0.0;
+    fn lumped_inertia(x: &[DVec2], nodes: &[usize], centre: DVec2, mass: &[f64], inertia: &[f64]) -> f64 {
+        nodes.iter().map(|&n| mass[n] * (x[n] - centre).length_squared() + inertia[n]).sum()
+    }
+    fn bad_inertia(j: f64) -> Option<String> {
+        (!(j > 0.0 && j.is_finite())).then(|| format!("rotational inertia {j} (give `inertia`)"))
     }
 }
 
@@ -392,6 +466,23 @@ impl Space for Space3 {
     #[inline]
     fn gyroscopic(w: DVec3, i: &Tensor) -> DVec3 {
         w.cross(i.i * w)
+    }
+    #[inline]
+    fn spin(w: DVec3, r: DVec3) -> DVec3 {
+        w.cross(r)
+    }
+    const UNTURNED: DMat3 = DMat3::IDENTITY;
+    fn lumped_inertia(x: &[DVec3], nodes: &[usize], centre: DVec3, mass: &[f64], inertia: &[f64]) -> DMat3 {
+        let mut t = DMat3::ZERO;
+        for &n in nodes {
+            let d = x[n] - centre;
+            t += (DMat3::IDENTITY * d.length_squared() - DMat3::from_cols(d * d.x, d * d.y, d * d.z)) * mass[n]
+                + DMat3::IDENTITY * inertia[n];
+        }
+        t
+    }
+    fn bad_inertia(t: DMat3) -> Option<String> {
+        (!(t.determinant() > 0.0)).then(|| "singular inertia tensor (give `inertia`)".into())
     }
 }
 
@@ -492,10 +583,10 @@ pub(crate) fn advance_bodies<S: Space, F: Fn(usize) -> S::V>(
             let n = n as usize;
             let r = nd.x[n] - body.centre;
             let f_e = (ld.ext)(n);
-            fe = fe + f_e;
-            fi = fi + ld.f_int[n];
-            me = me + (S::moment(r, f_e) + ld.m_ext[n]);
-            mi = mi + (S::moment(r, ld.f_int[n]) + ld.m_int[n]);
+            fe += f_e;
+            fi += ld.f_int[n];
+            me += S::moment(r, f_e) + ld.m_ext[n];
+            mi += S::moment(r, ld.f_int[n]) + ld.m_int[n];
         }
         body.force = (fe - fi, me - mi);
         let fe = fe + ld.gravity * body.mass;
@@ -507,7 +598,7 @@ pub(crate) fn advance_bodies<S: Space, F: Fn(usize) -> S::V>(
         sums.add(c, tt, tr);
         body.v = vn;
         body.w = wn;
-        body.centre = body.centre + vn * c.dt;
+        body.centre += vn * c.dt;
         body.rot = S::turn(body.rot, wn, c.dt);
         for (k, &n) in body.nodes.iter().enumerate() {
             let n = n as usize;
@@ -524,13 +615,13 @@ pub(crate) fn advance_bodies<S: Space, F: Fn(usize) -> S::V>(
 /// (`rigid_of[i] == NONE`). Masks as [`advance_bodies`]; `vpres[i]` holds the
 /// prescribed values, translations first.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn advance_nodes<S: Space, F: Fn(usize) -> S::V, const K: usize>(
+pub(crate) fn advance_nodes<S: Space, F: Fn(usize) -> S::V>(
     c: &StepCoef,
     nd: &mut Nodes<'_, S>,
     ld: &Loads<'_, S, F>,
     mass: &[f64],
     inertia: &[f64],
-    (fixed, pres, vpres): (&[u8], &[u8], &[[f64; K]]),
+    (fixed, pres, vpres): (&[u8], &[u8], &[[f64; 6]]),
     rigid_of: &[u32],
     sums: &mut Sums,
 ) {
@@ -550,7 +641,7 @@ pub(crate) fn advance_nodes<S: Space, F: Fn(usize) -> S::V, const K: usize>(
         nd.v[i] = vn;
         nd.w[i] = wn;
         nd.x_prev[i] = nd.x[i];
-        nd.x[i] = nd.x[i] + vn * c.dt;
+        nd.x[i] += vn * c.dt;
     }
 }
 
@@ -568,35 +659,4 @@ pub(crate) fn kinetic<S: Space>(
         .map(|i| 0.5 * (mass[i] * v[i].dot(v[i]) + inertia[i] * w[i].dot(w[i])))
         .sum();
     nodes + bodies.iter().map(RigidBody::kinetic).sum::<f64>()
-}
-
-/// Node masses of a rigid body's nodes become their shares of the body mass `m`: in
-/// proportion to their lumped masses if every node has one, else equal shares (what
-/// `node_mass` reports, e.g. for a contact's penalty scaling; the motion uses the body's).
-pub(crate) fn rigid_shares(nodes: &[u32], m: f64, mass: &mut [f64]) {
-    let sum: f64 = nodes.iter().map(|&n| mass[n as usize]).sum();
-    let all = nodes.iter().all(|&n| mass[n as usize] > 0.0);
-    for &n in nodes {
-        let n = n as usize;
-        mass[n] = if all { m * (mass[n] / sum) } else { m / nodes.len() as f64 };
-    }
-}
-
-/// A contact facet of rigid body `body` must exist and use nodes of that body only.
-pub(crate) fn check_rigid_facet(
-    body: usize,
-    nodes: &[usize],
-    rigid_of: &[u32],
-    n_bodies: usize,
-) -> Result<(), FeError> {
-    if body >= n_bodies {
-        return Err(FeError::BadNode {
-            node: nodes[0],
-            why: format!("facet {nodes:?} of rigid body {body}, which does not exist ({n_bodies} bodies)"),
-        });
-    }
-    match nodes.iter().find(|&&n| rigid_of.get(n).is_none_or(|&b| b as usize != body)) {
-        Some(&n) => Err(FeError::BadNode { node: n, why: format!("facet {nodes:?}: not a node of rigid body {body}") }),
-        None => Ok(()),
-    }
 }

@@ -68,8 +68,10 @@
 // `!(x > 0.0)` is used on purpose: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod assembly;
 pub mod beam3d;
 pub mod discrete;
+mod elements;
 pub mod error;
 pub mod fields;
 pub mod frame2d;
@@ -79,6 +81,7 @@ mod integrator;
 pub mod material;
 pub mod mesh;
 pub mod model;
+mod nodal;
 pub mod reference;
 pub mod shell;
 pub mod structure;

@@ -3,13 +3,16 @@
 use ditch_math::{DMat3, DVec3};
 use serde::{Deserialize, Serialize};
 
+use crate::assembly::{self, BodyGiven, Lumped, Parts, builder_methods, push};
 use crate::beam3d::{self, Beam3Const, BeamSection3d};
-use crate::discrete::{self, LinkSpec, RigidBodySpec, SpringSpec};
+use crate::discrete::{LinkSpec, RigidBodySpec, SpringSpec};
+use crate::elements::{Beams, Hexes, Link, Shells, Springs, links_pass};
 use crate::error::FeError;
 use crate::hex::{self, HexConst};
-use crate::integrator::{self, Clock, Explicit, Loads, NONE, Nodes, RigidBody, Space3, StepCoef, Sums};
-use crate::material::Material;
-use crate::shell::{self, Hourglass, MAX_IP, ShellConst, ShellStateMut};
+use crate::integrator::{Explicit, Pass, Space3, StepCoef, Sums};
+use crate::material::{Material, MaterialModel};
+use crate::nodal::{Nodal, nodal_methods};
+use crate::shell::{self, Hourglass, MAX_IP, QuadGeom, ShellConst, ShellStateMut};
 
 /// DOF bit masks for [`Model::fix`] (global axes).
 pub mod dof {
@@ -91,110 +94,28 @@ impl Energies {
 /// Builds a [`Model`]: nodes, materials, sections, elements; `build` checks them.
 #[derive(Clone, Debug, Default)]
 pub struct ModelBuilder {
-    nodes: Vec<DVec3>,
-    materials: Vec<Material>,
+    parts: Parts<DVec3, RigidBodySpec>,
     sections: Vec<ShellSection>,
     shells: Vec<([usize; 4], usize)>,
     solid_materials: Vec<(String, Hourglass)>,
     hexes: Vec<([usize; 8], usize)>,
-    point_masses: Vec<(usize, f64, f64)>,
     springs: Vec<SpringSpec>,
     links: Vec<LinkSpec>,
-    rigids: Vec<RigidBodySpec>,
     rigid_faces: Vec<(usize, [usize; 4])>,
     mass_scaling: Option<f64>,
     beam_sections: Vec<BeamSection3d>,
     beams: Vec<([usize; 2], usize, DVec3)>,
 }
 
-/// State of a 6-DOF link.
-#[derive(Clone, Debug)]
-struct Link {
-    nodes: [u32; 2],
-    k: DVec3,
-    kr: DVec3,
-    c: DVec3,
-    cr: DVec3,
-    f: DVec3,
-    m: DVec3,
-}
-
 impl ModelBuilder {
-    /// Add an axial spring-damper; returns its index among springs (element id:
-    /// shells + hexes + index).
-    pub fn add_spring(&mut self, s: SpringSpec) -> usize {
-        self.springs.push(s);
-        self.springs.len() - 1
-    }
-    /// Add a 6-DOF point link; returns its index among links (element id: shells +
-    /// hexes + springs + index).
-    pub fn add_link(&mut self, l: LinkSpec) -> usize {
-        self.links.push(l);
-        self.links.len() - 1
-    }
-    /// Mass scaling (off by default): shells and hexes whose stable step is below
-    /// `target_dt` get their density raised by `(target_dt / dt)^2`; the added mass is
-    /// reported by [`Model::added_mass`]. Changes the dynamics: use it for quasi-static
-    /// runs or after measuring its effect.
-    pub fn set_mass_scaling(&mut self, target_dt: Option<f64>) {
-        self.mass_scaling = target_dt;
-    }
-    /// Add a 3D beam section; returns its id.
-    pub fn add_beam_section(&mut self, s: BeamSection3d) -> usize {
-        self.beam_sections.push(s);
-        self.beam_sections.len() - 1
-    }
-    /// Add a 3D beam; `orientation` is any vector in the local e1-e2 plane (not along
-    /// the beam). Returns its index among beams (element id: shells + hexes + springs +
-    /// links + index).
-    pub fn add_beam(&mut self, nodes: [usize; 2], section: usize, orientation: DVec3) -> usize {
-        self.beams.push((nodes, section, orientation));
-        self.beams.len() - 1
-    }
-    /// Add a rigid body; returns its index.
-    pub fn add_rigid_body(&mut self, r: RigidBodySpec) -> usize {
-        self.rigids.push(r);
-        self.rigids.len() - 1
-    }
-    /// Add a contact facet to rigid body `body`: a quad of its nodes (a triangle
-    /// repeats its last node), counter-clockwise seen from outside, so that its normal
-    /// `(x3 - x1) x (x4 - x2)` points out of the body (as hex faces). It is no element:
-    /// [`Model::outer_faces`] lists it after the shells and hex faces, with half
-    /// thickness 0 (a one-sided outer face). Returns its index among rigid facets.
-    pub fn add_rigid_face(&mut self, body: usize, nodes: [usize; 4]) -> usize {
-        self.rigid_faces.push((body, nodes));
-        self.rigid_faces.len() - 1
-    }
-    /// An empty builder.
-    pub fn new() -> Self {
-        Self::default()
-    }
-    /// Add a node; returns its id.
-    pub fn add_node(&mut self, p: DVec3) -> usize {
-        self.nodes.push(p);
-        self.nodes.len() - 1
-    }
-    /// Number of nodes so far.
-    pub fn n_nodes(&self) -> usize {
-        self.nodes.len()
-    }
-    /// Node position.
-    pub fn node(&self, i: usize) -> DVec3 {
-        self.nodes[i]
-    }
-    /// Define a material (names shadow presets).
-    pub fn add_material(&mut self, m: Material) {
-        self.materials.push(m);
-    }
+    builder_methods!(DVec3, RigidBodySpec);
     /// Add a shell section; returns its id.
     pub fn add_shell_section(&mut self, s: ShellSection) -> usize {
-        self.sections.push(s);
-        self.sections.len() - 1
+        push(&mut self.sections, s)
     }
     /// Add a 4-node shell (nodes counter-clockwise about the normal); returns its id.
     pub fn add_shell(&mut self, nodes: [usize; 4], section: usize) -> usize {
-        self.shells.push((nodes, section));
-        self.shells.len() - 1
+        push(&mut self.shells, (nodes, section))
     }
     /// Add a 3-node shell (counter-clockwise); stored as a Belytschko-Tsay quad with
     /// its last node repeated (see [`crate::shell`]); returns its shell id.
@@ -203,324 +124,253 @@ impl ModelBuilder {
     }
     /// Add a solid section (material name, hourglass); returns its id.
     pub fn add_solid_section(&mut self, material: &str, hourglass: Hourglass) -> usize {
-        self.solid_materials.push((material.into(), hourglass));
-        self.solid_materials.len() - 1
+        push(&mut self.solid_materials, (material.into(), hourglass))
     }
     /// Add an 8-node hexahedron (nodes 0-3 bottom counter-clockwise seen from the top,
     /// 4-7 above them); returns its id among hexes.
     pub fn add_hex(&mut self, nodes: [usize; 8], section: usize) -> usize {
-        self.hexes.push((nodes, section));
-        self.hexes.len() - 1
+        push(&mut self.hexes, (nodes, section))
     }
-    /// Add a concentrated mass and rotary inertia at a node.
-    pub fn add_point_mass(&mut self, node: usize, mass: f64, inertia: f64) {
-        self.point_masses.push((node, mass, inertia));
+    /// Add an axial spring-damper; returns its index among springs (element id:
+    /// shells + hexes + index).
+    pub fn add_spring(&mut self, s: SpringSpec) -> usize {
+        push(&mut self.springs, s)
     }
-
-    fn material(&self, name: &str) -> Result<Material, FeError> {
-        if let Some(m) = self.materials.iter().rev().find(|m| m.name == name) {
-            return Ok(m.clone());
-        }
-        Material::preset(name)
+    /// Add a 6-DOF point link; returns its index among links (element id: shells +
+    /// hexes + springs + index).
+    pub fn add_link(&mut self, l: LinkSpec) -> usize {
+        push(&mut self.links, l)
+    }
+    /// Add a 3D beam section; returns its id.
+    pub fn add_beam_section(&mut self, s: BeamSection3d) -> usize {
+        push(&mut self.beam_sections, s)
+    }
+    /// Add a 3D beam; `orientation` is any vector in the local e1-e2 plane (not along
+    /// the beam). Returns its index among beams (element id: shells + hexes + springs +
+    /// links + index).
+    pub fn add_beam(&mut self, nodes: [usize; 2], section: usize, orientation: DVec3) -> usize {
+        push(&mut self.beams, (nodes, section, orientation))
+    }
+    /// Add a contact facet to rigid body `body`: a quad of its nodes (a triangle
+    /// repeats its last node), counter-clockwise seen from outside, so that its normal
+    /// `(x3 - x1) x (x4 - x2)` points out of the body (as hex faces). It is no element:
+    /// [`Model::outer_faces`] lists it after the shells and hex faces, with half
+    /// thickness 0 (a one-sided outer face). Returns its index among rigid facets.
+    pub fn add_rigid_face(&mut self, body: usize, nodes: [usize; 4]) -> usize {
+        push(&mut self.rigid_faces, (body, nodes))
+    }
+    /// Mass scaling (off by default): shells and hexes whose stable step is below
+    /// `target_dt` get their density raised by `(target_dt / dt)^2`; the added mass is
+    /// reported by [`Model::added_mass`]. Changes the dynamics: use it for quasi-static
+    /// runs or after measuring its effect.
+    pub fn set_mass_scaling(&mut self, target_dt: Option<f64>) {
+        self.mass_scaling = target_dt;
     }
 
     /// Check everything and build the model: unknown materials, bad sections,
     /// missing nodes, degenerate/inverted elements and unused nodes are errors.
     pub fn build(self) -> Result<Model, FeError> {
-        let nn = self.nodes.len();
-        let mut materials: Vec<Material> = Vec::new();
-        let mut mat_index = |m: Material| -> usize {
-            if let Some(i) = materials.iter().position(|x| *x == m) {
-                i
-            } else {
-                materials.push(m);
-                materials.len() - 1
-            }
+        let mut materials = Vec::new();
+        let shell_secs = self.shell_sections(&mut materials)?;
+        let hex_consts = self.solid_sections(&mut materials)?;
+        let mut lump = Lumped::new(self.parts.nodes.len());
+        let mut scaling = MassScaling { target: self.mass_scaling, added: 0.0 };
+        let shells = self.lump_shells(shell_secs, &mut lump, &mut scaling)?;
+        let hexes = self.lump_hexes(hex_consts, &mut lump, &mut scaling)?;
+        self.parts.add_point_masses(&mut lump)?;
+        let (rigid, rigid_of) = assembly::rigid_bodies(self.rigid_bodies(), &self.parts.nodes, &mut lump)?;
+        let rigid_faces = assembly::rigid_facets(&self.rigid_faces, &rigid_of, rigid.len(), repeated_nodes)?;
+        let first = shells.nodes.len() + hexes.nodes.len();
+        let springs = self.springs(first)?;
+        let links = self.links(first + springs.nodes.len())?;
+        let beams = self.lump_beams(first + springs.nodes.len() + links.len(), &mut lump)?;
+        let f_load = vec![DVec3::ZERO; self.parts.nodes.len()];
+        let mut model = Model {
+            nodal: lump.into_nodal(self.parts.nodes, rigid, rigid_of)?,
+            f_load,
+            materials,
+            shells,
+            hexes,
+            springs,
+            links,
+            beams,
+            added_mass: scaling.added,
+            mass_scaling: self.mass_scaling,
+            rigid_faces,
         };
-        // shell sections
-        let mut sec_const = Vec::new();
-        let mut sec_mat = Vec::new();
+        model.element_pass()?;
+        Ok(model)
+    }
+
+    /// The constants and the material (index into `materials`) of each shell section
+    /// (errors name its first shell).
+    fn shell_sections(&self, materials: &mut Vec<Material>) -> Result<(Vec<ShellConst>, Vec<usize>), FeError> {
+        let (mut consts, mut mats) = (Vec::new(), Vec::new());
         for (si, s) in self.sections.iter().enumerate() {
             let first = self.shells.iter().position(|e| e.1 == si).unwrap_or(usize::MAX);
-            let m = self.material(&s.material)?;
+            let m = self.parts.material(&s.material)?;
             m.validate()?;
-            if matches!(m.model, crate::material::MaterialModel::ElasticFluid { .. }) {
+            if matches!(m.model, MaterialModel::ElasticFluid { .. }) {
                 return Err(FeError::BadSection {
                     element: first,
                     why: format!("material `{}` is a fluid; shells need a solid", m.name),
                 });
             }
-            if !(s.thickness > 0.0 && s.thickness.is_finite()) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("thickness {} must be > 0", s.thickness),
-                });
-            }
-            if !(1..=MAX_IP).contains(&s.integration_points) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("{} integration points (1..={MAX_IP})", s.integration_points),
-                });
-            }
-            sec_const.push(ShellConst::new(s.thickness, s.integration_points, &m, s.hourglass));
-            sec_mat.push(mat_index(m));
+            assembly::check_positive(first, "thickness", s.thickness)?;
+            assembly::check_points(first, s.integration_points)?;
+            consts.push(ShellConst::new(s.thickness, s.integration_points, &m, s.hourglass));
+            mats.push(assembly::material_index(materials, m));
         }
-        let mut hex_const = Vec::new();
-        for (hi, (name, hg)) in self.solid_materials.iter().enumerate() {
-            let first = self.hexes.iter().position(|e| e.1 == hi).unwrap_or(usize::MAX);
-            let m = self.material(name).map_err(|e| match e {
+        Ok((consts, mats))
+    }
+
+    /// The constants of each solid section; its material joins `materials` (errors
+    /// name its first hex).
+    fn solid_sections(&self, materials: &mut Vec<Material>) -> Result<Vec<HexConst>, FeError> {
+        let mut consts = Vec::new();
+        for (si, (name, hg)) in self.solid_materials.iter().enumerate() {
+            let first = self.hexes.iter().position(|e| e.1 == si).unwrap_or(usize::MAX);
+            let m = self.parts.material(name).map_err(|e| match e {
                 FeError::UnknownMaterial { name, known } => {
                     FeError::UnknownMaterial { name: format!("{name} (hex {first})"), known }
                 }
                 e => e,
             })?;
             m.validate()?;
-            hex_const.push(HexConst::new(&m, *hg));
-            mat_index(m);
+            consts.push(HexConst::new(&m, *hg));
+            assembly::material_index(materials, m);
         }
-        let mut used = vec![false; nn];
-        let mut added_mass = 0.0;
-        let mut shell_dt_scale = Vec::with_capacity(self.shells.len());
-        let mut hex_dt_scale = Vec::with_capacity(self.hexes.len());
-        let mut mass = vec![0.0; nn];
-        let mut inertia = vec![0.0; nn];
-        let ns = self.shells.len();
-        let mut shell_nodes = Vec::with_capacity(ns);
-        let mut shell_sec = Vec::with_capacity(ns);
-        for (e, (nd, s)) in self.shells.iter().enumerate() {
-            if *s >= sec_const.len() {
-                return Err(FeError::BadSection { element: e, why: format!("section {s} does not exist") });
-            }
-            for &n in nd {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: e, node: n, n_nodes: nn });
-                }
-            }
-            let x = [self.nodes[nd[0]], self.nodes[nd[1]], self.nodes[nd[2]], self.nodes[nd[3]]];
-            let g = shell::quad_geom(&x).ok_or_else(|| FeError::BadElement {
-                element: e,
-                why: "shell with zero area, a repeated node, non-convex or bow-tie corners".into(),
-            })?;
-            let sc = &sec_const[*s];
+        Ok(consts)
+    }
+
+    /// The shells with their lumped masses and scaled rotary inertias.
+    fn lump_shells(
+        &self,
+        secs: (Vec<ShellConst>, Vec<usize>),
+        lump: &mut Lumped,
+        scaling: &mut MassScaling,
+    ) -> Result<Shells, FeError> {
+        let mut dt_scale = Vec::with_capacity(self.shells.len());
+        for (e, &(nd, s)) in self.shells.iter().enumerate() {
+            assembly::check_section(e, s, secs.0.len(), "section")?;
+            assembly::check_nodes(e, &nd, self.parts.nodes.len())?;
+            let x = nd.map(|n| self.parts.nodes[n]);
+            let g = checked_shell(e, &nd, &x)?;
             let tri = nd[2] == nd[3];
-            if tri != g.tri || (tri && (nd[0] == nd[1] || nd[1] == nd[2] || nd[0] == nd[2])) {
-                return Err(FeError::BadElement {
-                    element: e,
-                    why: "repeated nodes (a triangle repeats only its last node)".into(),
-                });
-            }
-            let nodes_distinct: &[usize] = if tri { &nd[..3] } else { &nd[..] };
-            let mut mn = sc.rho * sc.t * g.area / nodes_distinct.len() as f64;
-            // mass scaling: raise the element's density so that its step reaches the target
+            let distinct = if tri { &nd[..3] } else { &nd[..] };
+            let sc = &secs.0[s];
             let lmax = (0..4).map(|i| (x[(i + 1) % 4] - x[i]).length()).fold(0.0, f64::max);
             let dte = if tri { 2.0 } else { 1.0 } * g.area / lmax / sc.c_wave;
-            let mut scale = 1.0;
-            if let Some(target) = self.mass_scaling {
-                if dte < target {
-                    scale = (target / dte).powi(2);
-                    added_mass += (scale - 1.0) * mn * nodes_distinct.len() as f64;
-                    mn *= scale;
-                }
-            }
-            shell_dt_scale.push(scale.sqrt());
-            for &n in nodes_distinct {
-                used[n] = true;
-                mass[n] += mn;
+            let (mn, dt_factor) = scaling.scale(sc.rho * sc.t * g.area / distinct.len() as f64, distinct.len(), dte);
+            dt_scale.push(dt_factor);
+            for &n in distinct {
                 // scaled rotary inertia (BL&T 1984 Sec. 5: rotary inertia scaled so that
                 // the translational modes govern the stable step)
-                inertia[n] += mn * (sc.t * sc.t / 12.0 + g.area / 8.0);
+                lump.add(n, mn, mn * (sc.t * sc.t / 12.0 + g.area / 8.0));
             }
-            shell_nodes.push([nd[0] as u32, nd[1] as u32, nd[2] as u32, nd[3] as u32]);
-            shell_sec.push(*s as u16);
         }
-        let nh = self.hexes.len();
-        let mut hex_nodes = Vec::with_capacity(nh);
-        let mut hex_sec = Vec::with_capacity(nh);
-        for (e, (nd, s)) in self.hexes.iter().enumerate() {
-            let id = ns + e;
-            if *s >= hex_const.len() {
-                return Err(FeError::BadSection { element: id, why: format!("solid section {s} does not exist") });
-            }
-            for &n in nd {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: id, node: n, n_nodes: nn });
-                }
-            }
-            let x: [DVec3; 8] = std::array::from_fn(|i| self.nodes[nd[i]]);
+        let (nodes, sec) = assembly::connectivity(&self.shells);
+        Ok(Shells::new(secs, nodes, sec, dt_scale))
+    }
+
+    /// The hexes with their lumped masses (solids carry no rotary inertia).
+    fn lump_hexes(
+        &self,
+        consts: Vec<HexConst>,
+        lump: &mut Lumped,
+        scaling: &mut MassScaling,
+    ) -> Result<Hexes, FeError> {
+        let mut dt_scale = Vec::with_capacity(self.hexes.len());
+        for (e, &(nd, s)) in self.hexes.iter().enumerate() {
+            let id = self.shells.len() + e;
+            assembly::check_section(id, s, consts.len(), "solid section")?;
+            assembly::check_nodes(id, &nd, self.parts.nodes.len())?;
+            let x: [DVec3; 8] = std::array::from_fn(|i| self.parts.nodes[nd[i]]);
             let vol = hex::check_initial(&x).map_err(|why| FeError::BadElement { element: id, why: why.into() })?;
-            let mut mn = hex_const[*s].rho * vol / 8.0;
             let mut amax: f64 = 0.0;
             for fc in hex::FACES {
                 amax = amax.max(0.5 * (x[fc[2]] - x[fc[0]]).cross(x[fc[3]] - x[fc[1]]).length());
             }
-            let dte = vol / amax / hex_const[*s].c_wave;
-            let mut scale = 1.0;
-            if let Some(target) = self.mass_scaling {
-                if dte < target {
-                    scale = (target / dte).powi(2);
-                    added_mass += (scale - 1.0) * mn * 8.0;
-                    mn *= scale;
-                }
-            }
-            hex_dt_scale.push(scale.sqrt());
-            for &n in nd {
-                used[n] = true;
-                mass[n] += mn;
-            }
-            hex_nodes.push(std::array::from_fn(|i| nd[i] as u32));
-            hex_sec.push(*s as u16);
-        }
-        for &(n, m, j) in &self.point_masses {
-            if n >= nn {
-                return Err(FeError::BadNode { node: n, why: "point mass on a node that does not exist".into() });
-            }
-            if !(m >= 0.0 && j >= 0.0) {
-                return Err(FeError::BadNode { node: n, why: "negative point mass or inertia".into() });
-            }
-            mass[n] += m;
-            inertia[n] += j;
-            if m > 0.0 {
-                used[n] = true;
+            let dte = vol / amax / consts[s].c_wave;
+            let (mn, dt_factor) = scaling.scale(consts[s].rho * vol / 8.0, 8, dte);
+            dt_scale.push(dt_factor);
+            for &n in &nd {
+                lump.add(n, mn, 0.0);
             }
         }
-        // rigid bodies
-        let mut rigid_of = vec![NONE; nn];
-        let mut rigid = Vec::new();
-        for (bi, r) in self.rigids.iter().enumerate() {
-            if r.nodes.is_empty() {
-                return Err(FeError::BadNode { node: usize::MAX, why: format!("rigid body {bi} has no nodes") });
-            }
-            for &n in &r.nodes {
-                if n >= nn {
-                    return Err(FeError::BadNode { node: n, why: format!("rigid body {bi}: no such node") });
-                }
-                if rigid_of[n] != NONE {
-                    return Err(FeError::BadNode { node: n, why: format!("in rigid bodies {} and {bi}", rigid_of[n]) });
-                }
-                rigid_of[n] = bi as u32;
-                used[n] = true;
-            }
-            let mtot: f64 = r.mass.unwrap_or_else(|| r.nodes.iter().map(|&n| mass[n]).sum());
-            if !(mtot > 0.0) {
-                return Err(FeError::BadNode { node: r.nodes[0], why: format!("rigid body {bi} has no mass") });
-            }
-            let centre = match r.centre {
-                Some(c) => DVec3::from_array(c),
-                None => {
-                    let ms: f64 = r.nodes.iter().map(|&n| mass[n]).sum();
-                    if ms > 0.0 {
-                        r.nodes.iter().map(|&n| self.nodes[n] * mass[n]).fold(DVec3::ZERO, |a, b| a + b) / ms
-                    } else {
-                        r.nodes.iter().map(|&n| self.nodes[n]).fold(DVec3::ZERO, |a, b| a + b) / r.nodes.len() as f64
-                    }
-                }
-            };
-            let inertia0 = match r.inertia {
-                Some(t) => DMat3::from_cols_array_2d(&t).transpose(),
-                None => {
-                    let mut t = DMat3::ZERO;
-                    for &n in &r.nodes {
-                        let d = self.nodes[n] - centre;
-                        t += (DMat3::IDENTITY * d.length_squared() - DMat3::from_cols(d * d.x, d * d.y, d * d.z))
-                            * mass[n]
-                            + DMat3::IDENTITY * inertia[n];
-                    }
-                    t
-                }
-            };
-            if !(inertia0.determinant() > 0.0) {
-                return Err(FeError::BadNode {
-                    node: r.nodes[0],
-                    why: format!("rigid body {bi}: singular inertia tensor (give `inertia`)"),
-                });
-            }
-            let nodes = r.nodes.iter().map(|&n| n as u32).collect();
-            rigid.push(RigidBody::<Space3>::new(nodes, mtot, centre, inertia0, DMat3::IDENTITY, &self.nodes));
-        }
-        let mut rigid_faces = Vec::with_capacity(self.rigid_faces.len());
-        for &(bi, f) in &self.rigid_faces {
-            integrator::check_rigid_facet(bi, &f, &rigid_of, rigid.len())?;
-            if f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || f[3] == f[0] || (f[3] == f[1] && f[3] != f[2]) {
-                return Err(FeError::BadNode { node: f[0], why: format!("rigid face {f:?}: repeated nodes") });
-            }
-            rigid_faces.push(f.map(|n| n as u32));
-        }
-        // discrete elements
-        let n_el0 = ns + nh;
-        let mut spring_nodes = Vec::new();
-        let mut spring_kc = Vec::new();
-        let mut spring_l0 = Vec::new();
+        let (nodes, sec) = assembly::connectivity(&self.hexes);
+        Ok(Hexes::new(consts, nodes, sec, dt_scale))
+    }
+
+    /// The rigid bodies as given, the inertia tensors in global axes.
+    fn rigid_bodies(&self) -> impl Iterator<Item = BodyGiven<'_, Space3>> {
+        self.parts.rigids.iter().map(|r| {
+            let inertia = r.inertia.map(|t| DMat3::from_cols_array_2d(&t).transpose());
+            (&r.nodes[..], r.mass, r.centre.map(DVec3::from_array), inertia)
+        })
+    }
+
+    /// The spring-dampers; `first` is the element id of the first.
+    fn springs(&self, first: usize) -> Result<Springs, FeError> {
+        let mut out = Springs::default();
         for (i, sp) in self.springs.iter().enumerate() {
-            for &n in &sp.nodes {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: n_el0 + i, node: n, n_nodes: nn });
-                }
-            }
+            let id = first + i;
+            assembly::check_nodes(id, &sp.nodes, self.parts.nodes.len())?;
             if !(sp.stiffness >= 0.0 && sp.damping >= 0.0) || sp.nodes[0] == sp.nodes[1] {
-                return Err(FeError::BadElement {
-                    element: n_el0 + i,
-                    why: "spring needs two nodes, k >= 0, c >= 0".into(),
-                });
+                return Err(FeError::BadElement { element: id, why: "spring needs two nodes, k >= 0, c >= 0".into() });
             }
-            let l0 = (self.nodes[sp.nodes[1]] - self.nodes[sp.nodes[0]]).length();
+            let l0 = (self.parts.nodes[sp.nodes[1]] - self.parts.nodes[sp.nodes[0]]).length();
             if !(l0 > 0.0) {
-                return Err(FeError::BadElement {
-                    element: n_el0 + i,
-                    why: "spring of zero length (use a link)".into(),
-                });
+                return Err(FeError::BadElement { element: id, why: "spring of zero length (use a link)".into() });
             }
-            spring_nodes.push([sp.nodes[0] as u32, sp.nodes[1] as u32]);
-            spring_kc.push([sp.stiffness, sp.damping]);
-            spring_l0.push(l0);
+            out.nodes.push(sp.nodes.map(|n| n as u32));
+            out.kc.push([sp.stiffness, sp.damping]);
+            out.l0.push(l0);
+            out.e.push(0.0);
         }
-        let mut links = Vec::new();
-        for (i, l) in self.links.iter().enumerate() {
-            let id = n_el0 + self.springs.len() + i;
-            for &n in &l.nodes {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: id, node: n, n_nodes: nn });
-                }
-            }
+        Ok(out)
+    }
+
+    /// The 6-DOF links, unloaded; `first` is the element id of the first.
+    fn links(&self, first: usize) -> Result<Vec<Link>, FeError> {
+        let link = |(i, l): (usize, &LinkSpec)| {
+            let id = first + i;
+            assembly::check_nodes(id, &l.nodes, self.parts.nodes.len())?;
             let all = [l.stiffness, l.rotational_stiffness, l.damping, l.rotational_damping];
             if all.iter().flatten().any(|v| !(*v >= 0.0)) || l.nodes[0] == l.nodes[1] {
-                return Err(FeError::BadElement {
-                    element: id,
-                    why: "link needs two nodes and non-negative constants".into(),
-                });
+                let why = "link needs two nodes and non-negative constants".into();
+                return Err(FeError::BadElement { element: id, why });
             }
-            links.push(Link {
-                nodes: [l.nodes[0] as u32, l.nodes[1] as u32],
+            Ok(Link {
+                nodes: l.nodes.map(|n| n as u32),
                 k: DVec3::from_array(l.stiffness),
                 kr: DVec3::from_array(l.rotational_stiffness),
                 c: DVec3::from_array(l.damping),
                 cr: DVec3::from_array(l.rotational_damping),
                 f: DVec3::ZERO,
                 m: DVec3::ZERO,
-            });
-        }
-        let mut beam_const = Vec::new();
+            })
+        };
+        self.links.iter().enumerate().map(link).collect()
+    }
+
+    /// The constants of each 3D beam section (errors name its first beam; `first` is
+    /// the element id of beam 0).
+    fn beam_sections(&self, first: usize) -> Result<Vec<Beam3Const>, FeError> {
+        let mut consts = Vec::new();
         for (si, bs) in self.beam_sections.iter().enumerate() {
-            let first = self
-                .beams
-                .iter()
-                .position(|b| b.1 == si)
-                .map(|i| n_el0 + self.springs.len() + self.links.len() + i)
-                .unwrap_or(usize::MAX);
-            let m = self.material(&bs.material)?;
+            let element = self.beams.iter().position(|b| b.1 == si).map_or(usize::MAX, |i| first + i);
+            let m = self.parts.material(&bs.material)?;
             m.validate()?;
-            if m.model != crate::material::MaterialModel::Elastic {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: format!("3D beams are elastic; material `{}` is not", m.name),
-                });
+            if m.model != MaterialModel::Elastic {
+                let why = format!("3D beams are elastic; material `{}` is not", m.name);
+                return Err(FeError::BadSection { element, why });
             }
             if [bs.area, bs.i2, bs.i3, bs.j, bs.shear_factor].iter().any(|v| !(*v > 0.0)) {
-                return Err(FeError::BadSection {
-                    element: first,
-                    why: "beam area, i2, i3, j and shear_factor must be > 0".into(),
-                });
+                let why = "beam area, i2, i3, j and shear_factor must be > 0".into();
+                return Err(FeError::BadSection { element, why });
             }
-            beam_const.push(Beam3Const {
+            consts.push(Beam3Const {
                 ea: m.young * bs.area,
                 gas: bs.shear_factor * m.shear_modulus() * bs.area,
                 gj: m.shear_modulus() * bs.j,
@@ -531,109 +381,84 @@ impl ModelBuilder {
                 c: m.bar_wave_speed(),
             });
         }
-        let mut beam_nodes = Vec::new();
-        let mut beam_sec = Vec::new();
-        let mut beam_e2 = Vec::new();
-        for (i, (nd, si, o)) in self.beams.iter().enumerate() {
-            let id = n_el0 + self.springs.len() + self.links.len() + i;
-            for &n in nd {
-                if n >= nn {
-                    return Err(FeError::NoSuchNode { element: id, node: n, n_nodes: nn });
-                }
-            }
-            if *si >= beam_const.len() {
-                return Err(FeError::BadSection { element: id, why: format!("beam section {si} does not exist") });
-            }
-            let d = self.nodes[nd[1]] - self.nodes[nd[0]];
+        Ok(consts)
+    }
+
+    /// The 3D beams with their lumped masses and scaled rotary inertias (as the
+    /// Belytschko-Schwer beam, [`crate::beam3d`]); `first` is the element id of the first.
+    fn lump_beams(&self, first: usize, lump: &mut Lumped) -> Result<Beams, FeError> {
+        let mut out = Beams { consts: self.beam_sections(first)?, ..Default::default() };
+        for (i, &(nd, si, o)) in self.beams.iter().enumerate() {
+            let id = first + i;
+            assembly::check_nodes(id, &nd, self.parts.nodes.len())?;
+            assembly::check_section(id, si, out.consts.len(), "beam section")?;
+            let d = self.parts.nodes[nd[1]] - self.parts.nodes[nd[0]];
             let l = d.length();
             if !(l > 0.0) {
                 return Err(FeError::BadElement { element: id, why: "beam of zero length".into() });
             }
             let e1 = d / l;
-            let p = *o - e1 * o.dot(e1);
+            let p = o - e1 * o.dot(e1);
             if !(p.length() > 1e-6 * o.length()) {
                 return Err(FeError::BadElement { element: id, why: "beam orientation vector along the beam".into() });
             }
-            let bc = &beam_const[*si];
-            for &n in nd {
-                used[n] = true;
-                mass[n] += 0.5 * bc.rho_a * l;
-                inertia[n] += 0.5 * l * (bc.rho_i.max(bc.rho_a * l * l / 8.0));
+            let bc = &out.consts[si];
+            let (mn, jn) = (0.5 * bc.rho_a * l, 0.5 * l * (bc.rho_i.max(bc.rho_a * l * l / 8.0)));
+            for &n in &nd {
+                lump.add(n, mn, jn);
             }
-            beam_nodes.push([nd[0] as u32, nd[1] as u32]);
-            beam_sec.push(*si as u16);
-            beam_e2.push(p.normalize());
+            out.nodes.push(nd.map(|n| n as u32));
+            out.sec.push(si as u16);
+            out.e2.push(p.normalize());
+            out.res.push([0.0; 6]);
         }
-        for body in &rigid {
-            integrator::rigid_shares(&body.nodes, body.mass, &mut mass);
-        }
-        if let Some(n) = (0..nn).find(|&n| !used[n] || (rigid_of[n] == NONE && !(mass[n] > 0.0))) {
-            return Err(FeError::UnusedNode { node: n });
-        }
-        // nodes with only solids carry no rotary inertia: fix their rotations
-        let mut fixed = vec![0u8; nn];
-        for n in 0..nn {
-            if inertia[n] == 0.0 {
-                fixed[n] |= dof::ROT;
-                inertia[n] = 1.0;
-            }
-        }
-        let z3 = vec![DVec3::ZERO; nn];
-        let mut model = Model {
-            x0: self.nodes.clone(),
-            x_prev: self.nodes.clone(),
-            x: self.nodes,
-            v: z3.clone(),
-            w: z3.clone(),
-            mass,
-            inertia,
-            f_ext: z3.clone(),
-            m_ext: z3.clone(),
-            f_int: z3.clone(),
-            m_int: z3.clone(),
-            f_load: z3,
-            fixed,
-            pres: vec![0u8; nn],
-            vpres: vec![[0.0; 6]; nn],
-            materials,
-            sec_const,
-            sec_mat,
-            shell_nodes,
-            shell_sec,
-            shell_sig: vec![[0.0; 3]; ns * MAX_IP],
-            shell_ep: vec![0.0; ns * MAX_IP],
-            shell_tau: vec![[0.0; 2]; ns],
-            shell_hg: vec![[0.0; 5]; ns],
-            shell_strain: vec![[0.0; 6]; ns],
-            shell_dg: vec![0.0; ns * MAX_IP],
-            shell_pressure: vec![0.0; ns],
-            hex_const,
-            hex_nodes,
-            hex_sec,
-            hex_sig: vec![[0.0; 6]; nh],
-            hex_hg: vec![[0.0; 12]; nh],
-            beam_res: vec![[0.0; 6]; beam_nodes.len()],
-            beam_const,
-            beam_nodes,
-            beam_sec,
-            beam_e2,
-            shell_dt_scale,
-            hex_dt_scale,
-            added_mass,
-            mass_scaling: self.mass_scaling,
-            spring_nodes,
-            spring_kc,
-            spring_l0,
-            spring_e: vec![0.0; self.springs.len()],
-            links,
-            rigid,
-            rigid_of,
-            rigid_faces,
-            gravity: DVec3::ZERO,
-            clock: Clock::default(),
+        Ok(out)
+    }
+}
+
+/// The geometry of shell e on nodes `nd` at `x`, checked: not degenerate, and a
+/// triangle repeats only its last node.
+fn checked_shell(e: usize, nd: &[usize; 4], x: &[DVec3; 4]) -> Result<QuadGeom, FeError> {
+    let g = shell::quad_geom(x).ok_or_else(|| FeError::BadElement {
+        element: e,
+        why: "shell with zero area, a repeated node, non-convex or bow-tie corners".into(),
+    })?;
+    let tri = nd[2] == nd[3];
+    if tri != g.tri || (tri && (nd[0] == nd[1] || nd[1] == nd[2] || nd[0] == nd[2])) {
+        return Err(FeError::BadElement {
+            element: e,
+            why: "repeated nodes (a triangle repeats only its last node)".into(),
+        });
+    }
+    Ok(g)
+}
+
+/// Why rigid face `f` is degenerate, if it is: a repeated node (other than a
+/// triangle's last).
+fn repeated_nodes(f: &[usize; 4]) -> Option<String> {
+    let repeated = f[0] == f[1] || f[1] == f[2] || f[0] == f[2] || f[3] == f[0] || (f[3] == f[1] && f[3] != f[2]);
+    repeated.then(|| format!("rigid face {f:?}: repeated nodes"))
+}
+
+/// Mass scaling of the elements as they are lumped: an element whose stable step is
+/// below the target gets its density raised so that its step reaches it.
+struct MassScaling {
+    /// The target step (`None`: off).
+    target: Option<f64>,
+    /// Mass added so far.
+    added: f64,
+}
+
+impl MassScaling {
+    /// The nodal mass `mn` of an element of `count` nodes with stable step `dte`, scaled,
+    /// and the factor on its stable step.
+    fn scale(&mut self, mn: f64, count: usize, dte: f64) -> (f64, f64) {
+        let Some(target) = self.target.filter(|&t| dte < t) else {
+            return (mn, 1.0);
         };
-        model.element_pass()?;
-        Ok(model)
+        let scale = (target / dte).powi(2);
+        self.added += (scale - 1.0) * mn * count as f64;
+        (mn * scale, scale.sqrt())
     }
 }
 
@@ -652,156 +477,29 @@ impl ModelBuilder {
 /// v(n+1/2) of the last step; positions are x(n+1).
 #[derive(Clone, Debug)]
 pub struct Model {
-    x0: Vec<DVec3>,
-    x: Vec<DVec3>,
-    x_prev: Vec<DVec3>,
-    v: Vec<DVec3>,
-    w: Vec<DVec3>,
-    mass: Vec<f64>,
-    inertia: Vec<f64>,
-    f_ext: Vec<DVec3>,
-    m_ext: Vec<DVec3>,
-    f_int: Vec<DVec3>,
-    m_int: Vec<DVec3>,
+    nodal: Nodal<Space3>,
+    /// Pressure loads of the last element pass, by node.
     f_load: Vec<DVec3>,
-    fixed: Vec<u8>,
-    pres: Vec<u8>,
-    vpres: Vec<[f64; 6]>,
     materials: Vec<Material>,
-    sec_const: Vec<ShellConst>,
-    sec_mat: Vec<usize>,
-    shell_nodes: Vec<[u32; 4]>,
-    shell_sec: Vec<u16>,
-    shell_sig: Vec<[f64; 3]>,
-    shell_ep: Vec<f64>,
-    shell_tau: Vec<[f64; 2]>,
-    shell_hg: Vec<[f64; 5]>,
-    shell_strain: Vec<[f64; 6]>,
-    shell_dg: Vec<f64>,
-    shell_pressure: Vec<f64>,
-    hex_const: Vec<HexConst>,
-    hex_nodes: Vec<[u32; 8]>,
-    hex_sec: Vec<u16>,
-    hex_sig: Vec<[f64; 6]>,
-    hex_hg: Vec<[f64; 12]>,
-    beam_const: Vec<Beam3Const>,
-    beam_nodes: Vec<[u32; 2]>,
-    beam_sec: Vec<u16>,
-    beam_e2: Vec<DVec3>,
-    beam_res: Vec<[f64; 6]>,
-    shell_dt_scale: Vec<f64>,
-    hex_dt_scale: Vec<f64>,
+    shells: Shells,
+    hexes: Hexes,
+    springs: Springs,
+    links: Vec<Link>,
+    beams: Beams,
     added_mass: f64,
     mass_scaling: Option<f64>,
-    spring_nodes: Vec<[u32; 2]>,
-    spring_kc: Vec<[f64; 2]>,
-    spring_l0: Vec<f64>,
-    spring_e: Vec<f64>,
-    links: Vec<Link>,
-    rigid: Vec<RigidBody<Space3>>,
-    rigid_of: Vec<u32>,
     rigid_faces: Vec<[u32; 4]>,
-    gravity: DVec3,
-    clock: Clock,
-}
-
-#[inline]
-fn bit(mask: u8, d: usize) -> bool {
-    mask & (1 << d) != 0
 }
 
 impl Model {
-    /// Number of nodes.
-    pub fn n_nodes(&self) -> usize {
-        self.x.len()
-    }
+    nodal_methods!(DVec3, DVec3);
     /// Number of shells.
     pub fn n_shells(&self) -> usize {
-        self.shell_nodes.len()
+        self.shells.nodes.len()
     }
     /// Number of hexahedra (their element ids follow the shells').
     pub fn n_hexes(&self) -> usize {
-        self.hex_nodes.len()
-    }
-    /// Current positions x(n).
-    pub fn positions(&self) -> &[DVec3] {
-        &self.x
-    }
-    /// Initial positions.
-    pub fn initial_positions(&self) -> &[DVec3] {
-        &self.x0
-    }
-    /// Translational velocities (half-step values of the last step).
-    pub fn velocities(&self) -> &[DVec3] {
-        &self.v
-    }
-    /// Angular velocities (rad/s, global axes).
-    pub fn angular_velocities(&self) -> &[DVec3] {
-        &self.w
-    }
-    /// Position of node i.
-    pub fn position(&self, i: usize) -> DVec3 {
-        self.x[i]
-    }
-    /// Displacement of node i from its initial position.
-    pub fn displacement(&self, i: usize) -> DVec3 {
-        self.x[i] - self.x0[i]
-    }
-    /// Velocity of node i.
-    pub fn velocity(&self, i: usize) -> DVec3 {
-        self.v[i]
-    }
-    /// Lumped mass of node i (kg).
-    pub fn mass(&self, i: usize) -> f64 {
-        self.mass[i]
-    }
-    /// Lumped masses.
-    pub fn masses(&self) -> &[f64] {
-        &self.mass
-    }
-    /// Lumped (scaled) rotary inertia of node i (kg m^2).
-    pub fn rotary_inertia(&self, i: usize) -> f64 {
-        self.inertia[i]
-    }
-    /// Total mass.
-    pub fn total_mass(&self) -> f64 {
-        self.mass.iter().sum()
-    }
-    /// Simulated time.
-    pub fn time(&self) -> f64 {
-        self.clock.time
-    }
-    /// Steps taken.
-    pub fn steps(&self) -> u64 {
-        self.clock.steps
-    }
-    /// Energies.
-    pub fn energies(&self) -> Energies {
-        self.clock.energy
-    }
-    /// Zero the external nodal forces and moments (call before adding the step's loads).
-    pub fn clear_forces(&mut self) {
-        self.f_ext.iter_mut().for_each(|f| *f = DVec3::ZERO);
-        self.m_ext.iter_mut().for_each(|f| *f = DVec3::ZERO);
-    }
-    /// Add an external force to a node (kept until [`Model::clear_forces`]).
-    #[inline]
-    pub fn add_force(&mut self, node: usize, f: DVec3) {
-        self.f_ext[node] += f;
-    }
-    /// Add an external moment to a node.
-    #[inline]
-    pub fn add_moment(&mut self, node: usize, m: DVec3) {
-        self.m_ext[node] += m;
-    }
-    /// Internal nodal forces of the last element pass.
-    pub fn internal_forces(&self) -> &[DVec3] {
-        &self.f_int
-    }
-    /// Fix DOFs of a node (mask of [`dof`] bits).
-    pub fn fix(&mut self, node: usize, mask: u8) {
-        self.fixed[node] |= mask;
-        self.apply_constraints_now(node);
+        self.hexes.nodes.len()
     }
     /// Symmetry plane through a node, normal to global axis `axis` (0 x, 1 y, 2 z):
     /// fixes the normal translation and the two in-plane rotations.
@@ -813,68 +511,13 @@ impl Model {
         };
         self.fix(node, mask);
     }
-    /// Prescribe the velocity of one DOF (0-2 translation x, y, z; 3-5 rotation).
-    pub fn prescribe_velocity(&mut self, node: usize, d: usize, value: f64) -> Result<(), FeError> {
-        if node >= self.x.len() || d > 5 {
-            return Err(FeError::BadNode { node, why: format!("cannot prescribe DOF {d}") });
-        }
-        self.pres[node] |= 1 << d;
-        self.vpres[node][d] = value;
-        self.apply_constraints_now(node);
-        Ok(())
-    }
-    /// Remove all prescribed velocities of a node.
-    pub fn release_prescribed(&mut self, node: usize) {
-        self.pres[node] = 0;
-    }
-    /// Before the first step, make the stored velocity obey the constraints; later the
-    /// new values take effect in the next velocity update (the stored v(n-1/2) is
-    /// still needed by the stress update).
-    fn apply_constraints_now(&mut self, n: usize) {
-        if self.clock.started {
-            return;
-        }
-        for d in 0..3 {
-            if bit(self.fixed[n], d) {
-                self.v[n][d] = 0.0;
-            }
-            if bit(self.fixed[n], d + 3) {
-                self.w[n][d] = 0.0;
-            }
-            if bit(self.pres[n], d) {
-                self.v[n][d] = self.vpres[n][d];
-            }
-            if bit(self.pres[n], d + 3) {
-                self.w[n][d] = self.vpres[n][d + 3];
-            }
-        }
-    }
-    /// Set the (initial) velocity of a node.
-    pub fn set_velocity(&mut self, node: usize, v: DVec3) {
-        self.v[node] = v;
-        self.apply_constraints_now(node);
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    /// Set the (initial) angular velocity of a node.
-    pub fn set_angular_velocity(&mut self, node: usize, w: DVec3) {
-        self.w[node] = w;
-        self.apply_constraints_now(node);
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    fn kinetic_energy_now(&self) -> f64 {
-        integrator::kinetic(&self.mass, &self.inertia, &self.v, &self.w, &self.rigid_of, &self.rigid)
-    }
     /// Uniform pressure on a shell (positive pushes against its normal `r31 x r42`).
     pub fn set_pressure(&mut self, shell: usize, p: f64) {
-        self.shell_pressure[shell] = p;
+        self.shells.pressure[shell] = p;
     }
     /// Same pressure on all shells.
     pub fn set_pressure_all(&mut self, p: f64) {
-        self.shell_pressure.iter_mut().for_each(|x| *x = p);
+        self.shells.pressure.iter_mut().for_each(|x| *x = p);
     }
     /// Mass added by mass scaling (kg; 0 when off).
     pub fn added_mass(&self) -> f64 {
@@ -886,143 +529,81 @@ impl Model {
     }
     /// Number of 3D beams.
     pub fn n_beams(&self) -> usize {
-        self.beam_nodes.len()
+        self.beams.nodes.len()
     }
     /// Section forces of 3D beam b, local frame: [N, V2, V3, T, M2, M3] (N, N m): what a
     /// load cell modelled as a beam measures.
     pub fn beam_forces(&self, b: usize) -> [f64; 6] {
-        self.beam_res[b]
+        self.beams.res[b]
     }
     /// Nodes of 3D beam b.
     pub fn beam_nodes_of(&self, b: usize) -> [usize; 2] {
-        self.beam_nodes[b].map(|n| n as usize)
+        self.beams.nodes[b].map(|n| n as usize)
     }
     /// Local frame [e1, e2, e3] of 3D beam b at the current configuration.
     pub fn beam_frame(&self, b: usize) -> [DVec3; 3] {
-        let [a, c] = self.beam_nodes[b].map(|n| n as usize);
-        let e1 = (self.x[c] - self.x[a]).normalize();
-        let e2 = self.beam_e2[b];
+        let [a, c] = self.beams.nodes[b].map(|n| n as usize);
+        let e1 = (self.nodal.x[c] - self.nodal.x[a]).normalize();
+        let e2 = self.beams.e2[b];
         [e1, e2, e1.cross(e2)]
-    }
-    /// Number of rigid bodies.
-    pub fn n_rigid_bodies(&self) -> usize {
-        self.rigid.len()
     }
     /// Centre, rotation (body to global), velocity and angular velocity of rigid body b.
     pub fn rigid_body_state(&self, b: usize) -> (DVec3, DMat3, DVec3, DVec3) {
-        let r = &self.rigid[b];
+        let r = &self.nodal.rigid[b];
         (r.centre, r.rot, r.v, r.w)
-    }
-    /// Mass of rigid body b.
-    pub fn rigid_body_mass(&self, b: usize) -> f64 {
-        self.rigid[b].mass
-    }
-    /// Nodes of rigid body b.
-    pub fn rigid_body_nodes(&self, b: usize) -> Vec<usize> {
-        self.rigid[b].nodes.iter().map(|&n| n as usize).collect()
-    }
-    /// Force and moment about the centre on rigid body b in the last step: the sum of
-    /// the external nodal forces and moments (contact, loads) and of the element forces
-    /// of attached elements; gravity and constraint reactions excluded.
-    pub fn rigid_body_force(&self, b: usize) -> (DVec3, DVec3) {
-        self.rigid[b].force
-    }
-    /// Fix DOFs of rigid body b (global axes, [`dof`] mask: translations of the centre, rotations).
-    pub fn fix_rigid_body(&mut self, b: usize, mask: u8) {
-        self.rigid[b].fixed |= mask;
-    }
-    /// Prescribe the velocity of DOF d (0-2 centre velocity, 3-5 angular velocity) of rigid body b.
-    pub fn prescribe_rigid_velocity(&mut self, b: usize, d: usize, value: f64) {
-        self.rigid[b].pres |= 1 << d;
-        self.rigid[b].vpres[d] = value;
-    }
-    /// Initial velocity and angular velocity of rigid body b (sets its nodes too).
-    pub fn set_rigid_velocity(&mut self, b: usize, v: DVec3, w: DVec3) {
-        let r = &mut self.rigid[b];
-        r.v = v;
-        r.w = w;
-        for &n in &r.nodes {
-            let n = n as usize;
-            self.v[n] = v + w.cross(self.x[n] - r.centre);
-            self.w[n] = w;
-        }
-        if !self.clock.started {
-            self.clock.energy.initial_kinetic = self.kinetic_energy_now();
-        }
-    }
-    /// Uniform acceleration of gravity (m/s^2), e.g. (0, 0, -9.81): a body force m g on
-    /// every node, counted in the external work.
-    pub fn set_gravity(&mut self, g: DVec3) {
-        self.gravity = g;
-    }
-    /// Mass-proportional damping coefficient alpha (1/s): force -alpha m v (dynamic relaxation).
-    pub fn set_damping(&mut self, alpha: f64) {
-        self.clock.damping = alpha;
-    }
-    /// A stable step below `floor` makes [`Model::step`] fail with [`FeError::TimeStepBelowFloor`].
-    pub fn set_dt_floor(&mut self, floor: f64) {
-        self.clock.dt_floor = floor;
-    }
-    /// Smallest element stable step of the current configuration (no safety factor).
-    pub fn stable_dt(&self) -> f64 {
-        self.clock.dt_stable
-    }
-    /// Element controlling [`Model::stable_dt`].
-    pub fn stable_dt_element(&self) -> usize {
-        self.clock.dt_element
     }
     /// Nodes of shell e.
     pub fn shell_nodes(&self, e: usize) -> [usize; 4] {
-        self.shell_nodes[e].map(|n| n as usize)
+        self.shells.nodes[e].map(|n| n as usize)
     }
     /// Nodes of hex h (0-based among hexes).
     pub fn hex_nodes(&self, h: usize) -> [usize; 8] {
-        self.hex_nodes[h].map(|n| n as usize)
+        self.hexes.nodes[h].map(|n| n as usize)
     }
     /// Through-thickness points of shell e.
     pub fn shell_integration_points(&self, e: usize) -> usize {
-        self.sec_const[self.shell_sec[e] as usize].nip
+        self.shells.consts[self.shells.sec[e] as usize].nip
     }
     /// Stress [s_xx, s_yy, s_xy] (local frame) at thickness point k of shell e.
     pub fn shell_stress(&self, e: usize, k: usize) -> [f64; 3] {
-        self.shell_sig[e * MAX_IP + k]
+        self.shells.sig[e * MAX_IP + k]
     }
     /// Co-rotational frame [e1, e2, e3] of shell e at the current configuration
     /// (the frame its stresses are stored in); `None` if degenerate.
     pub fn shell_frame(&self, e: usize) -> Option<[DVec3; 3]> {
-        let x = self.shell_nodes(e).map(|n| self.x[n]);
+        let x = self.shell_nodes(e).map(|n| self.nodal.x[n]);
         shell::quad_geom(&x).map(|g| g.e)
     }
     /// Strain [e_xx, e_yy, g_xy] (engineering shear, element frame) at depth z of shell
     /// e: what a strain gauge bonded at z reads (z = +-t/2: the outer and inner
     /// surfaces). Accumulated co-rotational increments (logarithmic-like strain).
     pub fn shell_strain(&self, e: usize, z: f64) -> [f64; 3] {
-        let s = self.shell_strain[e];
+        let s = self.shells.strain[e];
         [s[0] + z * s[3], s[1] + z * s[4], s[2] + z * s[5]]
     }
     /// Thickness of shell e.
     pub fn shell_thickness(&self, e: usize) -> f64 {
-        self.sec_const[self.shell_sec[e] as usize].t
+        self.shells.consts[self.shells.sec[e] as usize].t
     }
     /// Hourglass generalised stresses of shell e.
     pub fn shell_hourglass(&self, e: usize) -> [f64; 5] {
-        self.shell_hg[e]
+        self.shells.hg[e]
     }
     /// Transverse shear stresses [t_xz, t_yz] of shell e.
     pub fn shell_transverse_shear(&self, e: usize) -> [f64; 2] {
-        self.shell_tau[e]
+        self.shells.tau[e]
     }
     /// Equivalent plastic strain at thickness point k of shell e.
     pub fn shell_plastic_strain(&self, e: usize, k: usize) -> f64 {
-        self.shell_ep[e * MAX_IP + k]
+        self.shells.ep[e * MAX_IP + k]
     }
     /// Thickness coordinate (m, from the mid-surface) of point k of shell e.
     pub fn shell_point_z(&self, e: usize, k: usize) -> f64 {
-        self.sec_const[self.shell_sec[e] as usize].z[k]
+        self.shells.consts[self.shells.sec[e] as usize].z[k]
     }
     /// Cauchy stress [xx, yy, zz, xy, yz, zx] of hex h.
     pub fn hex_stress(&self, h: usize) -> [f64; 6] {
-        self.hex_sig[h]
+        self.hexes.sig[h]
     }
     /// Before the first step, set every hex to the hydrostatic pressure rho g (level - z)
     /// at its centre, rho its material's density, gravity g [m/s^2] along -z and a free
@@ -1031,11 +612,11 @@ impl Model {
     /// counted in the energies). The internal forces of that stress are evaluated at
     /// once, since the first step takes them as they stand (zero for an unstressed model).
     pub fn set_hydrostatic_stress(&mut self, level: f64, g: f64) -> Result<(), FeError> {
-        assert!(!self.clock.started, "an initial stress is set before the first step");
+        assert!(!self.nodal.clock.started, "an initial stress is set before the first step");
         for h in 0..self.n_hexes() {
-            let zc = self.hex_nodes[h].iter().map(|&i| self.x[i as usize].z).sum::<f64>() / 8.0;
-            let p = self.hex_const[self.hex_sec[h] as usize].rho * g * (level - zc);
-            self.hex_sig[h] = [-p, -p, -p, 0.0, 0.0, 0.0];
+            let zc = self.hexes.nodes[h].iter().map(|&i| self.nodal.x[i as usize].z).sum::<f64>() / 8.0;
+            let p = self.hexes.consts[self.hexes.sec[h] as usize].rho * g * (level - zc);
+            self.hexes.sig[h] = [-p, -p, -p, 0.0, 0.0, 0.0];
         }
         // dt_prev is 0 before the first step: no strain increment, forces only
         self.element_pass()
@@ -1047,7 +628,7 @@ impl Model {
     /// [`Model::outer_faces_half_thickness`].
     pub fn outer_faces(&self) -> Vec<[usize; 4]> {
         let mut out: Vec<[usize; 4]> = (0..self.n_shells()).map(|e| self.shell_nodes(e)).collect();
-        out.extend(hex::boundary_faces(&self.hex_nodes));
+        out.extend(hex::boundary_faces(&self.hexes.nodes));
         out.extend(self.rigid_faces.iter().map(|f| f.map(|n| n as usize)));
         out
     }
@@ -1063,190 +644,13 @@ impl Model {
         &self.materials
     }
 
-    /// Internal forces of every element at the current configuration; updates the
-    /// element state with the strain increments of the last step (`dt_prev`).
-    fn element_pass(&mut self) -> Result<(), FeError> {
-        let dt = self.clock.dt_prev;
-        self.f_int.iter_mut().for_each(|f| *f = DVec3::ZERO);
-        self.m_int.iter_mut().for_each(|f| *f = DVec3::ZERO);
-        self.f_load.iter_mut().for_each(|f| *f = DVec3::ZERO);
-        let mut de_int = 0.0;
-        let mut de_pl = 0.0;
-        let mut de_hg = 0.0;
-        let mut dt_min = f64::INFINITY;
-        let mut dt_el = 0;
-        for e in 0..self.shell_nodes.len() {
-            let nd = self.shell_nodes[e];
-            let s = self.shell_sec[e] as usize;
-            let x = nd.map(|n| self.x[n as usize]);
-            let v = nd.map(|n| self.v[n as usize]);
-            let w = nd.map(|n| self.w[n as usize]);
-            let sc = &self.sec_const[s];
-            let mat = &self.materials[self.sec_mat[s]];
-            let (sig, ep) =
-                (&mut self.shell_sig[e * MAX_IP..(e + 1) * MAX_IP], &mut self.shell_ep[e * MAX_IP..(e + 1) * MAX_IP]);
-            let st = ShellStateMut {
-                sig,
-                ep,
-                tau: &mut self.shell_tau[e],
-                hg: &mut self.shell_hg[e],
-                strain: &mut self.shell_strain[e],
-                dg: &mut self.shell_dg[e * MAX_IP..(e + 1) * MAX_IP],
-            };
-            let out = shell::bt_shell(&x, &v, &w, dt, sc, mat, st).ok_or(FeError::ElementInverted {
-                element: e,
-                step: self.clock.steps,
-                time: self.clock.time,
-            })?;
-            for i in 0..4 {
-                let n = nd[i] as usize;
-                self.f_int[n] += out.f[i];
-                self.m_int[n] += out.m[i];
-            }
-            let p = self.shell_pressure[e];
-            if p != 0.0 {
-                let f = out.normal * (-p * out.area * 0.25);
-                for i in 0..4 {
-                    self.f_load[nd[i] as usize] += f;
-                }
-            }
-            de_int += out.de_int;
-            de_pl += out.de_pl;
-            de_hg += out.de_hg;
-            let out_dt = out.dt * self.shell_dt_scale[e];
-            if out_dt < dt_min {
-                dt_min = out_dt;
-                dt_el = e;
-            }
-        }
-        let ns = self.shell_nodes.len();
-        for h in 0..self.hex_nodes.len() {
-            let nd = self.hex_nodes[h];
-            let s = self.hex_sec[h] as usize;
-            let x = nd.map(|n| self.x[n as usize]);
-            let v = nd.map(|n| self.v[n as usize]);
-            let hc = &self.hex_const[s];
-            let out = hex::hex8(&x, &v, dt, hc, &mut self.hex_sig[h], &mut self.hex_hg[h])
-                .ok_or(FeError::ElementInverted { element: ns + h, step: self.clock.steps, time: self.clock.time })?;
-            for i in 0..8 {
-                self.f_int[nd[i] as usize] += out.f[i];
-            }
-            de_int += out.de_int;
-            de_hg += out.de_hg;
-            let out_dt = out.dt * self.hex_dt_scale[h];
-            if out_dt < dt_min {
-                dt_min = out_dt;
-                dt_el = ns + h;
-            }
-        }
-        let mut id = ns + self.hex_nodes.len();
-        for e in 0..self.spring_nodes.len() {
-            let [a, b] = self.spring_nodes[e].map(|n| n as usize);
-            let [k, c] = self.spring_kc[e];
-            let (f, l) = discrete::spring_force(self.x[a], self.x[b], self.v[a], self.v[b], self.spring_l0[e], k, c);
-            self.f_int[b] -= f;
-            self.f_int[a] += f;
-            let en = 0.5 * k * (l - self.spring_l0[e]).powi(2);
-            let vr = if l > 0.0 { (self.v[b] - self.v[a]).dot(self.x[b] - self.x[a]) / l } else { 0.0 };
-            de_int += en - self.spring_e[e] + c * vr * vr * dt;
-            self.spring_e[e] = en;
-            let d = discrete::discrete_dt(k, c, self.mass[a], self.mass[b]);
-            if d < dt_min {
-                dt_min = d;
-                dt_el = id;
-            }
-            id += 1;
-        }
-        for l in self.links.iter_mut() {
-            let [a, b] = l.nodes.map(|n| n as usize);
-            let dv = self.v[b] - self.v[a];
-            let dw = self.w[b] - self.w[a];
-            let (fo, mo) = (l.f, l.m);
-            l.f += l.k * dv * dt;
-            l.m += l.kr * dw * dt;
-            let ft = l.f + l.c * dv;
-            let mt = l.m + l.cr * dw;
-            self.f_int[b] += ft;
-            self.f_int[a] -= ft;
-            self.m_int[b] += mt;
-            self.m_int[a] -= mt;
-            de_int += (0.5 * (fo + l.f) + l.c * dv).dot(dv * dt) + (0.5 * (mo + l.m) + l.cr * dw).dot(dw * dt);
-            let kmax = l.k.max_element();
-            let cmax = l.c.max_element();
-            let mut d = discrete::discrete_dt(kmax, cmax, self.mass[a], self.mass[b]);
-            let (ja, jb) = (self.inertia[a], self.inertia[b]);
-            let rot_free = |n: usize| self.fixed[n] & dof::ROT != dof::ROT;
-            if rot_free(a) || rot_free(b) {
-                d = d.min(discrete::discrete_dt(l.kr.max_element(), l.cr.max_element(), ja, jb));
-            }
-            if d < dt_min {
-                dt_min = d;
-                dt_el = id;
-            }
-            id += 1;
-        }
-        for b in 0..self.beam_nodes.len() {
-            let [a, c] = self.beam_nodes[b].map(|n| n as usize);
-            let bc = &self.beam_const[self.beam_sec[b] as usize];
-            let out = beam3d::beam3d(
-                [self.x[a], self.x[c]],
-                [self.v[a], self.v[c]],
-                [self.w[a], self.w[c]],
-                dt,
-                &mut self.beam_e2[b],
-                bc,
-                &mut self.beam_res[b],
-            )
-            .ok_or(FeError::ElementInverted {
-                element: id,
-                step: self.clock.steps,
-                time: self.clock.time,
-            })?;
-            self.f_int[a] += out.f[0];
-            self.f_int[c] += out.f[1];
-            self.m_int[a] += out.m[0];
-            self.m_int[c] += out.m[1];
-            de_int += out.de;
-            if out.dt < dt_min {
-                dt_min = out.dt;
-                dt_el = id;
-            }
-            id += 1;
-        }
-        self.clock.energy.internal += de_int;
-        self.clock.energy.plastic += de_pl;
-        self.clock.energy.hourglass += de_hg;
-        self.clock.dt_stable = dt_min;
-        self.clock.dt_element = dt_el;
-        Ok(())
-    }
-
-    /// One explicit step of size `dt`: internal forces at x(n) (stress updated with the
-    /// velocities of the previous step), then central differences
-    /// `v(n+1/2) = v(n-1/2) + dt a(n)`, `x(n+1) = x(n) + dt v(n+1/2)`
-    /// (Belytschko, Liu & Moran 2000, *Nonlinear Finite Elements*, Box 6.1), with
-    /// fixed and prescribed DOFs applied to v(n+1/2). Mass-proportional damping, when
-    /// set, is applied at the midpoint: `(1 + a dt/2) v+ = (1 - a dt/2) v- + dt F/m`.
-    pub fn step(&mut self, dt: f64) -> Result<(), FeError> {
-        integrator::step(self, dt)
-    }
-
     /// Only the element pass: stress update with the stored velocities over `dt` and
     /// internal forces at the current positions (no time integration). For
     /// benchmarks and for drivers that need the forces without advancing; calling it
     /// between steps counts the increment twice in the stress and energies.
     pub fn update_internal_forces(&mut self, dt: f64) -> Result<(), FeError> {
-        self.clock.dt_prev = dt;
+        self.nodal.clock.dt_prev = dt;
         self.element_pass()
-    }
-
-    /// Run `n` steps of `safety * stable_dt()` with constant external loads.
-    pub fn run_steps(&mut self, n: usize, safety: f64) -> Result<(), FeError> {
-        for _ in 0..n {
-            let dt = safety * self.stable_dt();
-            self.step(dt)?;
-        }
-        Ok(())
     }
 
     /// Element force evaluation for reference solves: (linear) element stiffness
@@ -1254,11 +658,11 @@ impl Model {
     /// current state, at the current geometry. Returns the 24x24 matrix of shell e
     /// (DOF order: node-major, [ux, uy, uz, rx, ry, rz]).
     pub(crate) fn shell_stiffness(&self, e: usize) -> [[f64; 24]; 24] {
-        let nd = self.shell_nodes[e];
-        let s = self.shell_sec[e] as usize;
-        let sc = &self.sec_const[s];
-        let mat = &self.materials[self.sec_mat[s]];
-        let x = nd.map(|n| self.x[n as usize]);
+        let nd = self.shells.nodes[e];
+        let s = self.shells.sec[e] as usize;
+        let sc = &self.shells.consts[s];
+        let mat = &self.materials[self.shells.mats[s]];
+        let x = nd.map(|n| self.nodal.x[n as usize]);
         let mut k = [[0.0; 24]; 24];
         // probe with a tiny rate over a unit step on the fixed current geometry: the
         // response is then exactly linear in the rate (elastic range)
@@ -1303,9 +707,9 @@ impl Model {
     /// 3D beam 12x12 stiffness (node-major [u, theta]) at the current geometry, probed
     /// with tiny rates over a unit step from zero resultants.
     pub(crate) fn beam_stiffness(&self, b: usize) -> [[f64; 12]; 12] {
-        let [a, c] = self.beam_nodes[b].map(|n| n as usize);
-        let bc = &self.beam_const[self.beam_sec[b] as usize];
-        let x = [self.x[a], self.x[c]];
+        let [a, c] = self.beams.nodes[b].map(|n| n as usize);
+        let bc = &self.beams.consts[self.beams.sec[b] as usize];
+        let x = [self.nodal.x[a], self.nodal.x[c]];
         let mut k = [[0.0; 12]; 12];
         let eps = 1e-13;
         for j in 0..12 {
@@ -1318,7 +722,7 @@ impl Model {
                 w[node][d - 3] = eps;
             }
             let xs = [x[0] + v[0] * 0.5, x[1] + v[1] * 0.5];
-            let mut e2 = self.beam_e2[b];
+            let mut e2 = self.beams.e2[b];
             let mut res = [0.0; 6];
             let out = beam3d::beam3d(xs, v, w, 1.0, &mut e2, bc, &mut res).expect("valid beam");
             for i in 0..2 {
@@ -1334,10 +738,10 @@ impl Model {
     /// Springs and links as (node a, node b, 6x6 block K acting on [u, theta] of b - a).
     pub(crate) fn discrete_stiffness(&self) -> Vec<(usize, usize, [[f64; 6]; 6])> {
         let mut out = Vec::new();
-        for e in 0..self.spring_nodes.len() {
-            let [a, b] = self.spring_nodes[e].map(|n| n as usize);
-            let d = (self.x[b] - self.x[a]).normalize();
-            let k = self.spring_kc[e][0];
+        for e in 0..self.springs.nodes.len() {
+            let [a, b] = self.springs.nodes[e].map(|n| n as usize);
+            let d = (self.nodal.x[b] - self.nodal.x[a]).normalize();
+            let k = self.springs.kc[e][0];
             let mut m = [[0.0; 6]; 6];
             for i in 0..3 {
                 for j in 0..3 {
@@ -1360,9 +764,9 @@ impl Model {
 
     /// Hex 24x24 stiffness (translations only), probed like [`Model::shell_stiffness`].
     pub(crate) fn hex_stiffness(&self, h: usize) -> [[f64; 24]; 24] {
-        let nd = self.hex_nodes[h];
-        let hc = &self.hex_const[self.hex_sec[h] as usize];
-        let x = nd.map(|n| self.x[n as usize]);
+        let nd = self.hexes.nodes[h];
+        let hc = &self.hexes.consts[self.hexes.sec[h] as usize];
+        let x = nd.map(|n| self.nodal.x[n as usize]);
         let mut k = [[0.0; 24]; 24];
         // a tiny rate: the geometry change (x + eps/2 at the mid-step) is then below
         // round-off relative to the element size, the response exactly linear
@@ -1387,48 +791,38 @@ impl Model {
         k
     }
 
-    /// Fixed-DOF masks of the nodes.
-    pub(crate) fn fixed_masks(&self) -> &[u8] {
-        &self.fixed
-    }
-    /// Prescribed-DOF masks.
-    pub(crate) fn prescribed_masks(&self) -> &[u8] {
-        &self.pres
-    }
     /// Shell pressures.
     pub(crate) fn pressures(&self) -> &[f64] {
-        &self.shell_pressure
-    }
-    /// External forces currently applied.
-    pub(crate) fn external_forces(&self) -> (&[DVec3], &[DVec3]) {
-        (&self.f_ext, &self.m_ext)
+        &self.shells.pressure
     }
 }
 
 impl Explicit for Model {
-    fn clock(&mut self) -> &mut Clock {
-        &mut self.clock
+    type S = Space3;
+    fn nodal(&mut self) -> &mut Nodal<Space3> {
+        &mut self.nodal
     }
+    /// Internal forces of every element at the current configuration; updates the
+    /// element state with the strain increments of the last step (`dt_prev`).
     fn element_pass(&mut self) -> Result<(), FeError> {
-        Model::element_pass(self)
-    }
-    fn restore_positions(&mut self) {
-        self.x.clone_from(&self.x_prev);
+        let dt = self.nodal.clock.dt_prev;
+        self.nodal.clear_internal();
+        self.f_load.fill(DVec3::ZERO);
+        let mut p = Pass::default();
+        let nodal = &mut self.nodal;
+        self.shells.pass(nodal, &mut self.f_load, &self.materials, dt, &mut p)?;
+        let mut first = self.shells.nodes.len();
+        self.hexes.pass(nodal, dt, first, &mut p)?;
+        first += self.hexes.nodes.len();
+        self.springs.pass(nodal, dt, first, &mut p);
+        first += self.springs.nodes.len();
+        links_pass(&mut self.links, nodal, dt, first, &mut p);
+        self.beams.pass(nodal, dt, first + self.links.len(), &mut p)?;
+        nodal.clock.book(p);
+        Ok(())
     }
     fn advance(&mut self, c: &StepCoef) -> Sums {
-        let mut sums = Sums::default();
-        let mut nd = Nodes::<Space3> { x: &mut self.x, x_prev: &mut self.x_prev, v: &mut self.v, w: &mut self.w };
-        let (f_ext, f_load) = (&self.f_ext, &self.f_load);
-        let ld = Loads::<Space3, _> {
-            ext: |i: usize| f_ext[i] + f_load[i],
-            m_ext: &self.m_ext,
-            f_int: &self.f_int,
-            m_int: &self.m_int,
-            gravity: self.gravity,
-        };
-        integrator::advance_bodies(c, &mut self.rigid, &mut nd, &ld, &mut sums);
-        let cons = (&self.fixed[..], &self.pres[..], &self.vpres[..]);
-        integrator::advance_nodes(c, &mut nd, &ld, &self.mass, &self.inertia, cons, &self.rigid_of, &mut sums);
-        sums
+        let f_load = &self.f_load;
+        self.nodal.advance(c, |f_ext, i| f_ext[i] + f_load[i])
     }
 }
