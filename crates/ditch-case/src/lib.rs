@@ -32,3 +32,8 @@ pub mod structure;
 pub use case::Case;
 pub use error::{BuildError, CaseError, RunError};
 pub use run::{RunOptions, RunOutcome, Snapshot, run_case, run_scene};
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -34,7 +34,10 @@ fn main() {
     }
     let floor: &RigidBody<DVec2> = scene.part(0).expect("part 0 is the floor");
     let weight = rho0 * 9.81 * width * depth;
-    println!("after {} steps: floor force {:.1} N/m (settling about the weight {weight:.1} N/m)", scene.step, -floor.force.y);
+    println!(
+        "after {} steps: floor force {:.1} N/m (settling about the weight {weight:.1} N/m)",
+        scene.step, -floor.force.y
+    );
     let mut row = Row::with_header();
     scene.record(&mut row);
     for ((name, unit), v) in row.header().expect("a header row").iter().zip(row.values()) {

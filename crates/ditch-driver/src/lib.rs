@@ -59,3 +59,8 @@ pub use fe_part::{FePart, FeProbe, Interface};
 pub use part::{Coupling, DT_LIMITS, Limit, Part, PartError, Scratch, StepChoice, Water};
 pub use probe::{FluidTotals, Gauge, Probe, Row, Units};
 pub use scene::{Exchange, Observer, RunError, Scene, SceneError};
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -14,7 +14,7 @@
 //!
 //! `cargo run --release -p ditch-fe --example clamped_plate`
 
-use ditch_fe::{FeError, Material, Structure, dof, mesh::PlateMesh, reference};
+use ditch_fe::{ContactFaces, FeError, Material, dof, mesh::PlateMesh, reference};
 use ditch_math::DVec3;
 
 fn main() -> Result<(), FeError> {

@@ -95,3 +95,8 @@ pub use material::{Hardening, Material, MaterialModel};
 pub use model::{Energies, Model, ModelBuilder, ShellSection, dof};
 pub use shell::Hourglass;
 pub use structure::{ContactFaces, Dynamics, Output, Structure};
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

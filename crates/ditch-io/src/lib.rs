@@ -66,3 +66,8 @@ mod atomic;
 
 pub use error::{Error, Result};
 pub use output::OutputDir;
+
+/// The README's examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;

@@ -234,8 +234,6 @@ impl VibrationCase {
 pub struct VibrationResult {
     /// First frequency from zero crossings of the centre deflection (Hz).
     pub frequency: f64,
-    /// frequency / analytic - 1.
-    pub error: f64,
     /// max |energy balance| / initial energy over the run.
     pub energy_drift: f64,
     /// max hourglass energy / max internal energy.
@@ -286,7 +284,6 @@ pub fn plate_vibration(c: &VibrationCase) -> Result<VibrationResult, FeError> {
     let frequency = 0.5 * k as f64 / (crossings[k] - crossings[0]);
     Ok(VibrationResult {
         frequency,
-        error: frequency / f0 - 1.0,
         energy_drift: drift,
         hourglass_ratio: hg_max / ie_max,
         steps: nsteps,
@@ -847,14 +844,15 @@ mod tests {
     fn simply_supported_plate_first_frequency() {
         let c = VibrationCase { periods: 6.0, ..VibrationCase::default() };
         let r = plate_vibration(&c).unwrap();
+        let error = r.frequency / c.analytic_frequency() - 1.0;
         println!(
             "SS plate 16x16: f1 = {:.3} Hz ({:+.3} %); energy drift {:.2e}, hourglass/internal {:.2e}",
             r.frequency,
-            100.0 * r.error,
+            100.0 * error,
             r.energy_drift,
             r.hourglass_ratio
         );
-        assert!(r.error.abs() < 0.02);
+        assert!(error.abs() < 0.02);
     }
 
     #[test]
