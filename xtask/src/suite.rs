@@ -148,6 +148,22 @@ pub fn col(o: &RunOutcome, name: &str) -> anyhow::Result<Vec<f64>> {
     o.column(name).with_context(|| format!("no history column {name}"))
 }
 
+/// A run's outcome made of history `rows` under `columns` (no unit), for tests of the
+/// measures.
+#[cfg(test)]
+pub fn outcome(columns: &[&str], rows: Vec<Vec<f64>>) -> RunOutcome {
+    RunOutcome {
+        columns: columns.iter().map(|c| (c.to_string(), String::new())).collect(),
+        rows,
+        snapshots: vec![],
+        particles: 0,
+        steps: 0,
+        wall_s: 0.0,
+        error: None,
+        dt_limits: vec![],
+    }
+}
+
 /// Runs the selected cases in [`CASES`] order, each after the cases it needs.
 pub struct Suite<'a> {
     root: &'a Path,

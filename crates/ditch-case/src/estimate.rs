@@ -15,10 +15,12 @@ use crate::case::{Case, KernelChoice};
 use crate::error::BuildError;
 use crate::geometry::Geometry;
 
-/// Particle-steps per second of a whole run on the project's 2-core reference machine
-/// (docs/performance figures, rounded down): 2D and 3D.
-const MIPPS_2D: f64 = 3.0;
-const MIPPS_3D: f64 = 1.0;
+/// Particle-steps per second (millions) of whole runs on the project's 2-core reference
+/// machine, as `cargo xtask validate --quick` measured them (issue 12): 1.3 to 2.0 in 2D
+/// (ditching_2d_6deg 1.33, plate_slam_2d 2.0), 0.38 for floating_box_3d in 3D (smaller
+/// 3D cases run slower). Speed work (issue 16) will raise them.
+const MIPPS_2D: f64 = 1.5;
+const MIPPS_3D: f64 = 0.35;
 
 /// Bytes per particle (fluid state, neighbour list, ghosts): 2D and 3D.
 const BYTES_2D: f64 = 400.0;

@@ -137,16 +137,7 @@ mod tests {
             let t: Vec<f64> = (0..400).map(|k| k as f64 * 1e-3).collect();
             let x: Vec<Vec<f64>> =
                 t.iter().map(|t| vec![*t, a * (1.0 + speed * 0.6 * (t * scale + lead)) - 0.5 * dx]).collect();
-            RunOutcome {
-                columns: vec![("t".into(), "s".into()), ("x_max".into(), "m".into())],
-                rows: x,
-                snapshots: vec![],
-                particles: 0,
-                steps: 0,
-                wall_s: 0.0,
-                error: None,
-                dt_limits: vec![],
-            }
+            crate::suite::outcome(&["t", "x_max"], x)
         };
         let exact = front(&case, &run(1.0, 0.0), &study).unwrap();
         assert!(exact.raw < 1e-3 && exact.speed_error < 1e-3, "{} {}", exact.raw, exact.speed_error);

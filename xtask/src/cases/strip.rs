@@ -127,19 +127,7 @@ pub fn drop(ctx: &mut Ctx) -> anyhow::Result<Output> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn outcome(columns: &[&str], rows: Vec<Vec<f64>>) -> RunOutcome {
-        RunOutcome {
-            columns: columns.iter().map(|c| (c.to_string(), String::new())).collect(),
-            rows,
-            snapshots: vec![],
-            particles: 0,
-            steps: 0,
-            wall_s: 0.0,
-            error: None,
-            dt_limits: vec![],
-        }
-    }
+    use crate::suite::outcome;
 
     /// Momentum the water gains as the strip loses it passes; a water that gains 1 % more
     /// fails, and so does an energy balance off by 5 %.
