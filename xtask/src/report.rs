@@ -192,9 +192,23 @@ pub fn print_table(rows: &[CaseRow], gaps: &[Gap], gate: Gate) -> bool {
     failed
 }
 
+/// A value for the table: four decimals, or four digits in exponent form where those
+/// would hide it (below 1e-3 or from 1e7 up).
+fn number(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e7) { format!("{v:.3e}") } else { format!("{v:.4}") }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn small_values_keep_their_digits_in_the_table() {
+        assert_eq!(number(0.30281), "0.3028");
+        assert_eq!(number(4.3e-8), "4.300e-8");
+        assert_eq!(number(0.0), "0.0000");
+        assert_eq!(number(3769272.4), "3769272.4000");
+    }
 
     fn gap(value: f64) -> Gap {
         Gap { case: "c".into(), metric: "m".into(), value, reason: "r".into() }

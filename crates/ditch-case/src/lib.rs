@@ -7,8 +7,8 @@
 //! - [`build`]: the scene of a case ([`ditch_driver::Scene`]): water from blocks and
 //!   fills, tanks, symmetry planes, bodies, FE parts ([`fe_parts`]), the domain's
 //!   conditions, gauges; faces from the case's geometry ([`geometry`]).
-//! - [`run`]: the run loop and its [`Recorder`](run::Recorder) of histories, frames and
-//!   snapshots, built from what the scene's parts and probes say of themselves.
+//! - [`run`]: the run loop and its recorder of histories, frames and snapshots, built
+//!   from what the scene's parts and probes say of themselves.
 //! - [`estimate`]: what `ditch check` says of a case before it runs (particles, steps,
 //!   time), from the same stable-step code as the run.
 //! - [`fill`]: `ditch fill`, the filler's particles of a case as frames.
