@@ -176,12 +176,12 @@ pub fn print_table(rows: &[CaseRow], gaps: &[Gap], gate: Gate) -> bool {
                 eprintln!("known gap {}/{}: {}", r.case, m.name, g.reason);
             }
             failed |= v == Verdict::Miss;
-            let limit = m.limit.map_or("-".to_string(), |l| format!("{l:.4}"));
+            let limit = m.limit.map_or("-".to_string(), number);
             println!(
-                "{:<24} {:<34} {:>12.4} {:>12} {:>6}  {:<8} {}",
+                "{:<24} {:<34} {:>12} {:>12} {:>6}  {:<8} {}",
                 "",
                 m.name,
-                m.value,
+                number(m.value),
                 limit,
                 v.word(),
                 m.unit,

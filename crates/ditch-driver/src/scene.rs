@@ -149,11 +149,6 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         self.parts.get_mut(k)?.as_any_mut().downcast_mut()
     }
 
-    /// The part called `name`, if there is one.
-    pub fn part_index(&self, name: &str) -> Option<usize> {
-        self.parts.iter().position(|p| p.name() == name)
-    }
-
     /// What part `k`'s contact gave the fluid so far.
     pub fn exchange(&self, k: usize) -> Exchange<V> {
         self.exchange[k]
