@@ -161,6 +161,7 @@ pub fn outcome(columns: &[&str], rows: Vec<Vec<f64>>) -> RunOutcome {
         wall_s: 0.0,
         error: None,
         dt_limits: vec![],
+        warnings: vec![],
     }
 }
 

@@ -64,6 +64,8 @@ pub struct RunOutcome {
     pub error: Option<SceneError>,
     /// Steps whose size each limit set ([`ditch_driver::Scene::dt_limits`]).
     pub dt_limits: Vec<(&'static str, u64)>,
+    /// What the parts say a user should know of the run ([`ditch_driver::Scene::warnings`]).
+    pub warnings: Vec<String>,
 }
 
 impl RunOutcome {
@@ -133,5 +135,6 @@ pub fn run_scene<V: Vector, K: Kernel>(
         wall_s,
         error,
         dt_limits: scene.dt_limits().to_vec(),
+        warnings: scene.warnings(),
     })
 }

@@ -126,7 +126,7 @@ pub enum ModelSpec {
         #[serde(default)]
         hydrostatic: Option<f64>,
     },
-    /// 3D: a Gmsh 4 ASCII mesh (path relative to the case file); quads and triangles
+    /// 3D: a Gmsh 4.1 ASCII mesh (path relative to the case file); quads and triangles
     /// of the named physical groups become shells, hexes become solids.
     Gmsh {
         /// Mesh file.

@@ -10,8 +10,13 @@ use ditch_fe::{CellNodes, FeError, FieldFrame, Structure};
 use ditch_math::Vector;
 use serde::Deserialize;
 
-use crate::part::{Coupling, Limit, Part, PartError, StepChoice};
+use crate::part::{Coupling, Limit, Part, PartError, Scratch, StepChoice};
 use crate::probe::{Row, Units};
+
+/// The share of the internal energy above which a part's hourglass energy is a warning:
+/// the control's work should stay a small fraction of the strain energy, or the element
+/// stiffness is the control's, not the material's (a common guide is 5-10 %).
+pub const HOURGLASS_WARNING: f64 = 0.05;
 
 /// A structure on the scene's clock. Its facets become contact faces (a 3D quad as two
 /// triangles), its nodes are the surface's nodes one to one, and the contact's nodal
@@ -42,6 +47,8 @@ pub struct FePart<V: Vector> {
     /// panics (the case check refuses it with the field named).
     pub subcycle: bool,
     loaded: Vec<u32>,
+    // the structure's last step, for the span of its next kick
+    dt_prev: f64,
     // the tied contact of an `Interface::Tied` part, made by the scene, and the lumped
     // mass of each node for its stable step
     tied: Option<Tied<V>>,
@@ -141,6 +148,7 @@ impl<V: Vector> FePart<V> {
             interface: Interface::Contact,
             subcycle: false,
             loaded,
+            dt_prev: 0.0,
             tied: None,
         };
         part.sync();
@@ -206,39 +214,37 @@ impl<V: Vector> FePart<V> {
     }
 
     /// One scene step `dt` of a subcycled part: `m` structure steps h = dt / m of at most
-    /// its stable step. Before each, the contact is evaluated on `slaves` moved on to
-    /// x + v tau (tau = k h, the fluid's velocities held over the scene step) and the faces
-    /// where the structure is; the structure steps under it, and `force` receives the
-    /// forces on the particles averaged over the scene step, so the impulse the water
-    /// gets is exactly minus the structure's. `pos` and `step_force` are scratch.
+    /// its stable step. Before each, the contact is evaluated on the particles that can
+    /// reach the faces within the scene step ([`FePart::near_particles`]), moved on to
+    /// x + v tau (tau = k h, the fluid's velocities held over the scene step), and the
+    /// faces where the structure is; the structure steps under it. `force` receives the
+    /// forces on the particles weighted by the span each structure step kicks over
+    /// against the span of the fluid's kick `fluid_kick`, so the impulse the water gets
+    /// is exactly minus the structure's.
     pub fn subcycle_step(
         &mut self,
         contact: &mut Contact<V>,
         slaves: Slaves<'_, V>,
-        dt: f64,
+        (dt, fluid_kick): (f64, f64),
         force: &mut [V],
-        pos: &mut Vec<V>,
-        step_force: &mut Vec<V>,
+        s: &mut Scratch<V>,
     ) -> Result<(), FeError> {
         assert!(self.tied.is_none(), "part {}: subcycling needs sliding contact", self.name);
         let m = (dt / self.stable_dt()).ceil().max(1.0);
         let h = dt / m;
-        let n = slaves.pos.len();
-        step_force.resize(n, V::ZERO);
+        self.near_particles(slaves, contact.params.thickness, dt, s);
+        let n = s.ids.len();
+        s.force.resize(n, V::ZERO);
         let mut total = V::ZERO;
         for k in 0..m as u64 {
-            let moved = if k == 0 {
-                slaves
-            } else {
-                let tau = k as f64 * h;
-                pos.clear();
-                pos.extend(slaves.pos.iter().zip(slaves.vel).map(|(&x, &v)| x + v * tau));
-                Slaves { pos, ..slaves }
-            };
-            step_force.fill(V::ZERO);
-            contact.apply(moved, &mut self.surface, step_force);
-            for (f, &fk) in force.iter_mut().zip(step_force.iter()) {
-                *f += fk * (h / dt);
+            let tau = k as f64 * h;
+            s.pos.clear();
+            s.pos.extend(s.ids.iter().map(|&i| slaves.pos[i as usize] + slaves.vel[i as usize] * tau));
+            s.force.fill(V::ZERO);
+            contact.apply(Slaves { pos: &s.pos, vel: &s.vel, mass: &s.mass }, &mut self.surface, &mut s.force);
+            let weight = ditch_math::kick(self.dt_prev, h) / fluid_kick;
+            for (&i, &fk) in s.ids.iter().zip(s.force.iter()) {
+                force[i as usize] += fk * weight;
             }
             self.load();
             total += self.force;
@@ -247,6 +253,35 @@ impl<V: Vector> FePart<V> {
         // `advance` booked each step's impulse; `force` is the scene step's mean
         self.force = total / m;
         Ok(())
+    }
+
+    /// The particles that may come within contact reach of the faces during a scene step
+    /// `dt`, into `s.ids` (indices into `slaves`), `s.vel` and `s.mass`: those within the
+    /// faces' bounding box grown by twice the reach (contact thickness `t` and the largest
+    /// half thickness) and by how far the particle and, at twice its fastest node's speed,
+    /// the structure can move in `dt`. A subcycled part's contact work then grows with the
+    /// water near it, not with the whole particle count.
+    fn near_particles(&self, slaves: Slaves<'_, V>, t: f64, dt: f64, s: &mut Scratch<V>) {
+        let sf = &self.surface;
+        let ht = sf.half_thickness.iter().copied().fold(0.0, f64::max);
+        let v_node = sf.node_vel.iter().map(|v| v.norm2()).fold(0.0, f64::max).sqrt();
+        let grow = 2.0 * (t + ht) + 2.0 * v_node * dt;
+        s.ids.clear();
+        s.vel.clear();
+        s.mass.clear();
+        let Some(&first) = sf.nodes.first() else { return };
+        let (mut lo, mut hi) = (first, first);
+        for &x in &sf.nodes {
+            (lo, hi) = (lo.min_c(x), hi.max_c(x));
+        }
+        for (i, (&x, &v)) in slaves.pos.iter().zip(slaves.vel).enumerate() {
+            let r = grow + v.norm2().sqrt() * dt;
+            if (0..V::DIM).all(|a| x[a] > lo[a] - r && x[a] < hi[a] + r) {
+                s.ids.push(i as u32);
+                s.vel.push(v);
+                s.mass.push(slaves.mass[i]);
+            }
+        }
     }
 
     /// Number of particles tied to the part (0 in sliding contact).
@@ -277,16 +312,19 @@ impl<V: Vector> FePart<V> {
         self.safety * self.structure.stable_dt()
     }
 
-    /// Advance the structure by `dt` and book the contact's work on it, central
-    /// differences: W += F(n) . (v(n-1/2) + v(n+1/2)) / 2 dt (the surface still holds v(n-1/2)).
+    /// Advance the structure by `dt` and book the contact's impulse and work on it over
+    /// the span h of the structure's kick ([`ditch_math::kick`]), central differences:
+    /// I += F(n) h, W += F(n) . (v(n-1/2) + v(n+1/2)) / 2 h (the surface still holds v(n-1/2)).
     pub fn advance(&mut self, dt: f64) -> Result<(), FeError> {
+        let h = ditch_math::kick(self.dt_prev, dt);
         self.structure.step(dt)?;
+        self.dt_prev = dt;
         for &i in &self.loaded {
             let i = i as usize;
             let v = (self.surface.node_vel[i] + self.structure.node_velocity(i)) * 0.5;
-            self.work += self.surface.node_force[i].dot(v) * dt;
+            self.work += self.surface.node_force[i].dot(v) * h;
         }
-        self.impulse += self.force * dt;
+        self.impulse += self.force * h;
         self.sync();
         Ok(())
     }
@@ -316,7 +354,8 @@ impl<V: Vector> Part<V> for FePart<V> {
     fn step(&mut self, dt: f64, c: &mut Coupling<'_, V>) -> Result<(), PartError> {
         if self.subcycle {
             let s = &mut *c.scratch;
-            self.subcycle_step(c.contact, c.water.slaves, dt, c.force, &mut s.pos, &mut s.force)?;
+            let fluid_kick = ditch_math::kick(c.water.dt_prev, dt);
+            self.subcycle_step(c.contact, c.water.slaves, (dt, fluid_kick), c.force, s)?;
         } else {
             self.advance(dt)?;
         }
@@ -366,6 +405,22 @@ impl<V: Vector> Part<V> for FePart<V> {
         }
     }
 
+    /// Hourglass energy above [`HOURGLASS_WARNING`] of the internal energy.
+    fn warnings(&self, out: &mut Vec<String>) {
+        let e = self.structure.energies();
+        if e.internal > 0.0 && e.hourglass > HOURGLASS_WARNING * e.internal {
+            out.push(format!(
+                "part {}: hourglass energy {:.3e} J is {:.1} % of the internal energy {:.3e} J (over {:.0} %): \
+                 the one-point elements deform in zero-energy modes; refine the mesh or stiffen the hourglass control",
+                self.name,
+                e.hourglass,
+                100.0 * e.hourglass / e.internal,
+                e.internal,
+                100.0 * HOURGLASS_WARNING
+            ));
+        }
+    }
+
     /// The structure's fields and the nodal `contact_force`.
     fn frame(&self) -> FieldFrame {
         let mut fr = self.structure.fields();
@@ -379,5 +434,43 @@ impl<V: Vector> Part<V> for FePart<V> {
 
     fn as_any_mut(&mut self) -> &mut dyn Any {
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use ditch_fe::{BeamKind, BeamSection2d, Frame2dBuilder};
+    use ditch_math::DVec2;
+
+    use super::*;
+
+    /// A strip along z = 0 from x = 0 to 1, 10 mm thick, at rest.
+    fn strip() -> FePart<DVec2> {
+        let mut b = Frame2dBuilder::new();
+        let sec = b.add_section(BeamSection2d {
+            thickness: 0.01,
+            width: 1.0,
+            integration_points: 3,
+            material: "steel".into(),
+            kind: BeamKind::PlateStrip,
+        });
+        b.add_line(DVec2::ZERO, DVec2::new(1.0, 0.0), 10, sec);
+        FePart::new("strip", Box::new(b.build().unwrap()))
+    }
+
+    #[test]
+    fn near_particles_are_those_that_can_reach_the_faces_within_the_step() {
+        let part = strip();
+        let (t, dt) = (0.02, 1e-3);
+        // at rest 0.02 + 0.005 from the strip (in reach), 0.2 away moving at it at 200 m/s
+        // (reaches it within dt), 0.2 away at rest, and 0.2 beyond its end
+        let pos = [DVec2::new(0.5, 0.025), DVec2::new(0.5, -0.2), DVec2::new(0.5, 0.2), DVec2::new(1.2, 0.0)];
+        let vel = [DVec2::ZERO, DVec2::new(0.0, 200.0), DVec2::ZERO, DVec2::ZERO];
+        let mass = [1.0, 2.0, 3.0, 4.0];
+        let mut s = Scratch::default();
+        part.near_particles(Slaves { pos: &pos, vel: &vel, mass: &mass }, t, dt, &mut s);
+        assert_eq!(s.ids, [0, 1]);
+        assert_eq!(s.mass, [1.0, 2.0]);
+        assert_eq!(s.vel, [vel[0], vel[1]]);
     }
 }

@@ -55,7 +55,7 @@ mod scene;
 
 pub use body::RigidBody;
 pub use domain::{DomainCondition, Follow};
-pub use fe_part::{FePart, FeProbe, Interface};
+pub use fe_part::{FePart, FeProbe, HOURGLASS_WARNING, Interface};
 pub use part::{Coupling, DT_LIMITS, Limit, Part, PartError, Scratch, StepChoice, Water};
 pub use probe::{FluidTotals, Gauge, Probe, Row, Units};
 pub use scene::{Exchange, Observer, RunError, Scene, SceneError};

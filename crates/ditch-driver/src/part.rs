@@ -65,15 +65,24 @@ pub struct Water<'a, V> {
     pub slaves: Slaves<'a, V>,
     /// Stable particle ids, for ties that must survive a re-sort.
     pub ids: &'a [u32],
+    /// The fluid's last step [s] (0 before the first): at a step `dt` the fluid kicks its
+    /// velocities over [`ditch_math::kick`]`(dt_prev, dt)`.
+    pub dt_prev: f64,
 }
 
 /// Scratch a part may use within a step (kept by the scene, so nothing is allocated
-/// in the time loop).
+/// in the time loop once warm).
 #[derive(Default)]
 pub struct Scratch<V> {
-    /// One vector per particle.
+    /// Particle positions.
     pub pos: Vec<V>,
-    /// One vector per particle.
+    /// Particle velocities.
+    pub vel: Vec<V>,
+    /// Particle masses.
+    pub mass: Vec<f64>,
+    /// Particle ids or indices.
+    pub ids: Vec<u32>,
+    /// Forces on particles.
     pub force: Vec<V>,
 }
 
@@ -137,6 +146,9 @@ pub trait Part<V: Vector>: Any + Send + Sync {
     }
     /// The part's history columns: name, unit and value of each, together.
     fn record(&self, row: &mut Row);
+    /// What a user should know of the part's run so far, one sentence each (for the
+    /// run's summary; none by default).
+    fn warnings(&self, _out: &mut Vec<String>) {}
     /// Mesh and fields for a frame.
     fn frame(&self) -> FieldFrame;
     /// The part as `Any`, to reach its own type ([`crate::Scene::part`]).

@@ -218,7 +218,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         let n = p.n_fluid;
         self.part_force.resize_with(self.parts.len(), Vec::new);
         let slaves = Slaves { pos: &p.pos[..n], vel: &p.vel_n[..n], mass: &p.mass[..n] };
-        let water = Water { slaves, ids: &p.id[..n] };
+        let water = Water { slaves, ids: &p.id[..n], dt_prev: self.fluid.dt_prev() };
         for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
             pf.clear();
             pf.resize(n, V::ZERO);
@@ -234,7 +234,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         let p = &self.fluid.parts;
         let n = p.n_fluid;
         let slaves = Slaves { pos: &p.pos[..n], vel: &p.vel_n[..n], mass: &p.mass[..n] };
-        let water = Water { slaves, ids: &p.id[..n] };
+        let water = Water { slaves, ids: &p.id[..n], dt_prev: self.fluid.dt_prev() };
         self.slave_force.clear();
         self.slave_force.resize(n, V::ZERO);
         for (part, pf) in self.parts.iter_mut().zip(&mut self.part_force) {
@@ -252,17 +252,18 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
     }
 
     /// The fluid's leap-frog step, with what each part's contact gave it: the work by
-    /// central differences over the step, the impulse.
+    /// central differences over the step, the impulse over the span of the kick.
     fn advance_fluid(&mut self, dt: f64) {
         let power = |pf: &[V], vel: &[V]| pf.iter().zip(vel).fold(0.0, |w, (fi, vi)| w + fi.dot(*vi));
         let f = &mut self.fluid;
+        let kick = ditch_math::kick(f.dt_prev(), dt);
         for (ex, pf) in self.exchange.iter_mut().zip(&self.part_force) {
-            ex.work += 0.5 * dt * power(pf, &f.parts.vel);
+            ex.work += 0.5 * kick * power(pf, &f.parts.vel);
         }
         f.advance(dt);
         for (ex, pf) in self.exchange.iter_mut().zip(&self.part_force) {
-            ex.work += 0.5 * dt * power(pf, &f.parts.vel);
-            ex.impulse += pf.iter().fold(V::ZERO, |a, &fi| a + fi) * dt;
+            ex.work += 0.5 * kick * power(pf, &f.parts.vel);
+            ex.impulse += pf.iter().fold(V::ZERO, |a, &fi| a + fi) * kick;
         }
     }
 
@@ -279,6 +280,15 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             obs.after_step(self).map_err(RunError::Observer)?;
         }
         Ok(())
+    }
+
+    /// What the parts say a user should know of the run so far ([`Part::warnings`]).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for part in &self.parts {
+            part.warnings(&mut out);
+        }
+        out
     }
 
     /// Every history column of the scene now: `t`, `dt`, then each part's own columns

@@ -9,18 +9,26 @@ use ditch_math::DVec2;
 use ditch_particles::Particles;
 use ditch_sph::{Fluid, FluidParams, MirrorPlane};
 
-/// A 20 x 10 pool on a mirrored floor and a plate coming down at `v`.
-fn scene(v: f64, c0: f64) -> Scene<DVec2, Wendland> {
+/// A 20 x 10 pool of `dx` = 10 mm at sound speed `c0`, on a mirrored floor under
+/// gravity, or floating free of both.
+fn pool(c0: f64, floor: bool) -> Fluid<DVec2, Wendland, Tait> {
     let dx = 0.01;
     let mut parts = Particles::default();
     for k in 0..200 {
         let x = DVec2::new((k % 20) as f64 + 0.5, (k / 20) as f64 + 0.5) * dx;
         parts.push(x, DVec2::ZERO, 1000.0, 0.1, 1.3 * dx);
     }
-    let planes = vec![MirrorPlane { axis: 1, position: 0.0, side: 1.0 }];
-    let fluid = Fluid::new(parts, Tait::water(c0), FluidParams::default(), DVec2::new(0.0, -9.81), planes);
+    let (planes, g) = match floor {
+        true => (vec![MirrorPlane { axis: 1, position: 0.0, side: 1.0 }], DVec2::new(0.0, -9.81)),
+        false => (vec![], DVec2::ZERO),
+    };
+    Fluid::new(parts, Tait::water(c0), FluidParams::default(), g, planes)
+}
+
+/// The pool on its floor and a plate coming down at `v`.
+fn scene(v: f64, c0: f64) -> Scene<DVec2, Wendland> {
     let plate = [DVec2::new(0.15, 0.1), DVec2::new(0.05, 0.1)];
-    let mut s = Scene::new(fluid, Default::default(), dx);
+    let mut s = Scene::new(pool(c0, true), Default::default(), 0.01);
     s.add_part(Box::new(RigidBody::polyline("plate", &plate, DVec2::new(0.0, -v))));
     s
 }
@@ -156,6 +164,40 @@ fn coupling_is_deterministic_and_exchanges_momentum(subcycle: bool) {
         })
     };
     assert_eq!(run(1), run(2));
+}
+
+/// One leap-frog: with a step that changes every step, the momentum the contact takes
+/// from the water is what the strip gains, each side summed from its own particles and
+/// nodes (no gravity and no floor, the water at rest and unstressed, so only the contact
+/// moves it; a floor takes 1e-11 of it within a few steps, through the kernel's reach).
+#[test]
+fn momentum_through_contact_is_conserved_to_round_off_under_a_varying_step() {
+    for subcycle in [false, true] {
+        let mut s = Scene::new(pool(40.0, false), Default::default(), 0.01);
+        let mut strip = FePart::new("strip", Box::new(al_strip(-2.0)));
+        strip.subcycle = subcycle;
+        s.add_fe_part(strip);
+        let momentum = |s: &Scene<DVec2, Wendland>| {
+            let p = &s.fluid.parts;
+            let fluid = (0..p.n_fluid).fold(DVec2::ZERO, |a, i| a + p.vel[i] * p.mass[i]);
+            (fluid, fe(s, 0).momentum())
+        };
+        let (f0, s0) = momentum(&s);
+        // below the strip's stable step (about 2e-6 s) unless it is subcycled
+        let dt0 = if subcycle { 2e-5 } else { 1e-6 };
+        for k in 0..200 {
+            // between 0.3 and 1.0 of dt0, a different size every step
+            s.dt_max = dt0 * (0.65 + 0.35 * (1.7 * k as f64).sin());
+            s.step().unwrap();
+        }
+        let (f1, s1) = momentum(&s);
+        let (df, ds) = (f1 - f0, s1 - s0);
+        assert!(ds.y > 0.0, "the water pushes the strip up");
+        assert!(s.dt_limits().iter().all(|&(name, k)| name == "dt_max" || k == 0), "{:?}", s.dt_limits());
+        let err = (df + ds).length() / ds.length();
+        println!("subcycle {subcycle}: momentum balance {err:e}");
+        assert!(err < 1e-12, "subcycle {subcycle}: fluid {df:?} against strip {ds:?}: {err:e}");
+    }
 }
 
 /// A structure that goes wrong stops the run with the part's name, the step and the

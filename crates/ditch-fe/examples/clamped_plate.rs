@@ -8,13 +8,13 @@
 //! contact forces.
 //!
 //! Printed: the stable step and the steps run; the centre deflection against the linear
-//! static solution of the same mesh (`reference::static_solve`, sparse Cholesky) and
+//! static solution of the same mesh (`implicit::static_solve`, sparse Cholesky) and
 //! against the thin-plate value 0.0056 P a^2 / D (Timoshenko & Woinowsky-Krieger 1959,
 //! table 35); the energy balance; the contact faces the plate offers.
 //!
 //! `cargo run --release -p ditch-fe --example clamped_plate`
 
-use ditch_fe::{ContactFaces, FeError, Material, dof, mesh::PlateMesh, reference};
+use ditch_fe::{ContactFaces, FeError, Material, dof, implicit, mesh::PlateMesh};
 use ditch_math::DVec3;
 
 fn main() -> Result<(), FeError> {
@@ -40,7 +40,7 @@ fn main() -> Result<(), FeError> {
         steps += 1;
     }
     let w = -m.displacement(centre).z;
-    let w_static = -reference::static_solve(&m)?[centre].0.z;
+    let w_static = -implicit::static_solve(&m)?[centre].0.z;
     let w_plate = 0.0056 * load * a * a / d;
     println!("stable step {:.2e} s, {steps} steps to t = {:.3} s", m.stable_dt(), m.time());
     println!(

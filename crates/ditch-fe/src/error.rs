@@ -85,8 +85,8 @@ pub enum FeError {
         /// What is wrong.
         why: String,
     },
-    /// A reference (implicit) solve failed.
-    #[error("reference solve: {0}")]
+    /// An implicit solve ([`crate::implicit`]) failed.
+    #[error("implicit solve: {0}")]
     Solve(String),
     /// A mesh file that cannot be read.
     #[error("mesh: {0}")]

@@ -1,6 +1,8 @@
-//! Import of Gmsh meshes, format version 4 (4.0/4.1), ASCII: nodes, 3-node
-//! triangles, 4-node quadrangles and 8-node hexahedra, with physical groups as
-//! parts (Gmsh reference manual, Sec. 10.1 "MSH file format").
+//! Import of Gmsh meshes, format version 4.1 ASCII (what Gmsh 4.1 and later write by
+//! default): nodes, 3-node triangles, 4-node quadrangles and 8-node hexahedra, with
+//! physical groups as parts (Gmsh reference manual, Sec. 10.1 "MSH file format").
+//! Version 4.0 orders its entity and block headers differently and is refused, as are
+//! 2.x and binary files: re-export with `gmsh -format msh41`.
 //!
 //! Elements of an entity with no physical group get part 0. Node tags may be sparse;
 //! they are renumbered 0.. in file order. Other element types (points, lines,
@@ -59,7 +61,7 @@ impl<'a> Lines<'a> {
 }
 
 impl GmshMesh {
-    /// Parse the text of a version-4 ASCII `.msh` file.
+    /// Parse the text of a version-4.1 ASCII `.msh` file.
     pub fn parse(text: &str) -> Result<Self, FeError> {
         let mut m = GmshMesh::default();
         let mut l = Lines { it: text.lines().enumerate(), line: 0 };
@@ -75,8 +77,9 @@ impl GmshMesh {
                     let ver: f64 =
                         w.next().and_then(|v| v.parse().ok()).ok_or_else(|| err(l.line, "bad $MeshFormat"))?;
                     let ftype: i32 = w.next().and_then(|v| v.parse().ok()).unwrap_or(-1);
-                    if !(4.0..5.0).contains(&ver) {
-                        return Err(err(l.line, &format!("version {ver}: only MSH 4 is read")));
+                    if ver != 4.1 {
+                        let why = format!("version {ver}: only MSH 4.1 is read (gmsh -format msh41)");
+                        return Err(err(l.line, &why));
                     }
                     if ftype != 0 {
                         return Err(err(l.line, "binary .msh: only ASCII is read"));
@@ -326,7 +329,10 @@ $EndElements
     #[test]
     fn rejects_old_format_and_bad_tags() {
         let old = SQUARE.replace("4.1 0 8", "2.2 0 8");
-        assert!(GmshMesh::parse(&old).unwrap_err().to_string().contains("MSH 4"));
+        assert!(GmshMesh::parse(&old).unwrap_err().to_string().contains("only MSH 4.1"));
+        // 4.0 swaps the block headers' tag and dimension: refused, not misread
+        let v40 = SQUARE.replace("4.1 0 8", "4 0 8");
+        assert!(GmshMesh::parse(&v40).unwrap_err().to_string().contains("version 4: only MSH 4.1"));
         let bad = SQUARE.replace("4 5 6 9 8", "4 5 6 99 8");
         assert!(GmshMesh::parse(&bad).unwrap_err().to_string().contains("unknown node tag 99"));
     }

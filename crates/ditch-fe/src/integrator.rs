@@ -2,14 +2,19 @@
 //! (2D): the step preamble, the velocity update of a node or rigid body with damping and
 //! constraints, rigid bodies and the energy bookkeeping.
 //!
-//! Central differences (Belytschko, Liu & Moran 2000, *Nonlinear Finite Elements*,
-//! Box 6.1) with mass-proportional damping at the midpoint:
-//! `(1 + a dt/2) v(n+1/2) = (1 - a dt/2) v(n-1/2) + dt M^-1 F(n)`,
-//! `x(n+1) = x(n) + dt v(n+1/2)`. Fixed and prescribed DOFs overwrite v(n+1/2); the
-//! force that does so, `M (v - v_free) (1 + a dt/2) / dt`, is the constraint reaction,
-//! counted with the applied forces in the external work. Work and kinetic energy are
-//! taken at the integer time n: `W += dt(n-1/2)/2 F(n-1).v(n-1/2) + dt(n+1/2)/2 F(n).v(n+1/2)`
-//! (each half booked when its velocity is known) and `KE(n) = v(n-1/2).M v(n+1/2) / 2`.
+//! Central differences with a variable step (Belytschko, Liu & Moran 2000, *Nonlinear
+//! Finite Elements*, Box 6.1, eqs. 6.2.2-6.2.4) with mass-proportional damping at the
+//! midpoint: the velocity is kicked over the span between the half steps,
+//! `h = t(n+1/2) - t(n-1/2) = (dt(n-1/2) + dt(n+1/2)) / 2` (half the first step at the
+//! start, where `dt(-1/2) = 0`), `(1 + a h/2) v(n+1/2) = (1 - a h/2) v(n-1/2) + h M^-1 F(n)`,
+//! `x(n+1) = x(n) + dt v(n+1/2)`. It is the SPH fluid's leap-frog rule
+//! ([`ditch_math::kick`]), so a force the contact puts on both sides changes their
+//! momenta by the same amount whatever the step does. Fixed and prescribed DOFs overwrite
+//! v(n+1/2); the force that does so, `M (v - v_free) (1 + a h/2) / h`, is the constraint
+//! reaction, counted with the applied forces in the external work. Work and kinetic energy
+//! are taken at the integer time n: `W += h(n)/2 F(n).(v(n-1/2) + v(n+1/2))` (each half
+//! booked when its velocity is known) and `KE(n) = v(n-1/2).M v(n+1/2) / 2`, so that
+//! without damping and constraints `KE(n+1) - KE(n)` is the work booked between, exactly.
 //!
 //! Rigid bodies (node sets moving as one body) use the same update on the body's
 //! translation and rotation: the body takes the sum of the nodal forces and their
@@ -135,14 +140,22 @@ impl Inertia<DVec3> for Tensor {
 pub(crate) struct StepCoef {
     /// This step.
     pub dt: f64,
-    /// The previous step (0 before the first).
-    dtp: f64,
+    /// The velocity's kick, `(dt_prev + dt) / 2` (see the module docs).
+    h: f64,
     /// Damping coefficient (1/s).
     a: f64,
-    /// `1 - a dt/2`.
+    /// `1 - a h/2`.
     c1: f64,
-    /// `1 / (1 + a dt/2)`.
+    /// `1 / (1 + a h/2)`.
     c2: f64,
+}
+
+impl StepCoef {
+    /// The constants of step `dt` after a step `dt_prev` (0 before the first), damping `a`.
+    fn new(dt: f64, dt_prev: f64, a: f64) -> Self {
+        let h = ditch_math::kick(dt_prev, dt);
+        Self { dt, h, a, c1: 1.0 - 0.5 * a * h, c2: 1.0 / (1.0 + 0.5 * a * h) }
+    }
 }
 
 /// Energy terms of one DOF group in one step (see the module docs).
@@ -167,11 +180,11 @@ impl Sums {
     /// Add a node's or body's translation and rotation terms.
     #[inline]
     fn add(&mut self, c: &StepCoef, t: Terms, r: Terms) {
-        self.w_old += 0.5 * c.dtp * (t.w_old + r.w_old);
-        self.w_new += 0.5 * c.dt * (t.w_new + r.w_new);
+        self.w_old += 0.5 * c.h * (t.w_old + r.w_old);
+        self.w_new += 0.5 * c.h * (t.w_new + r.w_new);
         self.ke += 0.5 * (t.ke + r.ke);
         if c.a != 0.0 {
-            self.damp += c.a * c.dt * (t.damp + r.damp);
+            self.damp += c.a * c.h * (t.damp + r.damp);
         }
     }
 }
@@ -192,11 +205,11 @@ fn update<R: Dof, I: Inertia<R>>(
     pres: u8,
     vpres: &[f64],
 ) -> (R, Terms) {
-    let vf = (vo * c.c1 + m.accel_dt(net, c.dt)) * c.c2;
+    let vf = (vo * c.c1 + m.accel_dt(net, c.h)) * c.c2;
     let mut vn = vf;
     constrain(&mut vn, fixed, pres, vpres);
-    // reaction of the constraints: (vn - vf) m (1 + a dt / 2) / dt
-    let ff = applied + m.force_of(vn - vf, c.dt * c.c2);
+    // reaction of the constraints: (vn - vf) m (1 + a h / 2) / h
+    let ff = applied + m.force_of(vn - vf, c.h * c.c2);
     let damp = if c.a != 0.0 {
         let va = (vo + vn) * 0.5;
         m.product(va, va)
@@ -345,8 +358,7 @@ pub(crate) fn step<M: Explicit>(m: &mut M, dt: f64) -> Result<(), FeError> {
         });
     }
     ck.started = true;
-    let a = ck.damping;
-    let c = StepCoef { dt, dtp: ck.dt_prev, a, c1: 1.0 - 0.5 * a * dt, c2: 1.0 / (1.0 + 0.5 * a * dt) };
+    let c = StepCoef::new(dt, ck.dt_prev, ck.damping);
     let s = m.advance(&c);
     let ck = &mut m.nodal().clock;
     ck.energy.kinetic = s.ke;

@@ -23,10 +23,12 @@
 //! * [`Material`]: linear elastic, J2 plasticity with isotropic hardening
 //!   (linear, piecewise-linear, power law) and plane-stress / uniaxial return maps,
 //!   elastic fluid; presets `al2024_t3`, `al2024_t3_elastic`, `steel`, `water`.
-//! * [`mod@reference`]: assembled linear stiffness with faer's sparse Cholesky (static
-//!   checks) and a dense generalised eigen solve (modal checks) on the same mesh.
+//! * [`implicit`]: the implicit twin of a model, with faer: the linear stiffness
+//!   assembled from the same element kernels, a sparse Cholesky (static) and a dense
+//!   generalised eigen solve (modal). It checks that an explicit run converged to its
+//!   own mesh's answer, not that the element is right: that takes theory.
 //! * [`mesh`]: structured plate and box generators, rigid boxes (3D) and rectangles
-//!   (2D) with contact facets; [`gmsh`]: Gmsh 4 ASCII import.
+//!   (2D) with contact facets; [`gmsh`]: Gmsh 4.1 ASCII import.
 //!
 //! Not for: implicit nonlinear analysis, composites, contact search (ditch-contact),
 //! output files (ditch-io).
@@ -77,12 +79,12 @@ pub mod fields;
 pub mod frame2d;
 pub mod gmsh;
 pub mod hex;
+pub mod implicit;
 mod integrator;
 pub mod material;
 pub mod mesh;
 pub mod model;
 mod nodal;
-pub mod reference;
 pub mod shell;
 pub mod structure;
 

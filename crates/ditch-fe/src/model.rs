@@ -237,6 +237,11 @@ impl ModelBuilder {
                 e => e,
             })?;
             m.validate()?;
+            if first != usize::MAX && matches!(m.model, MaterialModel::J2 { .. }) {
+                // the one-point hex integrates elastic and elastic-fluid stresses only
+                let why = format!("material `{name}` is J2; a hex takes an elastic or elastic-fluid material");
+                return Err(FeError::BadSection { element: self.shells.len() + first, why });
+            }
             consts.push(HexConst::new(&m, *hg));
             assembly::material_index(materials, m);
         }
@@ -653,7 +658,7 @@ impl Model {
         self.element_pass()
     }
 
-    /// Element force evaluation for reference solves: (linear) element stiffness
+    /// Element force evaluation for the implicit solves: (linear) element stiffness
     /// columns by probing the kernel with unit velocities over a unit step from the
     /// current state, at the current geometry. Returns the 24x24 matrix of shell e
     /// (DOF order: node-major, [ux, uy, uz, rx, ry, rz]).

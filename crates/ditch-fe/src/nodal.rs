@@ -398,7 +398,7 @@ macro_rules! nodal_methods {
         pub fn set_rigid_velocity(&mut self, b: usize, v: $V, w: $W) {
             self.nodal.set_rigid_velocity(b, v, w)
         }
-        /// The fixed or prescribed DOFs of each node (reference solves).
+        /// The fixed or prescribed DOFs of each node (implicit solves).
         pub(crate) fn constrained_masks(&self) -> Vec<u8> {
             self.nodal.fixed.iter().zip(&self.nodal.pres).map(|(a, b)| a | b).collect()
         }

@@ -38,12 +38,13 @@ fn free_rigid_rectangle_falls_at_g_2d() {
         f.step(dt).unwrap();
     }
     let t = f.time();
-    // leap-frog from rest: x = x0 + g (t^2 + dt t) / 2, v(n+1/2) = g t
-    let want = c0 + DVec2::new(0.0, G) * (0.5 * t * t + 0.5 * dt * t);
+    // leap-frog from rest with its half kick at the start: exactly x = x0 + g t^2 / 2,
+    // and v(n+1/2) = g (t - dt/2), the velocity at the half step
+    let want = c0 + DVec2::new(0.0, G) * (0.5 * t * t);
     let (c, v) = (f.rigid_body_centre(0), f.rigid_body_velocity(0));
     println!("2D rigid free fall: centre error {:e} m, velocity {v:?}", (c - want).length());
     assert!((c - want).length() < 1e-12);
-    assert!((v - DVec2::new(0.0, G * t)).length() < 1e-12);
+    assert!((v - DVec2::new(0.0, G * (t - 0.5 * dt))).length() < 1e-12);
     assert!(ids.iter().all(|&i| (f.velocity(i) - v).length() < 1e-9));
     assert!(f.rigid_body_angle(0).abs() < 1e-15 && f.rigid_body_angular_velocity(0) == 0.0);
     let e = f.energies();
@@ -69,8 +70,8 @@ fn moment_gives_angular_acceleration_2d() {
     let (fr, mr) = f.rigid_body_force(0);
     println!("2D couple: M = {m} N m, body force {fr:?}, moment {mr}, w {}", f.rigid_body_angular_velocity(0));
     assert!(fr.length() < 1e-15 && (mr - m).abs() < 1e-14);
-    assert!((f.rigid_body_angular_velocity(0) - m / j * dt).abs() < 1e-14);
-    // keep the couple turning with the body (a torque M): w = M t / I, angle = M (t^2 + dt t) / (2 I)
+    assert!((f.rigid_body_angular_velocity(0) - m / j * 0.5 * dt).abs() < 1e-14);
+    // keep the couple turning with the body (a torque M): w = M (t - dt/2) / I, angle = M t^2 / (2 I)
     for _ in 1..2000 {
         f.clear_forces();
         let ra = f.position(a) - f.rigid_body_centre(0);
@@ -82,9 +83,10 @@ fn moment_gives_angular_acceleration_2d() {
     let t = f.time();
     let alpha = m / j;
     let (w, th) = (f.rigid_body_angular_velocity(0), f.rigid_body_angle(0));
-    println!("2D torque: w {w} vs {}, angle {th} vs {}", alpha * t, 0.5 * alpha * (t * t + dt * t));
-    assert!((w / (alpha * t) - 1.0).abs() < 1e-9);
-    assert!((th / (0.5 * alpha * (t * t + dt * t)) - 1.0).abs() < 1e-9);
+    let (w_want, th_want) = (alpha * (t - 0.5 * dt), 0.5 * alpha * t * t);
+    println!("2D torque: w {w} vs {w_want}, angle {th} vs {th_want}");
+    assert!((w / w_want - 1.0).abs() < 1e-9);
+    assert!((th / th_want - 1.0).abs() < 1e-9);
     assert!((f.rigid_body_centre(0) - c).length() < 1e-12);
     // the shape is kept
     let d = (f.position(a) - f.position(b)).length();
@@ -205,9 +207,9 @@ fn free_rigid_box_falls_at_g_3d() {
     }
     let t = m.time();
     let (c, _, v, w) = m.rigid_body_state(0);
-    let want = c0 + DVec3::new(0.0, 0.0, G) * (0.5 * t * t + 0.5 * dt * t);
+    let want = c0 + DVec3::new(0.0, 0.0, G) * (0.5 * t * t);
     println!("3D rigid box free fall: centre error {:e} m", (c - want).length());
-    assert!((c - want).length() < 1e-12 && (v - DVec3::new(0.0, 0.0, G * t)).length() < 1e-12);
+    assert!((c - want).length() < 1e-12 && (v - DVec3::new(0.0, 0.0, G * (t - 0.5 * dt))).length() < 1e-12);
     assert_eq!(w, DVec3::ZERO);
     let e = m.energies();
     assert!(e.balance().abs() < 1e-9 * e.external_work, "{e:?}");
@@ -229,10 +231,10 @@ fn moment_gives_angular_acceleration_3d() {
     m.step(dt).unwrap();
     let (_, _, v, w) = m.rigid_body_state(0);
     let (fr, mr) = m.rigid_body_force(0);
-    println!("3D couple: M_z = {mz}, w = {w:?} vs {}", mz / izz * dt);
+    println!("3D couple: M_z = {mz}, w = {w:?} vs {}", mz / izz * 0.5 * dt);
     assert!(fr.length() < 1e-15 && (mr - DVec3::new(0.0, 0.0, mz)).length() < 1e-14);
     assert!(v.length() < 1e-15);
-    assert!((w - DVec3::new(0.0, 0.0, mz / izz * dt)).length() < 1e-14);
+    assert!((w - DVec3::new(0.0, 0.0, mz / izz * 0.5 * dt)).length() < 1e-14);
     for _ in 1..100 {
         m.step(dt).unwrap();
     }

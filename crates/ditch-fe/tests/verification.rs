@@ -4,7 +4,7 @@
 use ditch_fe::mesh::{BoxMesh, PlateMesh};
 use ditch_fe::{
     BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hardening, Hourglass, Material, Model, ModelBuilder,
-    ShellSection, dof, dof2, reference,
+    ShellSection, dof, dof2, implicit,
 };
 use ditch_math::{DMat3, DVec2, DVec3};
 
@@ -107,7 +107,7 @@ fn membrane_patch_test_static_reference() {
             m.add_force(n, tr * (0.5 * len * t));
         }
     }
-    let u = reference::static_solve(&m).unwrap();
+    let u = implicit::static_solve(&m).unwrap();
     let mat = plate_material();
     let (e, nu, g) = (mat.young, mat.poisson, mat.shear_modulus());
     let exx = (sx - nu * sy) / e;
@@ -294,6 +294,18 @@ fn box_model(material: Material, perturb: bool) -> (Model, BoxMesh) {
 }
 
 #[test]
+fn a_j2_material_on_a_hex_is_refused_naming_the_hex() {
+    let bm = BoxMesh { nx: 1, ny: 1, nz: 1, size: [0.1; 3], origin: [0.0; 3] };
+    let mut b = ModelBuilder::new();
+    b.add_material(Material::j2("alu", 2780.0, 73e9, 0.33, Hardening::Linear { yield_stress: 300e6, modulus: 1e9 }));
+    let s = b.add_solid_section("alu", Hourglass::Stiffness(0.05));
+    bm.add_placed(&mut b, s, |_, p| p).unwrap();
+    let e = b.build().unwrap_err();
+    assert!(matches!(e, FeError::BadSection { element: 0, .. }), "{e}");
+    assert!(e.to_string().contains("`alu` is J2"), "{e}");
+}
+
+#[test]
 fn hex_patch_test_explicit() {
     let (mut m, bm) = box_model(Material::elastic("solid", 7850.0, 210e9, 0.3), true);
     let l = DMat3::from_cols(DVec3::new(1.0, 0.2, -0.1), DVec3::new(0.2, -0.5, 0.3), DVec3::new(-0.1, 0.3, 0.7));
@@ -360,7 +372,7 @@ fn hex_static_reference_uniaxial() {
             m.add_force(bm.node(i, j, 2), DVec3::new(0.0, 0.0, p * 0.2 * 0.3 * w[i] * w[j]));
         }
     }
-    let u = reference::static_solve(&m).unwrap();
+    let u = implicit::static_solve(&m).unwrap();
     let top = u[bm.node(2, 2, 2)].0;
     let ez = p / mat.young;
     let err = ((top.z - ez * 0.25) / (ez * 0.25)).abs().max(((top.x + mat.poisson * ez * 0.2) / (ez * 0.2)).abs());
@@ -490,9 +502,9 @@ fn rigid_body_free_fall_and_torque_free_spin() {
     }
     let (c, r, v, w) = m.rigid_body_state(0);
     let t = m.time();
-    // centre: x = c0 + v0 t + g t^2 / 2 (the leap-frog puts v at half steps: exact for constant g
-    // up to the half-step start v(-1/2) = v0)
-    let want = c0 + DVec3::new(1.0, 0.0, 0.0) * t + g * (0.5 * t * t + 0.5 * dt * t);
+    // centre: x = c0 + v0 t + g t^2 / 2, exact for constant g (the leap-frog puts v at
+    // half steps and starts with half a kick)
+    let want = c0 + DVec3::new(1.0, 0.0, 0.0) * t + g * (0.5 * t * t);
     let ig = r * i0 * r.transpose();
     let h = ig * w;
     let ke_rot = 0.5 * w.dot(ig * w);
@@ -589,7 +601,7 @@ fn tri_clamped(nel: usize) -> f64 {
         m.fix(n, dof::ALL);
     }
     m.set_pressure_all(50.0);
-    let u = reference::static_solve(&m).unwrap();
+    let u = implicit::static_solve(&m).unwrap();
     let d = 70e9 * 1e-6 / (12.0 * 0.91);
     u[mesh.node(nel / 2, nel / 2)].0.z.abs() * d / 50.0
 }
@@ -674,7 +686,7 @@ fn beam3d_cantilever_bending_torsion_and_rigid_rotation() {
     // the faer static solve of the same mesh (beam stiffness probed from the kernel)
     let (mut ms, ids) = build();
     ms.add_force(ids[n], DVec3::new(0.0, 0.0, -1.0));
-    let u = reference::static_solve(&ms).unwrap();
+    let u = implicit::static_solve(&ms).unwrap();
     let wref = u[ids[n]].0.z.abs() / (1.0 * l.powi(3) / (3.0 * e * sec.i2));
     println!("3D beam: faer static w_z / theory {wref:.5}");
     assert!((wref / wz - 1.0).abs() < 1e-3);

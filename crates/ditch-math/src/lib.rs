@@ -25,6 +25,22 @@ pub use geometry::{Aabb, Face, Segment, Triangle};
 pub use glam::{DMat2, DMat3, DVec2, DVec3};
 pub use vector::{Matrix, Vector};
 
+/// The span a leap-frog kicks a velocity over at a step `dt` after a step `dt_prev`:
+/// from the previous half step to the next, `t(n+1/2) - t(n-1/2) = (dt_prev + dt) / 2`
+/// (Belytschko, Liu & Moran 2000, *Nonlinear Finite Elements*, Box 6.1; half the first
+/// step at the start, where `dt_prev = 0`). The SPH fluid and the FE structures both kick
+/// with it, so a contact force changes their momenta by equal and opposite amounts
+/// however the step varies.
+///
+/// ```
+/// assert_eq!(ditch_math::kick(0.0, 2e-5), 1e-5);
+/// assert_eq!(ditch_math::kick(1e-5, 3e-5), 2e-5);
+/// ```
+#[inline]
+pub fn kick(dt_prev: f64, dt: f64) -> f64 {
+    0.5 * (dt_prev + dt)
+}
+
 /// The README's examples, compiled and run as doc-tests.
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]

@@ -334,11 +334,17 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
         if self.params.cavitation { self.eos.density(self.eos.pressure(0.0)) } else { f64::NEG_INFINITY }
     }
 
+    /// The last step [s] (0 before the first): [`Fluid::advance`] with step `dt` kicks
+    /// the velocities over [`ditch_math::kick`]`(dt_prev, dt)`.
+    pub fn dt_prev(&self) -> f64 {
+        self.dt_prev
+    }
+
     /// Leap-frog update with step `dt`: v(n+1/2) = v(n-1/2) + (dt_prev + dt)/2 a(n),
     /// x(n+1) = x(n) + dt v(n+1/2), and the density likewise.
     pub fn advance(&mut self, dt: f64) {
         let rho_cut = self.rho_cut();
-        let kick = 0.5 * (self.dt_prev + dt);
+        let kick = ditch_math::kick(self.dt_prev, dt);
         let n = self.parts.n_fluid;
         let p = &mut self.parts;
         let (acc, drho) = (&p.acc[..n], &p.drho[..n]);

@@ -173,6 +173,9 @@ fn run(path: &Path, out: &Path, threads: Option<usize>, force: bool) -> Result<(
     for p in &plots {
         eprintln!("  plot       {}", p.display());
     }
+    for w in &outcome.warnings {
+        eprintln!("  warning    {w}");
+    }
     match outcome.error {
         Some(e) => Err(format!("run stopped: {e} (frames written so far are kept)")),
         None => Ok(()),

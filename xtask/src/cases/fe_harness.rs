@@ -6,7 +6,7 @@
 //! damping `alpha = 2 omega_1` (critical for the first mode, Underwood 1983,
 //! "Dynamic relaxation", in *Computational Methods for Transient Analysis*, Ch. 5),
 //! and compared with the analytic value and with the faer implicit solve of the
-//! same mesh ([`ditch_fe::reference`]).
+//! same mesh ([`ditch_fe::implicit`]).
 
 use std::f64::consts::PI;
 
@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 use ditch_fe::mesh::PlateMesh;
 use ditch_fe::{
     BeamKind, BeamSection2d, FeError, Frame2dBuilder, Hardening, Hourglass, Material, Model, ModelBuilder,
-    ShellSection, dof, dof2, reference,
+    ShellSection, dof, dof2, implicit,
 };
 
 /// The first natural frequency factor omega_1 a^2 / sqrt(D / (rho h)) of a clamped
@@ -173,7 +173,7 @@ pub fn plate_static(c: &PlateCase) -> Result<PlateResult, FeError> {
     let coeff = m.displacement(centre).z.abs() * scale;
     let (mut m0, _) = plate_model(c.n, c.side, c.thickness, &mat, c.integration_points, c.hourglass, c.support)?;
     m0.set_pressure_all(c.pressure);
-    let u = reference::static_solve(&m0)?;
+    let u = implicit::static_solve(&m0)?;
     let reference_coeff = u[centre].0.z.abs() * scale;
     Ok(PlateResult { coeff, reference_coeff, steps, elements: m.n_shells() })
 }
@@ -296,7 +296,7 @@ pub fn plate_vibration(c: &VibrationCase) -> Result<VibrationResult, FeError> {
 pub fn plate_modal(c: &VibrationCase) -> Result<f64, FeError> {
     let mat = Material::elastic("plate", c.density, c.young, c.poisson);
     let (m, _) = plate_model(c.n, c.side, c.thickness, &mat, c.integration_points, c.hourglass, PlateSupport::Simple)?;
-    Ok(reference::natural_frequencies(&m, 1)?[0])
+    Ok(implicit::natural_frequencies(&m, 1)?[0])
 }
 
 /// Cantilever with a tip load, static by dynamic relaxation.
@@ -388,7 +388,7 @@ pub fn cantilever_2d(c: &CantileverCase) -> Result<CantileverResult, FeError> {
     let w1 = CANTILEVER_LAMBDA / (c.length * c.length) * (e_eff * i / (c.density * area)).sqrt();
     f.set_damping(2.0 * w1);
     f.add_force(tip, DVec2::new(0.0, -c.load));
-    let u_ref = reference::static_solve_2d(&f)?[tip].0.y;
+    let u_ref = implicit::static_solve_2d(&f)?[tip].0.y;
     let dt = 0.9 * f.stable_dt();
     let (steps, _) = relax(c.max_steps, (8.0 * PI / w1 / dt) as usize, |_| {
         f.step(dt)?;
@@ -453,7 +453,7 @@ pub fn cantilever_shell(c: &CantileverCase) -> Result<CantileverResult, FeError>
     let area = c.shell_width * c.thickness;
     let w1 = CANTILEVER_LAMBDA / (c.length * c.length) * (c.young * i / (c.density * area)).sqrt();
     m.set_damping(2.0 * w1);
-    let u_ref = reference::static_solve(&m)?;
+    let u_ref = implicit::static_solve(&m)?;
     let w_ref: f64 = tips.iter().map(|&n| u_ref[n].0.z).sum::<f64>() / 3.0;
     let dt = 0.9 * m.stable_dt();
     let (steps, _) = relax(c.max_steps, (8.0 * PI / w1 / dt) as usize, |_| {
@@ -529,7 +529,7 @@ pub fn first_yield_linear(c: &FirstYieldCase) -> Result<(f64, usize), FeError> {
     let (mut m, _) = plate_model(c.n, a, h, &mat, 3, Hourglass::Stiffness(0.05), PlateSupport::Clamped)?;
     let q = 1.0;
     m.set_pressure_all(q);
-    let u = reference::static_solve(&m)?;
+    let u = implicit::static_solve(&m)?;
     for i in 0..m.n_nodes() {
         m.set_velocity(i, u[i].0);
         m.set_angular_velocity(i, u[i].1);
@@ -941,7 +941,7 @@ mod tests {
             m.fix_symmetry(mesh.node(i, 8), 1); // y = a/2
         }
         m.set_pressure_all(50.0);
-        let u = reference::static_solve(&m).unwrap();
+        let u = implicit::static_solve(&m).unwrap();
         let d = 70e9 * 1e-6 / (12.0 * 0.91);
         let coeff = u[mesh.node(8, 8)].0.z.abs() * d / 50.0;
         println!("quarter plate with symmetry planes: {coeff:.7}, full plate {:.7}", full.reference_coeff);

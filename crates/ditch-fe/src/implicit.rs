@@ -1,8 +1,13 @@
-//! Implicit reference solutions on the same mesh, with faer: the assembled linear
+//! The implicit twin of a model on the same mesh, with faer: the assembled linear
 //! stiffness (element matrices probed from the explicit kernels at the current
 //! geometry, so the same element formulation and hourglass stiffness), a sparse
-//! Cholesky for static checks, and a dense generalised eigen solve
-//! `K phi = omega^2 M phi` with the lumped mass for modal checks.
+//! Cholesky for static solves, and a dense generalised eigen solve
+//! `K phi = omega^2 M phi` with the lumped mass for modal ones.
+//!
+//! Because the stiffness comes from the explicit kernels, agreement verifies that an
+//! explicit run (dynamic relaxation, free vibration) converged to its mesh's linear
+//! answer, not that the element is right: an element error is in both. Validation
+//! cases pair it with an analytic or published reference.
 //!
 //! Fixed and prescribed DOFs are removed (prescribed ones held at zero). Zero-energy
 //! DOFs (e.g. drilling rotations of a flat plate, membrane hourglass modes with
