@@ -92,9 +92,9 @@ fn group<'a>(c: &'a mut Criterion, name: &str) -> BenchmarkGroup<'a, WallTime> {
 fn penalty_one<V: Vector>(g: &mut BenchmarkGroup<'_, WallTime>, name: &str, case: &mut Case<V>) {
     let mut contact = Contact::new(ContactParams { thickness: 0.5 * DX, ..ContactParams::default() }, C0);
     let mut force = vec![V::ZERO; case.pos.len()];
-    let Case { plate, pos, vel, mass, .. } = case;
+    let Case { plate, pos, vel, mass, ids } = case;
     let slaves = Slaves { pos, vel, mass };
-    contact.apply(slaves, plate, &mut force);
+    contact.apply(slaves, ids, plate, &mut force);
     eprintln!(
         "penalty {name}: {} particles, {} faces, {} in contact",
         pos.len(),
@@ -103,7 +103,7 @@ fn penalty_one<V: Vector>(g: &mut BenchmarkGroup<'_, WallTime>, name: &str, case
     );
     g.throughput(Throughput::Elements(pos.len() as u64));
     // the slave forces accumulate over the iterations: harmless for the timing
-    g.bench_function(name, |b| b.iter(|| contact.apply(black_box(slaves), plate, &mut force)));
+    g.bench_function(name, |b| b.iter(|| contact.apply(black_box(slaves), ids, plate, &mut force)));
 }
 
 fn tied_one<V: Vector>(g: &mut BenchmarkGroup<'_, WallTime>, name: &str, case: &mut Case<V>) {

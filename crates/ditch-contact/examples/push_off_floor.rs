@@ -26,7 +26,7 @@ fn main() {
     // until the particle is back where it started
     while steps == 0 || x[0].y < z0 {
         let mut f = [DVec2::ZERO];
-        contact.apply(Slaves { pos: &x, vel: &v, mass: &mass }, &mut floor, &mut f);
+        contact.apply(Slaves { pos: &x, vel: &v, mass: &mass }, &[0], &mut floor, &mut f);
         impulse += floor.total_force() * dt;
         v[0] += f[0] * (dt / mass[0]);
         x[0] += v[0] * dt;

@@ -29,7 +29,7 @@
 //! let (pos, vel, mass) = ([DVec2::new(0.0, 0.004)], [DVec2::ZERO], [0.1]);
 //! let mut force = [DVec2::ZERO];
 //! let mut surf = floor;
-//! contact.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut surf, &mut force);
+//! contact.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &[0], &mut surf, &mut force);
 //! assert!(force[0].y > 0.0);                     // the particle is pushed up
 //! assert!((surf.total_force() + force[0]).length() < 1e-12); // and the floor down
 //! ```
@@ -52,6 +52,7 @@
 
 mod grid;
 mod penalty;
+mod sides;
 mod tied;
 
 pub use penalty::{Contact, ContactParams, MasterSurface, Slaves};

@@ -5,6 +5,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::grid::FaceGrid;
+use crate::sides::{self, Sides};
 
 /// Contact numerics.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -49,8 +50,16 @@ pub struct Slaves<'a, V> {
 ///
 /// A face with half thickness 0 is the outer face of a solid: one-sided, slaves live on
 /// the side its normal points to, and a slave just behind it is pushed back out. A face
-/// with half thickness > 0 is the mid-surface of a shell or beam: two-sided, each slave is
-/// pushed away from the side it is on, and the contact thickness grows by the half thickness.
+/// with half thickness > 0 is the mid-surface of a shell or beam: two-sided, the contact
+/// thickness grows by the half thickness, and each slave is pushed back to the side it came
+/// from, which the surface remembers by particle id from one [`Contact::apply`] to the next;
+/// at a free edge the push is away from the edge (the module docs of `sides`, in the crate
+/// docs, say how and where it stops working).
+///
+/// The two-sided topology (free edges, sheets) is found once, by
+/// [`MasterSurface::with_half_thickness`] or the first [`Contact::apply`], and again only
+/// when the number of faces or nodes changes: the faces must stay those of the surface's
+/// life (the nodes move).
 #[derive(Clone, Debug)]
 pub struct MasterSurface<V> {
     /// Node positions.
@@ -63,20 +72,43 @@ pub struct MasterSurface<V> {
     pub half_thickness: Vec<f64>,
     /// Contact forces on the nodes, accumulated by [`Contact::apply`].
     pub node_force: Vec<V>,
+    /// Topology and side memory of the two-sided faces.
+    pub(crate) sides: Sides,
 }
 
 impl<V: Vector> MasterSurface<V> {
     /// A surface at rest from nodes and one-sided faces.
     pub fn new(nodes: Vec<V>, faces: Vec<[u32; 3]>) -> Self {
         let n = nodes.len();
-        Self { nodes, node_vel: vec![V::ZERO; n], faces, half_thickness: Vec::new(), node_force: vec![V::ZERO; n] }
+        let node_force = vec![V::ZERO; n];
+        Self { nodes, node_vel: vec![V::ZERO; n], faces, half_thickness: Vec::new(), node_force, sides: Sides::default() }
     }
 
-    /// The same surface with a half thickness per face (shell and beam mid-surfaces).
+    /// The same surface with a half thickness per face (shell and beam mid-surfaces); with
+    /// a face of half thickness > 0, its two-sided topology is found here.
     pub fn with_half_thickness(mut self, half_thickness: Vec<f64>) -> Self {
         assert_eq!(half_thickness.len(), self.faces.len(), "one half thickness per face");
         self.half_thickness = half_thickness;
+        self.prepare_sides();
         self
+    }
+
+    /// True when a face is two-sided (half thickness > 0); then make sure the topology is
+    /// that of the faces.
+    fn prepare_sides(&mut self) -> bool {
+        let two_sided = self.half_thickness.iter().any(|&h| h > 0.0);
+        if two_sided {
+            self.sides.prepare(&self.faces, self.nodes.len(), <V::Face as Face<V>>::NV);
+        }
+        two_sided
+    }
+
+    /// Forget which side of the two-sided faces every slave came from, as if none had been
+    /// within reach at the last [`Contact::apply`]: for slaves moved by other means than
+    /// their velocity (a periodic wrap, a restart), which would otherwise be pushed back to
+    /// the side they were on before the jump. Allocates nothing.
+    pub fn forget_sides(&mut self) {
+        self.sides.forget();
     }
 
     /// Half thickness of face `k`.
@@ -96,12 +128,24 @@ impl<V: Vector> MasterSurface<V> {
     }
 }
 
-/// One slave's contact: which face, the closest point's weights, the force on the slave.
+/// One slave's contact: which face, the side it belongs to (two-sided faces; 0 on a
+/// one-sided face) and whether it is behind it, the closest point's weights, the force on
+/// the slave.
 #[derive(Clone, Copy, Debug)]
 struct Hit<V> {
     face: u32,
+    side: i8,
+    behind: bool,
     w: [f64; 3],
     force: V,
+}
+
+/// One slave's result: its contact, if within reach of a face, and whether it was found
+/// on the wrong side of its remembered face for the first time (a crossing).
+#[derive(Clone, Copy, Debug)]
+struct Slot<V> {
+    hit: Option<Hit<V>>,
+    crossed: bool,
 }
 
 /// The contact between one set of slaves and master surfaces, with its bucket grid.
@@ -112,18 +156,24 @@ struct Hit<V> {
 /// layer, so the contact is as stiff as the water it holds and a penetration under
 /// the acoustic pressure rho c V stays a small fraction of t. Its stable step,
 /// t / (sqrt(kappa) c), enters the scene's time step ([`Contact::stable_dt`]).
+///
+/// One contact may serve several surfaces in turn (its grid and hits are scratch); the
+/// side memory of two-sided faces lives in each [`MasterSurface`], and the crossing
+/// counts ([`Contact::crossings`], [`Contact::total_crossings`]) are the contact's.
 pub struct Contact<V> {
     /// Numerics.
     pub params: ContactParams,
     c_ref: f64,
-    hits: Vec<Option<Hit<V>>>,
+    hits: Vec<Slot<V>>,
     grid: FaceGrid<V>,
+    crossings: usize,
+    total_crossings: u64,
 }
 
 impl<V: Vector> Contact<V> {
     /// A contact with reference sound speed `c_ref` [m/s] for the stiffness rule.
     pub fn new(params: ContactParams, c_ref: f64) -> Self {
-        Self { params, c_ref, hits: Vec::new(), grid: FaceGrid::new() }
+        Self { params, c_ref, hits: Vec::new(), grid: FaceGrid::new(), crossings: 0, total_crossings: 0 }
     }
 
     /// Largest stable step of the penalty springs [s] (half the undamped limit 2/omega).
@@ -136,25 +186,34 @@ impl<V: Vector> Contact<V> {
     /// Each slave meets at most one face, its nearest (so a particle over the joint of
     /// two faces of a flat wall is not pushed twice); nodal reactions are gathered in
     /// slave order, so the result does not depend on the thread count.
-    pub fn apply(&mut self, slaves: Slaves<'_, V>, surface: &mut MasterSurface<V>, slave_force: &mut [V]) {
+    ///
+    /// `ids` are the slaves' stable ids (e.g. `Particles::id`, which a re-sort of the
+    /// particles does not change), one per slave and unique within the call: two-sided
+    /// faces remember by id which side each slave came from, and push it back there
+    /// (see [`MasterSurface`]). Ids are small integers (the memory is a table indexed by
+    /// id); one-sided surfaces do not read them.
+    pub fn apply(&mut self, slaves: Slaves<'_, V>, ids: &[u32], surface: &mut MasterSurface<V>, slave_force: &mut [V]) {
+        assert_eq!(ids.len(), slaves.pos.len(), "one id per slave");
         let t = self.params.thickness;
         for f in surface.node_force.iter_mut() {
             *f = V::ZERO;
         }
+        self.crossings = 0;
         if surface.faces.is_empty() {
             // no slave in contact (not the hits of the last surface)
             self.hits.clear();
             return;
         }
+        let two_sided = surface.prepare_sides();
         self.grid.build(surface, t, |k| t + surface.face_half_thickness(k));
         let (kappa, zeta, mu) = (self.params.kappa, self.params.damping, self.params.friction);
         let v_eps2 = (FRICTION_REGULARISATION * self.c_ref).powi(2);
         let mut hits = std::mem::take(&mut self.hits);
-        hits.resize(slaves.pos.len(), None);
+        hits.resize(slaves.pos.len(), Slot { hit: None, crossed: false });
         let this = &*self;
         let surf = &*surface;
-        hits.par_iter_mut().enumerate().for_each(|(i, hit)| {
-            *hit = None;
+        hits.par_iter_mut().enumerate().for_each(|(i, slot)| {
+            *slot = Slot { hit: None, crossed: false };
             let x = slaves.pos[i];
             // nearest face surface: distance to the face minus its half thickness
             let (mut best, mut best_gap) = (None, f64::INFINITY);
@@ -170,21 +229,24 @@ impl<V: Vector> Contact<V> {
             }
             let Some((k, face, w, c, d, ht)) = best else { return };
             let tk = t + ht;
+            let memo = if two_sided { surf.sides.recall(ids[i]) } else { None };
             let mut n = face.normal();
             // Signed distance: the true distance to the closest point (which may be an edge
             // or vertex), on the side the normal says. Behind a one-sided face by more than t
             // a slave has tunnelled or belongs to the other side; a two-sided face pushes
-            // each slave to the side it is on.
-            let side = (x - c).dot(n);
-            let s = if ht > 0.0 {
-                if side < 0.0 {
-                    n = -n;
-                }
-                d
+            // each slave back to the side it came from (`sides::resolve`).
+            let (s, side, behind) = if ht > 0.0 && d < tk {
+                let r = sides::resolve(surf, (k, n), x, (c, &w), d, memo);
+                (n, slot.crossed) = (r.dir, r.crossed);
+                (r.s, r.side, r.behind)
+            } else if ht > 0.0 {
+                (d, 0, false)
             } else {
-                d.copysign(side)
+                (d.copysign((x - c).dot(n)), 0, false)
             };
             if s >= tk || s <= -tk {
+                // out of reach of every face: forgotten at the next call
+                slot.crossed = memo.is_some_and(|m| sides::leaked(surf, m, x));
                 return;
             }
             let nodes = surf.faces[k as usize];
@@ -203,22 +265,46 @@ impl<V: Vector> Contact<V> {
                 let vt = v_rel - n * vn;
                 force -= vt * (mu * fn_ / (vt.norm2() + v_eps2).sqrt());
             }
-            *hit = Some(Hit { face: k, w, force });
+            slot.hit = Some(Hit { face: k, side, behind, w, force });
         });
-        for (i, h) in hits.iter().enumerate() {
-            if let Some(h) = h {
+        let mut crossings = 0;
+        for (i, slot) in hits.iter().enumerate() {
+            crossings += usize::from(slot.crossed);
+            if let Some(h) = &slot.hit {
                 slave_force[i] += h.force;
                 let nodes = surface.faces[h.face as usize];
                 for v in 0..<V::Face as Face<V>>::NV {
                     surface.node_force[nodes[v] as usize] -= h.force * h.w[v];
                 }
+                if h.side != 0 {
+                    surface.sides.remember(ids[i], h.face, h.side, h.behind);
+                }
             }
         }
+        if two_sided {
+            surface.sides.end_call();
+        }
+        self.crossings = crossings;
+        self.total_crossings += crossings as u64;
         self.hits = hits;
     }
 
     /// Number of slaves in contact at the last [`Contact::apply`].
     pub fn n_active(&self) -> usize {
-        self.hits.iter().filter(|h| h.is_some()).count()
+        self.hits.iter().filter(|h| h.hit.is_some()).count()
+    }
+
+    /// Crossings found at the last [`Contact::apply`]: slaves found, for the first time
+    /// since they came within reach, behind the two-sided face they remember (they were
+    /// pushed back), or out of reach behind it (they got through and are forgotten). A
+    /// slave that stays behind for several calls is counted once.
+    pub fn crossings(&self) -> usize {
+        self.crossings
+    }
+
+    /// Sum of [`Contact::crossings`] over every [`Contact::apply`] of this contact (all
+    /// the surfaces it served). Zero in a run where the water never crossed a shell.
+    pub fn total_crossings(&self) -> u64 {
+        self.total_crossings
     }
 }

@@ -11,6 +11,11 @@ fn params() -> ContactParams {
     ContactParams { thickness: 0.01, kappa: 1.0, damping: 0.1, friction: 0.0 }
 }
 
+/// Stable ids 0..n, one per slave.
+fn ids(n: usize) -> Vec<u32> {
+    (0..n as u32).collect()
+}
+
 proptest! {
     /// Forces on slaves and nodes sum to zero; only slaves within t of the wedge are pushed,
     /// always away from the face they touch.
@@ -25,7 +30,7 @@ proptest! {
         let mass = vec![0.1; pos.len()];
         let mut f = vec![DVec2::ZERO; pos.len()];
         let mut c = Contact::new(params(), 50.0);
-        c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut s, &mut f);
+        c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut s, &mut f);
         let total: DVec2 = f.iter().copied().sum();
         prop_assert!((total + s.total_force()).length() <= 1e-12 * (1.0 + total.length()));
         for (i, x) in pos.iter().enumerate() {
@@ -47,9 +52,9 @@ fn an_empty_surface_has_no_slaves_in_contact() {
     let (vel, mass) = ([DVec2::ZERO], [0.1]);
     let mut f = [DVec2::ZERO];
     let mut c = Contact::new(params(), 50.0);
-    c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut floor, &mut f);
+    c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut floor, &mut f);
     assert_eq!(c.n_active(), 1);
-    c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut none, &mut f);
+    c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut none, &mut f);
     assert_eq!(c.n_active(), 0);
 }
 
@@ -66,7 +71,7 @@ fn the_nearest_face_only() {
     let mut out = Vec::new();
     for mut s in [one, two] {
         let mut f = [DVec2::ZERO];
-        Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut s, &mut f);
+        Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut s, &mut f);
         out.push(f[0]);
     }
     assert_eq!(out[0], out[1]);
@@ -82,7 +87,7 @@ fn triangle_reaction_goes_to_its_nodes() {
     let pos = [DVec3::new(0.25, 0.25, 0.01)];
     let (vel, mass) = ([DVec3::ZERO], [0.1]);
     let mut f = [DVec3::ZERO];
-    Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut s, &mut f);
+    Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut s, &mut f);
     assert!(f[0].z > 0.0, "extra (shell) thickness extends the reach");
     assert!((s.node_force[0].z / s.node_force[1].z - 2.0).abs() < 1e-12);
 }
@@ -98,13 +103,13 @@ fn shell_faces_are_two_sided() {
     let mut one = MasterSurface::new(nodes.clone(), vec![[0, 1, 0]]);
     let mut two = MasterSurface::new(nodes, vec![[0, 1, 0]]).with_half_thickness(vec![0.002]);
     let mut f = [DVec2::ZERO; 2];
-    Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut two, &mut f);
+    Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut two, &mut f);
     assert!(f[0].y > 0.0 && f[1].y < 0.0, "{f:?}");
     assert!((f[0].y + f[1].y).abs() < 1e-9, "symmetric: {f:?}");
     assert!((two.total_force() + f[0] + f[1]).length() < 1e-12);
     // one-sided, t = 0.01: neither particle is within reach
     let mut f = [DVec2::ZERO; 2];
-    Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut one, &mut f);
+    Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut one, &mut f);
     assert_eq!(f, [DVec2::ZERO; 2]);
 }
 
@@ -117,7 +122,7 @@ fn friction_opposes_sliding() {
     let (vel, mass) = ([DVec2::new(2.0, 0.0)], [0.1]);
     let mut f = [DVec2::ZERO];
     let p = ContactParams { friction: 0.3, ..params() };
-    Contact::new(p, 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &mut s, &mut f);
+    Contact::new(p, 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut s, &mut f);
     assert!(f[0].x < 0.0 && f[0].x.abs() <= 0.3 * f[0].y && f[0].x.abs() > 0.29 * f[0].y, "{f:?}");
     assert!((s.total_force() + f[0]).length() < 1e-12);
 }
@@ -403,7 +408,7 @@ fn a_moving_face_drags_a_tied_chain_through_compression_and_tension() {
             if tied {
                 tc.apply(sl, &ids, &mut s, &mut f);
             } else {
-                pc.apply(sl, &mut s, &mut f);
+                pc.apply(sl, &ids, &mut s, &mut f);
             }
             (f_min, f_max) = (f_min.min(f[0].y), f_max.max(f[0].y));
             for j in 0..n - 1 {

@@ -88,7 +88,7 @@ impl<V: Vector> Part<V> for RigidBody<V> {
     }
 
     fn couple(&mut self, c: &mut Coupling<'_, V>, _choice: &mut StepChoice) {
-        c.contact.apply(c.water.slaves, &mut self.surface, c.force);
+        c.contact.apply(c.water.slaves, c.water.ids, &mut self.surface, c.force);
         self.force = self.surface.total_force();
     }
 

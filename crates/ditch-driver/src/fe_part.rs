@@ -10,7 +10,7 @@ use ditch_fe::{CellNodes, FeError, FieldFrame, Structure};
 use ditch_math::Vector;
 use serde::Deserialize;
 
-use crate::part::{Coupling, Limit, Part, PartError, StepChoice};
+use crate::part::{Coupling, Limit, Part, PartError, StepChoice, Water};
 use crate::probe::{Row, Units};
 
 /// A structure on the scene's clock. Its facets become contact faces (a 3D quad as two
@@ -206,7 +206,7 @@ impl<V: Vector> FePart<V> {
     }
 
     /// One scene step `dt` of a subcycled part: `m` structure steps h = dt / m of at most
-    /// its stable step. Before each, the contact is evaluated on `slaves` moved on to
+    /// its stable step. Before each, the contact is evaluated on the water's slaves moved on to
     /// x + v tau (tau = k h, the fluid's velocities held over the scene step) and the faces
     /// where the structure is; the structure steps under it, and `force` receives the
     /// forces on the particles averaged over the scene step, so the impulse the water
@@ -214,13 +214,14 @@ impl<V: Vector> FePart<V> {
     pub fn subcycle_step(
         &mut self,
         contact: &mut Contact<V>,
-        slaves: Slaves<'_, V>,
+        water: Water<'_, V>,
         dt: f64,
         force: &mut [V],
         pos: &mut Vec<V>,
         step_force: &mut Vec<V>,
     ) -> Result<(), FeError> {
         assert!(self.tied.is_none(), "part {}: subcycling needs sliding contact", self.name);
+        let Water { slaves, ids } = water;
         let m = (dt / self.stable_dt()).ceil().max(1.0);
         let h = dt / m;
         let n = slaves.pos.len();
@@ -236,7 +237,7 @@ impl<V: Vector> FePart<V> {
                 Slaves { pos, ..slaves }
             };
             step_force.fill(V::ZERO);
-            contact.apply(moved, &mut self.surface, step_force);
+            contact.apply(moved, ids, &mut self.surface, step_force);
             for (f, &fk) in force.iter_mut().zip(step_force.iter()) {
                 *f += fk * (h / dt);
             }
@@ -307,7 +308,7 @@ impl<V: Vector> Part<V> for FePart<V> {
         }
         match self.apply_ties(c.water.slaves, c.water.ids, c.force) {
             Some(dt_tie) => choice.offer(dt_tie, Limit::Tied),
-            None => c.contact.apply(c.water.slaves, &mut self.surface, c.force),
+            None => c.contact.apply(c.water.slaves, c.water.ids, &mut self.surface, c.force),
         }
         self.load();
         choice.offer(self.stable_dt(), Limit::Structure);
@@ -316,7 +317,7 @@ impl<V: Vector> Part<V> for FePart<V> {
     fn step(&mut self, dt: f64, c: &mut Coupling<'_, V>) -> Result<(), PartError> {
         if self.subcycle {
             let s = &mut *c.scratch;
-            self.subcycle_step(c.contact, c.water.slaves, dt, c.force, &mut s.pos, &mut s.force)?;
+            self.subcycle_step(c.contact, c.water, dt, c.force, &mut s.pos, &mut s.force)?;
         } else {
             self.advance(dt)?;
         }

@@ -227,7 +227,7 @@ impl ditch_driver::Part<DVec2> for Piston {
         &self.face
     }
     fn couple(&mut self, c: &mut ditch_driver::Coupling<'_, DVec2>, _choice: &mut ditch_driver::StepChoice) {
-        c.contact.apply(c.water.slaves, &mut self.face, c.force);
+        c.contact.apply(c.water.slaves, c.water.ids, &mut self.face, c.force);
         self.load = -self.face.total_force().y;
     }
     fn step(&mut self, dt: f64, _c: &mut ditch_driver::Coupling<'_, DVec2>) -> Result<(), ditch_driver::PartError> {
