@@ -58,8 +58,8 @@ pub struct Slaves<'a, V> {
 ///
 /// The two-sided topology (free edges, sheets) is found once, by
 /// [`MasterSurface::with_half_thickness`] or the first [`Contact::apply`], and again only
-/// when the number of faces or nodes changes: the faces must stay those of the surface's
-/// life (the nodes move).
+/// if the faces or the number of nodes change (the nodes move freely); a new topology
+/// forgets the side memory.
 #[derive(Clone, Debug)]
 pub struct MasterSurface<V> {
     /// Node positions.
@@ -81,7 +81,14 @@ impl<V: Vector> MasterSurface<V> {
     pub fn new(nodes: Vec<V>, faces: Vec<[u32; 3]>) -> Self {
         let n = nodes.len();
         let node_force = vec![V::ZERO; n];
-        Self { nodes, node_vel: vec![V::ZERO; n], faces, half_thickness: Vec::new(), node_force, sides: Sides::default() }
+        Self {
+            nodes,
+            node_vel: vec![V::ZERO; n],
+            faces,
+            half_thickness: Vec::new(),
+            node_force,
+            sides: Sides::default(),
+        }
     }
 
     /// The same surface with a half thickness per face (shell and beam mid-surfaces); with
@@ -227,9 +234,13 @@ impl<V: Vector> Contact<V> {
                     best = Some((k, face, w, c, d, ht));
                 }
             }
-            let Some((k, face, w, c, d, ht)) = best else { return };
-            let tk = t + ht;
             let memo = if two_sided { surf.sides.recall(ids[i]) } else { None };
+            let Some((k, face, w, c, d, ht)) = best else {
+                // out of the grid, so out of reach of every face
+                slot.crossed = memo.is_some_and(|m| sides::leaked(surf, m, x));
+                return;
+            };
+            let tk = t + ht;
             let mut n = face.normal();
             // Signed distance: the true distance to the closest point (which may be an edge
             // or vertex), on the side the normal says. Behind a one-sided face by more than t
@@ -306,5 +317,170 @@ impl<V: Vector> Contact<V> {
     /// the surfaces it served). Zero in a run where the water never crossed a shell.
     pub fn total_crossings(&self) -> u64 {
         self.total_crossings
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ditch_math::{DVec2, DVec3};
+    use proptest::prelude::*;
+
+    /// The memoryless rule as it was before the side memory and free edges (issue 13),
+    /// with a brute-force search (the same nearest face as the grid's: faces in index order,
+    /// the first of a draw): forces on the slaves and on the nodes.
+    fn old_rule<V: Vector>(
+        p: ContactParams,
+        c_ref: f64,
+        sl: Slaves<'_, V>,
+        surf: &MasterSurface<V>,
+    ) -> (Vec<V>, Vec<V>) {
+        let t = p.thickness;
+        let (kappa, zeta, mu) = (p.kappa, p.damping, p.friction);
+        let v_eps2 = (FRICTION_REGULARISATION * c_ref).powi(2);
+        let mut f = vec![V::ZERO; sl.pos.len()];
+        let mut nf = vec![V::ZERO; surf.nodes.len()];
+        for i in 0..sl.pos.len() {
+            let x = sl.pos[i];
+            let (mut best, mut best_gap) = (None, f64::INFINITY);
+            for k in 0..surf.faces.len() as u32 {
+                let face = surf.face(k as usize);
+                let (c, w) = face.closest(x);
+                let ht = surf.face_half_thickness(k as usize);
+                let d = (x - c).norm2().sqrt();
+                if d - ht < best_gap {
+                    best_gap = d - ht;
+                    best = Some((k, face, w, c, d, ht));
+                }
+            }
+            let Some((k, face, w, c, d, ht)) = best else { continue };
+            let tk = t + ht;
+            let mut n = face.normal();
+            let side = (x - c).dot(n);
+            let s = if ht > 0.0 {
+                if side < 0.0 {
+                    n = -n;
+                }
+                d
+            } else {
+                d.copysign(side)
+            };
+            if s >= tk || s <= -tk {
+                continue;
+            }
+            let nodes = surf.faces[k as usize];
+            let mut vf = V::ZERO;
+            for v in 0..<V::Face as Face<V>>::NV {
+                vf += surf.node_vel[nodes[v] as usize] * w[v];
+            }
+            let m = sl.mass[i];
+            let w_c = c_ref / tk;
+            let k_pen = kappa * m * w_c * w_c;
+            let v_rel = sl.vel[i] - vf;
+            let vn = v_rel.dot(n);
+            let fn_ = (k_pen * (tk - s) - 2.0 * zeta * (k_pen * m).sqrt() * vn).max(0.0);
+            let mut force = n * fn_;
+            if mu > 0.0 {
+                let vt = v_rel - n * vn;
+                force -= vt * (mu * fn_ / (vt.norm2() + v_eps2).sqrt());
+            }
+            f[i] += force;
+            for v in 0..<V::Face as Face<V>>::NV {
+                nf[nodes[v] as usize] -= force * w[v];
+            }
+        }
+        (f, nf)
+    }
+
+    /// A closed regular 12-gon of radius 0.3 (no free end), counter-clockwise.
+    fn ring(ht: f64) -> MasterSurface<DVec2> {
+        let m = 12u32;
+        let nodes =
+            (0..m).map(|k| DVec2::from_angle(f64::from(k) * std::f64::consts::TAU / f64::from(m)) * 0.3).collect();
+        let faces = (0..m).map(|k| [k, (k + 1) % m, k]).collect();
+        MasterSurface::new(nodes, faces).with_half_thickness(vec![ht; m as usize])
+    }
+
+    /// A closed octahedron of radius 0.3 (no free edge), normals outward.
+    fn octahedron(ht: f64) -> MasterSurface<DVec3> {
+        let nodes = [DVec3::X, DVec3::Y, -DVec3::X, -DVec3::Y, DVec3::Z, -DVec3::Z].map(|v| v * 0.3).to_vec();
+        let mut faces = Vec::new();
+        for k in 0..4 {
+            faces.push([k, (k + 1) % 4, 4]);
+            faces.push([(k + 1) % 4, k, 5]);
+        }
+        MasterSurface::new(nodes, faces).with_half_thickness(vec![ht; 8])
+    }
+
+    /// Points placed by (face, barycentric pair, signed offset along the face normal), then
+    /// moved by `mv` scaled to at most 0.4 of their distance to the surface (so none can
+    /// cross it); velocities and node velocities from `mv` too.
+    fn place<V: Vector>(s: &MasterSurface<V>, pts: &[(usize, f64, f64, f64)], mv: &[[f64; 3]]) -> [Vec<V>; 3] {
+        let dist = |x: V| (0..s.faces.len()).map(|k| (x - s.face(k).closest(x).0).norm()).fold(f64::INFINITY, f64::min);
+        let vec = |a: [f64; 3]| V::from_slice(&a[..V::DIM]);
+        let (mut a, mut b, mut v) = (Vec::new(), Vec::new(), Vec::new());
+        for (i, &(k, u, w, off)) in pts.iter().enumerate() {
+            let f = s.face(k % s.faces.len());
+            let (u, w) = if u + w > 1.0 { (1.0 - u, 1.0 - w) } else { (u, w) };
+            let mut x = f.vertex(0) * (1.0 - u - w) + f.vertex(1) * u + f.normal() * off;
+            if V::DIM == 3 {
+                x += f.vertex(2) * w;
+            } else {
+                x += f.vertex(1) * w - f.vertex(0) * w;
+            }
+            let m = vec(mv[i % mv.len()]);
+            a.push(x);
+            b.push(x + m * (0.4 * dist(x) / m.norm().max(1e-300)));
+            v.push(m * 30.0);
+        }
+        [a, b, v]
+    }
+
+    fn compare<V: Vector>(
+        mut s: MasterSurface<V>,
+        pts: &[(usize, f64, f64, f64)],
+        mv: &[[f64; 3]],
+        friction: f64,
+    ) -> Result<(), TestCaseError> {
+        let p = ContactParams { thickness: 0.01, friction, ..ContactParams::default() };
+        let [a, b, vel] = place(&s, pts, mv);
+        for (k, v) in s.node_vel.iter_mut().enumerate() {
+            *v = V::from_slice(&[0.5, -1.0, 2.0][..V::DIM]) * (k as f64 - 2.5);
+        }
+        let mass = vec![0.1; a.len()];
+        let ids: Vec<u32> = (0..a.len() as u32).rev().collect();
+        let mut c = Contact::new(p, 50.0);
+        for pos in [&a, &b, &b] {
+            let sl = Slaves { pos, vel: &vel, mass: &mass };
+            let mut f = vec![V::ZERO; a.len()];
+            c.apply(sl, &ids, &mut s, &mut f);
+            let (f_old, nf_old) = old_rule(p, 50.0, sl, &s);
+            prop_assert!(f == f_old, "slave forces differ");
+            prop_assert!(s.node_force == nf_old, "node forces differ");
+            prop_assert_eq!(c.crossings(), 0);
+        }
+        Ok(())
+    }
+
+    fn points() -> impl Strategy<Value = Vec<(usize, f64, f64, f64)>> {
+        let off = prop_oneof![-0.016..-0.0005f64, 0.0005..0.016f64];
+        prop::collection::vec((0..12usize, 0.0..1.0f64, 0.0..1.0f64, off), 1..120)
+    }
+
+    proptest! {
+        /// Where nothing crosses and no face has a free edge, the forces on the slaves and
+        /// the nodes are those of the old memoryless rule bit for bit, over three calls
+        /// (memory from the first two in play), two-sided and one-sided, 2D and 3D.
+        #[test]
+        fn no_crossing_no_free_edge_is_the_old_rule(
+            pts in points(),
+            mv in prop::collection::vec([-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64], 1..50),
+            friction in prop_oneof![Just(0.0), Just(0.3)],
+        ) {
+            for ht in [0.0, 0.003] {
+                compare(ring(ht), &pts, &mv, friction)?;
+                compare(octahedron(ht), &pts, &mv, friction)?;
+            }
+        }
     }
 }

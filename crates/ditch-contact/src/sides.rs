@@ -89,8 +89,8 @@ impl Memo {
 /// The two-sided state of a [`MasterSurface`]: its topology and the slaves' side memory.
 #[derive(Clone, Default)]
 pub(crate) struct Sides {
-    /// (faces, nodes) the topology was found for.
-    built: Option<(usize, usize)>,
+    /// (a checksum of the faces, the node count) the topology was found for.
+    built: Option<(u64, usize)>,
     /// Per face: free vertices and edges, the flip bit.
     flags: Vec<u8>,
     /// Per face: its sheet (a representative face).
@@ -144,11 +144,17 @@ pub(crate) struct Resolved<V> {
 }
 
 impl Sides {
-    /// Find the topology if the faces (their count) or the node count changed since it was
-    /// found; a new topology forgets every memory (face indices changed meaning).
+    /// Find the topology if the faces or the node count changed since it was found (a
+    /// checksum of the faces, a pass over them: cheap beside the face grid's build); a new
+    /// topology forgets every memory (face indices changed meaning).
     pub(crate) fn prepare(&mut self, faces: &[[u32; 3]], n_nodes: usize, nv: usize) {
-        if self.built != Some((faces.len(), n_nodes)) {
+        // FNV-1a over the node ids and the count
+        let sum = faces.iter().flatten().fold(0xcbf2_9ce4_8422_2325u64 ^ faces.len() as u64, |h, &a| {
+            (h ^ u64::from(a)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        if self.built != Some((sum, n_nodes)) {
             self.build(faces, n_nodes, nv);
+            self.built = Some((sum, n_nodes));
             self.forget();
         }
     }
@@ -242,7 +248,6 @@ impl Sides {
                 self.flags[k] |= FLIPPED;
             }
         }
-        self.built = Some((nf, n_nodes));
     }
 
     /// Where on face `k` the closest point of weights `w` lies.
