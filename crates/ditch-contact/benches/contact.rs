@@ -8,7 +8,10 @@
 //!   0.5 m x 0.5 m, 100 x 100 x 10 particles.
 //!
 //! `penalty_100k` times `Contact::apply` (face grid rebuild, nearest-face search for every
-//! slave, forces and reactions); `tied_100k` times `TiedContact::apply` on the same plate with
+//! slave, forces and reactions): `2d` and `3d` on the one-sided plate, `2d_shell` and
+//! `3d_shell` on the same plate as a shell mid-surface of half thickness 0.5 mm (two-sided:
+//! the side memory by particle id, free edges at its rim); `tied_100k` times
+//! `TiedContact::apply` on the same plate with
 //! the top row tied (the id map over every slave, then the ties). Throughput is in particles.
 //! Threads: rayon's default pool (`RAYON_NUM_THREADS` sets it), printed at the start.
 #![allow(missing_docs)] // criterion_group! generates an undocumented function
@@ -89,10 +92,13 @@ fn group<'a>(c: &'a mut Criterion, name: &str) -> BenchmarkGroup<'a, WallTime> {
     g
 }
 
-fn penalty_one<V: Vector>(g: &mut BenchmarkGroup<'_, WallTime>, name: &str, case: &mut Case<V>) {
+/// The penalty contact on the plate, one-sided or as a shell of half thickness `half` [m].
+fn penalty_one<V: Vector>(g: &mut BenchmarkGroup<'_, WallTime>, name: &str, case: &mut Case<V>, half: f64) {
     let mut contact = Contact::new(ContactParams { thickness: 0.5 * DX, ..ContactParams::default() }, C0);
     let mut force = vec![V::ZERO; case.pos.len()];
     let Case { plate, pos, vel, mass, ids } = case;
+    let mut plate = plate.clone().with_half_thickness(vec![half; plate.faces.len()]);
+    let plate = &mut plate;
     let slaves = Slaves { pos, vel, mass };
     contact.apply(slaves, ids, plate, &mut force);
     eprintln!(
@@ -121,8 +127,10 @@ fn contact(c: &mut Criterion) {
     eprintln!("rayon threads: {}", rayon::current_num_threads());
     let (mut c2, mut c3) = (case_2d(), case_3d());
     let mut g = group(c, "penalty_100k");
-    penalty_one(&mut g, "2d", &mut c2);
-    penalty_one(&mut g, "3d", &mut c3);
+    penalty_one(&mut g, "2d", &mut c2, 0.0);
+    penalty_one(&mut g, "3d", &mut c3, 0.0);
+    penalty_one(&mut g, "2d_shell", &mut c2, 0.1 * DX);
+    penalty_one(&mut g, "3d_shell", &mut c3, 0.1 * DX);
     g.finish();
     let mut g = group(c, "tied_100k");
     tied_one(&mut g, "2d", &mut c2);

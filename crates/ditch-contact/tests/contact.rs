@@ -1,5 +1,8 @@
 //! Penalty contact: action equals reaction, the nearest face only, O(n) bucket search
-//! agrees with a brute-force check. Tied contact: action equals reaction, normal pull-back
+//! agrees with a brute-force check; two-sided (shell) faces: a fast particle pushed back to
+//! its side and counted, the push away from free edges, the side carried across joints and
+//! folds and by id through a re-sort, forgotten out of reach; action equals reaction and
+//! thread-count independence with all of it in play. Tied contact: action equals reaction, normal pull-back
 //! in tension and compression, rigid motion free of force, the stable step, determinism,
 //! and a chain of point masses dragged by a moving face through compression and tension.
 
@@ -71,7 +74,12 @@ fn the_nearest_face_only() {
     let mut out = Vec::new();
     for mut s in [one, two] {
         let mut f = [DVec2::ZERO];
-        Contact::new(params(), 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut s, &mut f);
+        Contact::new(params(), 50.0).apply(
+            Slaves { pos: &pos, vel: &vel, mass: &mass },
+            &ids(pos.len()),
+            &mut s,
+            &mut f,
+        );
         out.push(f[0]);
     }
     assert_eq!(out[0], out[1]);
@@ -125,6 +133,302 @@ fn friction_opposes_sliding() {
     Contact::new(p, 50.0).apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids(pos.len()), &mut s, &mut f);
     assert!(f[0].x < 0.0 && f[0].x.abs() <= 0.3 * f[0].y && f[0].x.abs() > 0.29 * f[0].y, "{f:?}");
     assert!((s.total_force() + f[0]).length() < 1e-12);
+}
+
+/// The unit square [0, 1]^2 at z = 0 as n x n quads, each split into triangles
+/// [a, b, c], [a, c, d] as the driver splits a shell's quads; normals +z, half thickness `ht`.
+fn shell_plate(n: usize, ht: f64) -> MasterSurface<DVec3> {
+    let nodes = (0..(n + 1) * (n + 1)).map(|k| DVec3::new((k % (n + 1)) as f64, (k / (n + 1)) as f64, 0.0) / n as f64);
+    let id = |i: usize, j: usize| (i + (n + 1) * j) as u32;
+    let mut faces = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
+            faces.extend([[a, b, c], [a, c, d]]);
+        }
+    }
+    MasterSurface::new(nodes.collect(), faces).with_half_thickness(vec![ht; 2 * n * n])
+}
+
+/// A shell from (-1, 0) to (1, 0) in two segments, normals up, half thickness `ht`.
+fn shell_2d(ht: f64) -> MasterSurface<DVec2> {
+    floor_2d().with_half_thickness(vec![ht; 2])
+}
+
+/// The force on one slave of mass 0.1 at `x` moving at `v`, on `surface` (a call of `c`).
+fn push<V: ditch_math::Vector>(c: &mut Contact<V>, surface: &mut MasterSurface<V>, x: V, v: V) -> V {
+    let mut f = [V::ZERO];
+    c.apply(Slaves { pos: &[x], vel: &[v], mass: &[0.1] }, &[3], surface, &mut f);
+    f[0]
+}
+
+/// A particle driven at 40 m/s through a thin shell (t = 10 mm, half thickness 1 mm, reach
+/// 11 mm) crosses the mid-surface within one step of 0.25 ms (10 mm): found 4 mm behind, it
+/// is pushed back up with the depth reach + 4 mm, and counted once; let go there, it comes
+/// back out on its own side. Without the memory (a fresh surface) it is pushed on through.
+fn fast_crossing<V: ditch_math::Vector>(mut s: MasterSurface<V>, at: V) {
+    let up = V::unit(V::DIM - 1);
+    let (v0, dt) = (up * -40.0, 2.5e-4);
+    let fresh = s.clone();
+    let mut c = Contact::new(params(), 50.0);
+    assert!(push(&mut c, &mut s, at + up * 0.006, v0).dot(up) > 0.0);
+    let (z1, m) = (0.006 - 40.0 * dt, 0.1);
+    let f = push(&mut c, &mut s, at + up * z1, v0);
+    let k = m * (50.0f64 / 0.011).powi(2);
+    let expect = k * (0.011 - z1) + 2.0 * 0.1 * (k * m).sqrt() * 40.0;
+    assert!((f - up * expect).norm() < 1e-9 * expect, "{f:?} against {expect} up");
+    assert_eq!((c.crossings(), c.total_crossings()), (1, 1));
+    assert!((s.total_force() + f).norm() < 1e-9 * expect);
+    assert!(push(&mut Contact::new(params(), 50.0), &mut fresh.clone(), at + up * z1, v0).dot(up) < 0.0);
+    // let go, behind the shell at 40 m/s down
+    let (mut x, mut v) = (at + up * z1, v0);
+    let dt = 0.25 * c.stable_dt();
+    for _ in 0..10_000 {
+        let f = push(&mut c, &mut s, x, v);
+        v += f * (dt / m);
+        x += v * dt;
+        if (x - at).norm() > 0.011 {
+            break;
+        }
+    }
+    assert!((x - at).dot(up) > 0.011 && v.dot(up) > 0.0, "back on top: x {x:?}, v {v:?}");
+    assert_eq!(c.total_crossings(), 1, "counted once");
+}
+
+#[test]
+fn a_fast_particle_is_pushed_back_to_its_side_2d() {
+    fast_crossing(shell_2d(0.001), DVec2::new(0.4, 0.0));
+}
+
+#[test]
+fn a_fast_particle_is_pushed_back_to_its_side_3d() {
+    fast_crossing(shell_plate(2, 0.001), DVec3::new(0.3, 0.4, 0.0));
+}
+
+/// Just beyond a free edge of a shell plate (3D: its rim, a corner; 2D: a segment's free
+/// end) a slave is pushed away from the edge, along x - c: with no normal component in the
+/// plane of the shell; over a shared edge or node, along the normal as before.
+#[test]
+fn free_edges_push_away_from_the_edge() {
+    let k = 0.1 * (50.0f64 / 0.011).powi(2);
+    let mut s = shell_plate(2, 0.001);
+    let mut c = Contact::new(params(), 50.0);
+    for (x, dir, d) in [
+        (DVec3::new(1.005, 0.3, 0.0), DVec3::X, 0.005),
+        (DVec3::new(1.004, 0.3, 0.003), DVec3::new(0.8, 0.0, 0.6), 0.005),
+        (DVec3::new(0.3, -0.004, -0.003), DVec3::new(0.0, -0.8, -0.6), 0.005),
+        (DVec3::new(1.003, 1.004, 0.0), DVec3::new(0.6, 0.8, 0.0), 0.005),
+        (DVec3::new(0.5, 0.5, 0.004), DVec3::Z, 0.004),
+        (DVec3::new(0.25, 0.25, -0.004), -DVec3::Z, 0.004),
+    ] {
+        s.forget_sides(); // independent slaves
+        let f = push(&mut c, &mut s, x, DVec3::ZERO);
+        assert!((f - dir * k * (0.011 - d)).length() < 1e-9 * k * 0.011, "at {x:?}: {f:?} against {dir:?}");
+        if x.z == 0.0 {
+            assert_eq!(f.z, 0.0, "in the plane: no normal component");
+        }
+        assert!((s.total_force() + f).length() < 1e-12 * k);
+    }
+    assert_eq!(c.total_crossings(), 0);
+    let mut s = shell_2d(0.001);
+    let mut c = Contact::new(params(), 50.0);
+    for (x, dir) in [
+        (DVec2::new(1.005, 0.0), DVec2::X),
+        (DVec2::new(-1.003, -0.004), DVec2::new(-0.6, -0.8)),
+        (DVec2::new(0.0, 0.005), DVec2::Y),
+    ] {
+        s.forget_sides();
+        let f = push(&mut c, &mut s, x, DVec2::ZERO);
+        assert!((f - dir * k * 0.006).length() < 1e-9 * k * 0.011, "at {x:?}: {f:?} against {dir:?}");
+        if x.y == 0.0 {
+            assert_eq!(f.y, 0.0, "in the line: no normal component");
+        }
+    }
+    assert_eq!(c.total_crossings(), 0);
+}
+
+/// Water goes round a free edge: a slave led from above the shell round its free end to
+/// below is pushed away from the shell all the way, is not counted as a crossing, and
+/// belongs below at the end (then crossing up through the shell is one).
+#[test]
+fn going_round_a_free_edge_is_no_crossing() {
+    let mut s = shell_2d(0.001);
+    let mut c = Contact::new(params(), 50.0);
+    for k in 0..=36 {
+        let a = std::f64::consts::PI * (0.5 - k as f64 / 36.0);
+        let x = DVec2::new(1.0, 0.0) + DVec2::from_angle(a) * 0.006
+            - DVec2::new(0.002 * (k == 0 || k == 36) as u8 as f64, 0.0);
+        let f = push(&mut c, &mut s, x, DVec2::ZERO);
+        assert!(f.dot(x - DVec2::new(x.x.min(1.0), 0.0)) > 0.0, "step {k} at {x:?}: {f:?}");
+    }
+    assert_eq!(c.total_crossings(), 0);
+    assert!(push(&mut c, &mut s, DVec2::new(0.99, -0.006), DVec2::ZERO).y < 0.0);
+    assert!(push(&mut c, &mut s, DVec2::new(0.99, 0.003), DVec2::ZERO).y < 0.0, "pushed back down");
+    assert_eq!(c.total_crossings(), 1);
+}
+
+/// A slave crossing a shell next to a joint, so that its nearest face changes as it
+/// crosses, is caught: in 2D across a node, in 3D across the edge between two quads,
+/// whether the second face is wound like the first or the other way (its normal flipped).
+#[test]
+fn a_crossing_at_a_joint_is_caught_whatever_the_winding() {
+    for reversed in [false, true] {
+        let mut s = shell_2d(0.001);
+        if reversed {
+            s.faces[1] = [2, 1, 2];
+        }
+        let mut c = Contact::new(params(), 50.0);
+        assert!(push(&mut c, &mut s, DVec2::new(-0.002, 0.004), DVec2::ZERO).y > 0.0);
+        let f = push(&mut c, &mut s, DVec2::new(0.003, -0.004), DVec2::ZERO);
+        assert!(f.y > 0.0 && c.crossings() == 1, "reversed {reversed}: {f:?}, {} crossings", c.crossings());
+        let mut s = shell_plate(2, 0.001);
+        if reversed {
+            for f in &mut s.faces[2..4] {
+                f.swap(1, 2);
+            }
+        }
+        let mut c = Contact::new(params(), 50.0);
+        assert!(push(&mut c, &mut s, DVec3::new(0.498, 0.3, 0.004), DVec3::ZERO).z > 0.0);
+        let f = push(&mut c, &mut s, DVec3::new(0.503, 0.3, -0.004), DVec3::ZERO);
+        assert!(f.z > 0.0 && c.crossings() == 1, "reversed {reversed}: {f:?}, {} crossings", c.crossings());
+    }
+}
+
+/// A slave sliding round the outside of a hairpin fold (two segments 23 degrees apart,
+/// consistently wound) keeps its side, although the two normals point almost opposite
+/// ways: never counted as a crossing, always pushed away from the fold.
+#[test]
+fn the_side_carries_round_a_hairpin() {
+    let nodes = vec![DVec2::new(1.0, 0.2), DVec2::ZERO, DVec2::new(1.0, -0.2)];
+    let mut s = MasterSurface::new(nodes, vec![[0, 1, 0], [1, 2, 1]]).with_half_thickness(vec![0.001; 2]);
+    let mut c = Contact::new(params(), 50.0);
+    for k in 0..=40 {
+        let a = std::f64::consts::PI * (0.45 + 1.1 * k as f64 / 40.0);
+        let x = DVec2::from_angle(a) * 0.006;
+        let f = push(&mut c, &mut s, x, DVec2::ZERO);
+        assert!(f.dot(x) > 0.0 || f == DVec2::ZERO, "step {k} at {x:?}: {f:?}");
+        assert_eq!(c.crossings(), 0, "step {k} at {x:?}");
+    }
+}
+
+/// The memory follows the ids, not the slaves' order: after a re-sort, the slave that
+/// crossed is pushed back and the one that was below all along stays below.
+#[test]
+fn sides_follow_ids_through_a_resort() {
+    let mut s = shell_2d(0.001);
+    let mut c = Contact::new(params(), 50.0);
+    let (vel, mass) = ([DVec2::ZERO; 2], [0.1; 2]);
+    let mut f = [DVec2::ZERO; 2];
+    let pos = [DVec2::new(0.5, 0.004), DVec2::new(0.5, -0.004)];
+    c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &[5, 9], &mut s, &mut f);
+    assert!(f[0].y > 0.0 && f[1].y < 0.0);
+    let mut f = [DVec2::ZERO; 2];
+    let pos = [DVec2::new(0.5, -0.005), DVec2::new(0.5, -0.003)];
+    c.apply(Slaves { pos: &pos, vel: &vel, mass: &mass }, &[9, 5], &mut s, &mut f);
+    assert!(f[0].y < 0.0 && f[1].y > 0.0, "{f:?}");
+    assert_eq!(c.crossings(), 1);
+}
+
+/// Out of reach of every face, a slave is forgotten: back within reach behind the shell
+/// it belongs there. One that leaves the reach through the shell within one step is
+/// counted as a crossing (it got through), then forgotten.
+#[test]
+fn memory_is_forgotten_out_of_reach_and_a_leak_is_counted() {
+    let mut s = shell_2d(0.001);
+    let mut c = Contact::new(params(), 50.0);
+    let (above, below) = (DVec2::new(0.5, 0.004), DVec2::new(0.5, -0.004));
+    push(&mut c, &mut s, above, DVec2::ZERO);
+    push(&mut c, &mut s, DVec2::new(0.5, 0.02), DVec2::ZERO);
+    assert!(push(&mut c, &mut s, below, DVec2::ZERO).y < 0.0);
+    assert_eq!(c.total_crossings(), 0);
+    push(&mut c, &mut s, DVec2::new(0.5, -0.02), DVec2::ZERO);
+    push(&mut c, &mut s, above, DVec2::ZERO);
+    assert_eq!(push(&mut c, &mut s, DVec2::new(0.5, -0.02), DVec2::ZERO), DVec2::ZERO);
+    assert_eq!(c.crossings(), 1);
+    assert!(push(&mut c, &mut s, below, DVec2::ZERO).y < 0.0);
+    assert_eq!(c.total_crossings(), 1);
+    // `forget_sides` forgets at once
+    push(&mut c, &mut s, DVec2::new(0.5, -0.02), DVec2::ZERO);
+    push(&mut c, &mut s, above, DVec2::ZERO);
+    s.forget_sides();
+    assert!(push(&mut c, &mut s, below, DVec2::ZERO).y < 0.0);
+    assert_eq!(c.total_crossings(), 1);
+}
+
+/// A shell plate in 3D (free rim, diagonals) and a folded 2D shell with free ends, the
+/// slaves at `pts`, moved by `moves` (up to 15 mm: some cross) over three calls; ids a
+/// permutation. Every call's slave forces, node forces and crossing count.
+type Calls<V> = Vec<(Vec<V>, Vec<V>, usize)>;
+fn shell_calls(pts: &[(f64, f64, f64)], moves: &[(f64, f64, f64)]) -> (Calls<DVec3>, Calls<DVec2>) {
+    let n = pts.len();
+    let ids: Vec<u32> = (0..n as u32).map(|i| (i * 7 + 3) % n as u32).collect();
+    let ids: Vec<u32> = if n % 7 == 0 { (0..n as u32).rev().collect() } else { ids };
+    let mv = |k: usize| moves[k % moves.len()];
+    let mut s3 = shell_plate(3, 0.002);
+    let mut s2 = MasterSurface::new(
+        vec![DVec2::new(-0.5, 0.1), DVec2::ZERO, DVec2::new(0.5, 0.1), DVec2::new(0.6, 0.3)],
+        vec![[0, 1, 0], [1, 2, 1], [2, 3, 2]],
+    )
+    .with_half_thickness(vec![0.002; 3]);
+    s3.node_vel = (0..16).map(|a| DVec3::new(mv(a).0, mv(a).1, mv(a).2) * 10.0).collect();
+    let mut c3 = Contact::new(ContactParams { friction: 0.2, ..params() }, 50.0);
+    let mut c2 = Contact::new(params(), 50.0);
+    let mass: Vec<f64> = (0..n).map(|i| 0.1 + 0.01 * (i % 3) as f64).collect();
+    let (mut x3, mut x2): (Vec<DVec3>, Vec<DVec2>) = pts
+        .iter()
+        .map(|&(x, y, z)| (DVec3::new(1.2 * x - 0.1, 1.2 * y - 0.1, z), DVec2::new(x - 0.5, y * 0.4 + z)))
+        .unzip();
+    let (mut out3, mut out2) = (Vec::new(), Vec::new());
+    for call in 0..3 {
+        let v3: Vec<DVec3> =
+            (0..n).map(|i| DVec3::new(mv(i + call).0, mv(i + call).1, mv(i + call).2) * 40.0).collect();
+        let v2: Vec<DVec2> = v3.iter().map(|v| DVec2::new(v.x, v.z)).collect();
+        let mut f3 = vec![DVec3::ZERO; n];
+        c3.apply(Slaves { pos: &x3, vel: &v3, mass: &mass }, &ids, &mut s3, &mut f3);
+        out3.push((f3, s3.node_force.clone(), c3.crossings()));
+        let mut f2 = vec![DVec2::ZERO; n];
+        c2.apply(Slaves { pos: &x2, vel: &v2, mass: &mass }, &ids, &mut s2, &mut f2);
+        out2.push((f2, s2.node_force.clone(), c2.crossings()));
+        for i in 0..n {
+            x3[i] += v3[i] * 2.5e-4;
+            x2[i] += v2[i] * 2.5e-4;
+        }
+    }
+    (out3, out2)
+}
+
+fn shell_points() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
+    prop::collection::vec((0.0..1.0f64, 0.0..1.0f64, -0.015..0.015f64), 1..300)
+}
+
+fn shell_moves() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
+    prop::collection::vec((-1.5..1.5f64, -1.5..1.5f64, -1.5..1.5f64), 1..60)
+}
+
+proptest! {
+    /// With side memory, crossings and free edges in play, the forces on the slaves and on
+    /// the nodes still sum to zero to round-off at every call, in 3D and 2D.
+    #[test]
+    fn action_equals_reaction_with_sides_and_free_edges(pts in shell_points(), moves in shell_moves()) {
+        let (out3, out2) = shell_calls(&pts, &moves);
+        for (f, nf, _) in &out3 {
+            let (sum, scale) = (f.iter().chain(nf).copied().sum::<DVec3>(), f.iter().map(|fi| fi.length()).sum::<f64>());
+            prop_assert!(sum.length() <= 1e-13 * (1.0 + scale), "{sum:?} against {scale}");
+        }
+        for (f, nf, _) in &out2 {
+            let (sum, scale) = (f.iter().chain(nf).copied().sum::<DVec2>(), f.iter().map(|fi| fi.length()).sum::<f64>());
+            prop_assert!(sum.length() <= 1e-13 * (1.0 + scale), "{sum:?} against {scale}");
+        }
+    }
+
+    /// The same forces, reactions and crossing counts on 1 and 2 threads, bit for bit.
+    #[test]
+    fn sides_are_deterministic_on_1_and_2_threads(pts in shell_points(), moves in shell_moves()) {
+        let pool = |k| rayon::ThreadPoolBuilder::new().num_threads(k).build().unwrap();
+        let one = pool(1).install(|| shell_calls(&pts, &moves));
+        let two = pool(2).install(|| shell_calls(&pts, &moves));
+        prop_assert!(one == two, "results differ between 1 and 2 threads");
+    }
 }
 
 fn tied_params(tangential: Tangential) -> TiedParams {
