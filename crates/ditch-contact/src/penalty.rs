@@ -53,8 +53,8 @@ pub struct Slaves<'a, V> {
 /// with half thickness > 0 is the mid-surface of a shell or beam: two-sided, the contact
 /// thickness grows by the half thickness, and each slave is pushed back to the side it came
 /// from, which the surface remembers by particle id from one [`Contact::apply`] to the next;
-/// at a free edge the push is away from the edge (the module docs of `sides`, in the crate
-/// docs, say how and where it stops working).
+/// at a free edge the push is away from the edge (the crate docs, "Two-sided faces", say
+/// how, and where it stops working).
 ///
 /// The two-sided topology (free edges, sheets) is found once, by
 /// [`MasterSurface::with_half_thickness`] or the first [`Contact::apply`], and again only

@@ -1,55 +1,44 @@
 //! Two-sided faces (shell and beam mid-surfaces): which side of the surface each slave came
-//! from, and where the surface ends.
+//! from, and where the surface ends. The rule is in the crate docs ("Two-sided faces"); here
+//! is how it is found and why it is found so.
 //!
-//! A mid-surface has water on both sides, and the penalty layer alone cannot say which side
-//! a slave belongs to once it has crossed the mid-surface: pushed away from the side it is
-//! on, a slave that crossed within one step goes on through the shell. So the contact keeps
-//! a short memory per slave (by stable particle id) and a topology per surface, found once
-//! from the faces (the nodes move, the faces do not):
-//!
-//! - Side memory. While a slave is within reach of a two-sided face, the surface remembers
-//!   the face and the side of it (relative to its normal) the slave is on. The slave is
-//!   pushed back to that side whatever side it is found on: found behind, it has crossed,
-//!   and its depth is the reach plus its distance past the mid-surface. The memory lasts
-//!   from one [`crate::Contact::apply`] to the next on the same surface: a slave out of reach
-//!   of every face at a call (or absent from it) is forgotten.
-//! - Sheets. When the nearest face changes, the side carries over through the orientation
-//!   of the surface, found from the topology: faces joined by manifold edges (3D: an edge
-//!   of exactly two faces; 2D: a node of exactly two segments) form a sheet, and each face
-//!   gets a flip bit so that its normal, flipped by it, points to the same side of the sheet
-//!   as its neighbours'. The side relative to the new face is the old side, negated when the
-//!   two faces' flips differ; this holds at any fold angle (a hairpin, the trailing edge of
-//!   a thin foil), where the sign of the two normals' dot product would not. It is used only
-//!   between faces of one sheet that share a node: across a T-junction (an edge of three or
-//!   more faces), between separate shells, or for a jump to a face that shares no node with
-//!   the old one, the side is taken afresh from where the slave is (so a slave that crossed
-//!   exactly there is not caught). A non-orientable sheet (a Moebius strip) gets a flip bit
-//!   that is wrong across one seam.
-//! - Sign at a face's rim. When the closest point is on an edge (3D) or an end node (2D) of
-//!   the face shared with one neighbour, the side the slave is on is the sign of its offset
-//!   along the pseudo-normal, the sum of the two (consistently oriented) face normals; the
-//!   face normal alone gives the wrong sign outside a fold sharper than 90 degrees.
-//!   Baerentzen & Aanaes (2005, "Signed distance computation using the angle weighted
-//!   pseudonormal", IEEE TVCG 11(3), theorem 1) prove this sign for the closest point on
-//!   an edge of a closed manifold; at a 3D vertex (which needs the angle-weighted sum over
-//!   its fan) and at a non-manifold edge or node the side is ambiguous: the memory is kept
-//!   as it was and no crossing is decided there.
-//! - Free edges. An edge used by one face (3D) or an end node used by one segment (2D),
-//!   and every node on such an edge, is free. A slave whose closest point is on a free
-//!   edge or node is pushed away from that point, along (x - c)/|x - c|, not along the face
-//!   normal: the contact surface wraps around the free edge with the radius of the reach,
-//!   as in LS-DYNA's automatic contacts with shell thickness offsets (Hallquist 2006, LS-DYNA
-//!   Theory Manual, contact chapter). Water goes round a free edge legitimately, so there the
-//!   memory takes the side the slave is now on and no crossing is counted.
+//! - Memory. Per slave id, a [`Memo`]: the face, the side of it (relative to its normal),
+//!   whether the slave is behind that side now (counted already), and the stamp of the call
+//!   that wrote it. A memory is valid only at the call after the one that wrote it, so a
+//!   slave out of reach (or absent) at a call is forgotten without a write and a stale
+//!   entry pushes no one; the table grows to the largest id once.
+//! - Sheets and flips. Faces joined by manifold edges (3D: an edge of exactly two faces; 2D:
+//!   a node of exactly two segments) form a sheet, and each face gets a flip bit so that its
+//!   normal, negated by it, points to the same side of the sheet as its neighbours' (a union
+//!   find with parity over the shared edges: a 2D node that ends one segment and starts the
+//!   other, a 3D edge run one way by one face and the other way by the other, keeps the
+//!   orientation). When the nearest face changes, the side relative to the new face is the
+//!   old side, negated when the two flips differ. The sign of the two normals' dot product
+//!   would say the same on a gently curved shell and the opposite round a fold sharper than
+//!   90 degrees (a hairpin, the trailing edge of a thin foil), where a slave sliding round
+//!   the outside would be taken for a crossing and pushed through. Only faces of one sheet
+//!   that share a node relate so: a jump farther (between the turns of a spiral the same
+//!   sheet has opposite sides facing each other) or across a T-junction takes the side
+//!   afresh. A non-orientable sheet (a Moebius strip) has one seam where the flips are wrong.
+//! - Sign at a face's rim. On an edge (3D) or end node (2D) shared with one neighbour, the
+//!   side a slave is on is the sign of its offset along the pseudo-normal, the sum of the
+//!   two consistently oriented face normals: the face normal alone gives the wrong sign
+//!   outside a fold sharper than 90 degrees. Baerentzen & Aanaes (2005, "Signed distance
+//!   computation using the angle weighted pseudonormal", IEEE TVCG 11(3), theorem 1) prove
+//!   this sign for the closest point on an edge of a closed manifold. At a 3D vertex (which
+//!   needs their angle-weighted sum over the fan) and on a non-manifold edge or node the
+//!   side is ambiguous: the memory is kept as it was and no crossing is decided there. The
+//!   push itself keeps the memoryless direction (the face normal to the side the slave is
+//!   on) wherever the slave is not behind, so that nothing changes where nothing crosses.
+//! - Free edges and nodes: an edge of one face, every node on one (3D); a node of one
+//!   segment (2D). The push from a free edge is along x - c, and the memory takes the side
+//!   the slave is on (water goes round a free edge legitimately).
 //!
 //! What the memory catches: a slave seen within reach on its side at one call and within
 //! reach behind the mid-surface at the next, so a relative normal speed below the reach per
-//! step (v dt < t + h/2; the contact's stable step t/c makes that v < c at most). Faster,
-//! the slave is seen first behind and taken to belong there. A slave that leaves the reach
-//! behind its remembered face (through the face's interior) is counted as a crossing, then
-//! forgotten. With no crossing, the forces are those of the memoryless rule, bit for bit,
-//! except at free edges (the wrap-around) and for a slave exactly on the mid-surface plane
-//! (pushed to its remembered side, not to the normal's).
+//! step, v dt < t + h/2 (the contact's stable step t/c allows v up to about c). A slave
+//! found out of reach behind its remembered face (through the face's interior) is counted,
+//! then forgotten: it got through.
 
 use ditch_math::{Face, Vector};
 
