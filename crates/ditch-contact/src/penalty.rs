@@ -33,6 +33,39 @@ impl Default for ContactParams {
 /// this fraction of the reference sound speed (a few cm/s in water at c0 = 100 m/s).
 const FRICTION_REGULARISATION: f64 = 1e-4;
 
+/// The penalty spring, dashpot and friction of [`ContactParams`] for one reference sound
+/// speed (the stiffness rule of [`Contact`]).
+#[derive(Clone, Copy, Debug)]
+struct Spring {
+    kappa: f64,
+    zeta: f64,
+    mu: f64,
+    c_ref: f64,
+    v_eps2: f64,
+}
+
+impl Spring {
+    fn new(p: &ContactParams, c_ref: f64) -> Self {
+        let v_eps2 = (FRICTION_REGULARISATION * c_ref).powi(2);
+        Self { kappa: p.kappa, zeta: p.damping, mu: p.friction, c_ref, v_eps2 }
+    }
+
+    /// The force on a slave of mass `m` moving at `v_rel` against the face, at signed
+    /// distance `s` from it along the unit push direction `n`, within the reach `tk`.
+    fn force<V: Vector>(&self, m: f64, v_rel: V, n: V, s: f64, tk: f64) -> V {
+        let w_c = self.c_ref / tk;
+        let k_pen = self.kappa * m * w_c * w_c;
+        let vn = v_rel.dot(n);
+        let fn_ = (k_pen * (tk - s) - 2.0 * self.zeta * (k_pen * m).sqrt() * vn).max(0.0);
+        let mut force = n * fn_;
+        if self.mu > 0.0 {
+            let vt = v_rel - n * vn;
+            force -= vt * (self.mu * fn_ / (vt.norm2() + self.v_eps2).sqrt());
+        }
+        force
+    }
+}
+
 /// Slave points: positions, velocities and masses (read-only).
 #[derive(Clone, Copy)]
 pub struct Slaves<'a, V> {
@@ -129,10 +162,44 @@ impl<V: Vector> MasterSurface<V> {
         V::Face::from_nodes([self.nodes[f[0] as usize], self.nodes[f[1] as usize], self.nodes[f[2] as usize]])
     }
 
+    /// The nearest of faces `ks` to `x` by the gap to the face's surface (distance to the
+    /// face minus its half thickness), the first of a draw.
+    fn nearest(&self, x: V, ks: impl Iterator<Item = u32>) -> Option<Nearest<V>> {
+        let (mut best, mut best_gap) = (None, f64::INFINITY);
+        for k in ks {
+            let face = self.face(k as usize);
+            let (c, w) = face.closest(x);
+            let ht = self.face_half_thickness(k as usize);
+            let d = (x - c).norm2().sqrt();
+            if d - ht < best_gap {
+                best_gap = d - ht;
+                best = Some(Nearest { k, face, w, c, d, ht });
+            }
+        }
+        best
+    }
+
+    /// Velocity of the point of face `k` at weights `w`.
+    fn point_velocity(&self, k: usize, w: &[f64; 3]) -> V {
+        let nodes = self.faces[k];
+        (0..<V::Face as Face<V>>::NV).fold(V::ZERO, |vf, v| vf + self.node_vel[nodes[v] as usize] * w[v])
+    }
+
     /// Sum of the contact forces on the nodes (the force on the body).
     pub fn total_force(&self) -> V {
         self.node_force.iter().fold(V::ZERO, |a, &f| a + f)
     }
+}
+
+/// A slave's nearest face: its index, the face, the closest point's weights, the closest
+/// point, the distance to it and the face's half thickness.
+struct Nearest<V: Vector> {
+    k: u32,
+    face: V::Face,
+    w: [f64; 3],
+    c: V,
+    d: f64,
+    ht: f64,
 }
 
 /// One slave's contact: which face, the side it belongs to (two-sided faces; 0 on a
@@ -213,8 +280,7 @@ impl<V: Vector> Contact<V> {
         }
         let two_sided = surface.prepare_sides();
         self.grid.build(surface, t, |k| t + surface.face_half_thickness(k));
-        let (kappa, zeta, mu) = (self.params.kappa, self.params.damping, self.params.friction);
-        let v_eps2 = (FRICTION_REGULARISATION * self.c_ref).powi(2);
+        let spring = Spring::new(&self.params, self.c_ref);
         let mut hits = std::mem::take(&mut self.hits);
         hits.resize(slaves.pos.len(), Slot { hit: None, crossed: false });
         let this = &*self;
@@ -222,20 +288,9 @@ impl<V: Vector> Contact<V> {
         hits.par_iter_mut().enumerate().for_each(|(i, slot)| {
             *slot = Slot { hit: None, crossed: false };
             let x = slaves.pos[i];
-            // nearest face surface: distance to the face minus its half thickness
-            let (mut best, mut best_gap) = (None, f64::INFINITY);
-            for &k in this.grid.candidates(x) {
-                let face = surf.face(k as usize);
-                let (c, w) = face.closest(x);
-                let ht = surf.face_half_thickness(k as usize);
-                let d = (x - c).norm2().sqrt();
-                if d - ht < best_gap {
-                    best_gap = d - ht;
-                    best = Some((k, face, w, c, d, ht));
-                }
-            }
+            let best = surf.nearest(x, this.grid.candidates(x).iter().copied());
             let memo = if two_sided { surf.sides.recall(ids[i]) } else { None };
-            let Some((k, face, w, c, d, ht)) = best else {
+            let Some(Nearest { k, face, w, c, d, ht }) = best else {
                 // out of the grid, so out of reach of every face
                 slot.crossed = memo.is_some_and(|m| sides::leaked(surf, m, x));
                 return;
@@ -260,22 +315,8 @@ impl<V: Vector> Contact<V> {
                 slot.crossed = memo.is_some_and(|m| sides::leaked(surf, m, x));
                 return;
             }
-            let nodes = surf.faces[k as usize];
-            let mut vf = V::ZERO;
-            for v in 0..<V::Face as Face<V>>::NV {
-                vf += surf.node_vel[nodes[v] as usize] * w[v];
-            }
-            let m = slaves.mass[i];
-            let w_c = this.c_ref / tk;
-            let k_pen = kappa * m * w_c * w_c;
-            let v_rel = slaves.vel[i] - vf;
-            let vn = v_rel.dot(n);
-            let fn_ = (k_pen * (tk - s) - 2.0 * zeta * (k_pen * m).sqrt() * vn).max(0.0);
-            let mut force = n * fn_;
-            if mu > 0.0 {
-                let vt = v_rel - n * vn;
-                force -= vt * (mu * fn_ / (vt.norm2() + v_eps2).sqrt());
-            }
+            let v_rel = slaves.vel[i] - surf.point_velocity(k as usize, &w);
+            let force = spring.force(slaves.mass[i], v_rel, n, s, tk);
             slot.hit = Some(Hit { face: k, side, behind, w, force });
         });
         let mut crossings = 0;
@@ -328,7 +369,8 @@ mod tests {
 
     /// The memoryless rule as it was before the side memory and free edges (issue 13),
     /// with a brute-force search (the same nearest face as the grid's: faces in index order,
-    /// the first of a draw): forces on the slaves and on the nodes.
+    /// the first of a draw): forces on the slaves and on the nodes. The spring is the
+    /// contact's ([`Spring`]): what is compared is where and which way a slave is pushed.
     fn old_rule<V: Vector>(
         p: ContactParams,
         c_ref: f64,
@@ -336,24 +378,12 @@ mod tests {
         surf: &MasterSurface<V>,
     ) -> (Vec<V>, Vec<V>) {
         let t = p.thickness;
-        let (kappa, zeta, mu) = (p.kappa, p.damping, p.friction);
-        let v_eps2 = (FRICTION_REGULARISATION * c_ref).powi(2);
+        let spring = Spring::new(&p, c_ref);
         let mut f = vec![V::ZERO; sl.pos.len()];
         let mut nf = vec![V::ZERO; surf.nodes.len()];
         for i in 0..sl.pos.len() {
             let x = sl.pos[i];
-            let (mut best, mut best_gap) = (None, f64::INFINITY);
-            for k in 0..surf.faces.len() as u32 {
-                let face = surf.face(k as usize);
-                let (c, w) = face.closest(x);
-                let ht = surf.face_half_thickness(k as usize);
-                let d = (x - c).norm2().sqrt();
-                if d - ht < best_gap {
-                    best_gap = d - ht;
-                    best = Some((k, face, w, c, d, ht));
-                }
-            }
-            let Some((k, face, w, c, d, ht)) = best else { continue };
+            let Some(Nearest { k, face, w, c, d, ht }) = surf.nearest(x, 0..surf.faces.len() as u32) else { continue };
             let tk = t + ht;
             let mut n = face.normal();
             let side = (x - c).dot(n);
@@ -368,23 +398,9 @@ mod tests {
             if s >= tk || s <= -tk {
                 continue;
             }
-            let nodes = surf.faces[k as usize];
-            let mut vf = V::ZERO;
-            for v in 0..<V::Face as Face<V>>::NV {
-                vf += surf.node_vel[nodes[v] as usize] * w[v];
-            }
-            let m = sl.mass[i];
-            let w_c = c_ref / tk;
-            let k_pen = kappa * m * w_c * w_c;
-            let v_rel = sl.vel[i] - vf;
-            let vn = v_rel.dot(n);
-            let fn_ = (k_pen * (tk - s) - 2.0 * zeta * (k_pen * m).sqrt() * vn).max(0.0);
-            let mut force = n * fn_;
-            if mu > 0.0 {
-                let vt = v_rel - n * vn;
-                force -= vt * (mu * fn_ / (vt.norm2() + v_eps2).sqrt());
-            }
+            let force = spring.force(sl.mass[i], sl.vel[i] - surf.point_velocity(k as usize, &w), n, s, tk);
             f[i] += force;
+            let nodes = surf.faces[k as usize];
             for v in 0..<V::Face as Face<V>>::NV {
                 nf[nodes[v] as usize] -= force * w[v];
             }

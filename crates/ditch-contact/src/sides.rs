@@ -341,7 +341,7 @@ pub(crate) fn resolve<V: Vector>(
     let r = x - c;
     let side = r.dot(n);
     // the memoryless rule: pushed away from the side of the normal it is on
-    let today = if side < 0.0 { -n } else { n };
+    let away = if side < 0.0 { -n } else { n };
     let carried = memo.and_then(|m| sides.carry(&surf.faces, nv, m, k).map(|s| (s, m.behind)));
     let here = |along: f64| if along < 0.0 { -1 } else { 1 };
     let offset = match sides.rim(k as usize, w, nv) {
@@ -356,16 +356,16 @@ pub(crate) fn resolve<V: Vector>(
         }
         Rim::Ambiguous => {
             let (sigma, behind) = carried.unwrap_or((here(side), false));
-            return Resolved { dir: today, s: d, side: sigma, behind, crossed: false };
+            return Resolved { dir: away, s: d, side: sigma, behind, crossed: false };
         }
     };
     let Some((sigma, was_behind)) = carried else {
-        return Resolved { dir: today, s: d, side: here(offset), behind: false, crossed: false };
+        return Resolved { dir: away, s: d, side: here(offset), behind: false, crossed: false };
     };
     let behind = offset * f64::from(sigma) < 0.0;
     if !behind {
         // exactly on the mid-surface plane: to the remembered side
-        let dir = if side == 0.0 && sigma < 0 { -n } else { today };
+        let dir = if side == 0.0 && sigma < 0 { -n } else { away };
         return Resolved { dir, s: d, side: sigma, behind, crossed: false };
     }
     let dir = if sigma < 0 { -n } else { n };
