@@ -86,8 +86,10 @@ pub struct Slaves<'a, V> {
 /// with half thickness > 0 is the mid-surface of a shell or beam: two-sided, the contact
 /// thickness grows by the half thickness, and each slave is pushed back to the side it came
 /// from, which the surface remembers by particle id from one [`Contact::apply`] to the next;
-/// at a free edge the push is away from the edge (the crate docs, "Two-sided faces", say
-/// how, and where it stops working).
+/// at a free edge the push is away from the edge ([the crate docs] say how, and where it
+/// stops working).
+///
+/// [the crate docs]: crate#two-sided-faces-no-water-through-a-thin-shell
 ///
 /// The two-sided topology (free edges, sheets) is found once, by
 /// [`MasterSurface::with_half_thickness`] or the first [`Contact::apply`], and again only
@@ -145,8 +147,9 @@ impl<V: Vector> MasterSurface<V> {
 
     /// Forget which side of the two-sided faces every slave came from, as if none had been
     /// within reach at the last [`Contact::apply`]: for slaves moved by other means than
-    /// their velocity (a periodic wrap, a restart), which would otherwise be pushed back to
-    /// the side they were on before the jump. Allocates nothing.
+    /// their velocity (a periodic wrap), which would otherwise be pushed back to the side
+    /// they were on before the jump if they land within reach of the same face. Allocates
+    /// nothing.
     pub fn forget_sides(&mut self) {
         self.sides.forget();
     }
