@@ -10,7 +10,7 @@ use ditch_fe::{CellNodes, FeError, FieldFrame, Structure};
 use ditch_math::Vector;
 use serde::Deserialize;
 
-use crate::part::{Coupling, Limit, Part, PartError, Scratch, StepChoice};
+use crate::part::{Coupling, Limit, Part, PartError, Scratch, StepChoice, Water};
 use crate::probe::{Row, Units};
 
 /// The share of the internal energy above which a part's hourglass energy is a warning:
@@ -49,6 +49,8 @@ pub struct FePart<V: Vector> {
     loaded: Vec<u32>,
     // the structure's last step, for the span of its next kick
     dt_prev: f64,
+    // particles found on the wrong side of a shell face they were in contact with
+    crossings: u64,
     // the tied contact of an `Interface::Tied` part, made by the scene, and the lumped
     // mass of each node for its stable step
     tied: Option<Tied<V>>,
@@ -149,6 +151,7 @@ impl<V: Vector> FePart<V> {
             subcycle: false,
             loaded,
             dt_prev: 0.0,
+            crossings: 0,
             tied: None,
         };
         part.sync();
@@ -219,31 +222,35 @@ impl<V: Vector> FePart<V> {
     /// x + v tau (tau = k h, the fluid's velocities held over the scene step), and the
     /// faces where the structure is; the structure steps under it. `force` receives the
     /// forces on the particles weighted by the span each structure step kicks over
-    /// against the span of the fluid's kick `fluid_kick`, so the impulse the water gets
-    /// is exactly minus the structure's.
+    /// against the span of the fluid's kick, so the impulse the water gets is exactly
+    /// minus the structure's.
     pub fn subcycle_step(
         &mut self,
         contact: &mut Contact<V>,
-        slaves: Slaves<'_, V>,
-        (dt, fluid_kick): (f64, f64),
+        water: Water<'_, V>,
+        dt: f64,
         force: &mut [V],
         s: &mut Scratch<V>,
     ) -> Result<(), FeError> {
         assert!(self.tied.is_none(), "part {}: subcycling needs sliding contact", self.name);
+        let fluid_kick = ditch_math::kick(water.dt_prev, dt);
+        let slaves = water.slaves;
         let m = (dt / self.stable_dt()).ceil().max(1.0);
         let h = dt / m;
-        self.near_particles(slaves, contact.params.thickness, dt, s);
-        let n = s.ids.len();
+        self.near_particles(water, contact.params.thickness, dt, s);
+        let n = s.index.len();
         s.force.resize(n, V::ZERO);
         let mut total = V::ZERO;
         for k in 0..m as u64 {
             let tau = k as f64 * h;
             s.pos.clear();
-            s.pos.extend(s.ids.iter().map(|&i| slaves.pos[i as usize] + slaves.vel[i as usize] * tau));
+            s.pos.extend(s.index.iter().map(|&i| slaves.pos[i as usize] + slaves.vel[i as usize] * tau));
             s.force.fill(V::ZERO);
-            contact.apply(Slaves { pos: &s.pos, vel: &s.vel, mass: &s.mass }, &mut self.surface, &mut s.force);
+            let near = Slaves { pos: &s.pos, vel: &s.vel, mass: &s.mass };
+            contact.apply(near, &s.ids, &mut self.surface, &mut s.force);
+            self.crossings += contact.crossings() as u64;
             let weight = ditch_math::kick(self.dt_prev, h) / fluid_kick;
-            for (&i, &fk) in s.ids.iter().zip(s.force.iter()) {
+            for (&i, &fk) in s.index.iter().zip(s.force.iter()) {
                 force[i as usize] += fk * weight;
             }
             self.load();
@@ -256,16 +263,17 @@ impl<V: Vector> FePart<V> {
     }
 
     /// The particles that may come within contact reach of the faces during a scene step
-    /// `dt`, into `s.ids` (indices into `slaves`), `s.vel` and `s.mass`: those within the
-    /// faces' bounding box grown by twice the reach (contact thickness `t` and the largest
-    /// half thickness) and by how far the particle and, at twice its fastest node's speed,
-    /// the structure can move in `dt`. A subcycled part's contact work then grows with the
-    /// water near it, not with the whole particle count.
-    fn near_particles(&self, slaves: Slaves<'_, V>, t: f64, dt: f64, s: &mut Scratch<V>) {
+    /// `dt`, into `s.index` (indices into the water's slaves), `s.ids`, `s.vel` and
+    /// `s.mass`: those within the faces' bounding box grown by twice the reach (contact
+    /// thickness `t` and the largest half thickness) and by how far the particle and, at
+    /// twice its fastest node's speed, the structure can move in `dt`. A subcycled part's
+    /// contact work then grows with the water near it, not with the whole particle count.
+    fn near_particles(&self, water: Water<'_, V>, t: f64, dt: f64, s: &mut Scratch<V>) {
         let sf = &self.surface;
         let ht = sf.half_thickness.iter().copied().fold(0.0, f64::max);
         let v_node = sf.node_vel.iter().map(|v| v.norm2()).fold(0.0, f64::max).sqrt();
         let grow = 2.0 * (t + ht) + 2.0 * v_node * dt;
+        s.index.clear();
         s.ids.clear();
         s.vel.clear();
         s.mass.clear();
@@ -274,14 +282,22 @@ impl<V: Vector> FePart<V> {
         for &x in &sf.nodes {
             (lo, hi) = (lo.min_c(x), hi.max_c(x));
         }
-        for (i, (&x, &v)) in slaves.pos.iter().zip(slaves.vel).enumerate() {
+        let w = water.slaves;
+        for (i, (&x, &v)) in w.pos.iter().zip(w.vel).enumerate() {
             let r = grow + v.norm2().sqrt() * dt;
             if (0..V::DIM).all(|a| x[a] > lo[a] - r && x[a] < hi[a] + r) {
-                s.ids.push(i as u32);
+                s.index.push(i as u32);
+                s.ids.push(water.ids[i]);
                 s.vel.push(v);
-                s.mass.push(slaves.mass[i]);
+                s.mass.push(w.mass[i]);
             }
         }
+    }
+
+    /// Particles found behind a shell face they were in contact with, so far (each
+    /// pushed back to its side; [`ditch_contact::Contact::crossings`]).
+    pub fn crossings(&self) -> u64 {
+        self.crossings
     }
 
     /// Number of particles tied to the part (0 in sliding contact).
@@ -345,7 +361,10 @@ impl<V: Vector> Part<V> for FePart<V> {
         }
         match self.apply_ties(c.water.slaves, c.water.ids, c.force) {
             Some(dt_tie) => choice.offer(dt_tie, Limit::Tied),
-            None => c.contact.apply(c.water.slaves, &mut self.surface, c.force),
+            None => {
+                c.contact.apply(c.water.slaves, c.water.ids, &mut self.surface, c.force);
+                self.crossings += c.contact.crossings() as u64;
+            }
         }
         self.load();
         choice.offer(self.stable_dt(), Limit::Structure);
@@ -354,8 +373,7 @@ impl<V: Vector> Part<V> for FePart<V> {
     fn step(&mut self, dt: f64, c: &mut Coupling<'_, V>) -> Result<(), PartError> {
         if self.subcycle {
             let s = &mut *c.scratch;
-            let fluid_kick = ditch_math::kick(c.water.dt_prev, dt);
-            self.subcycle_step(c.contact, c.water.slaves, (dt, fluid_kick), c.force, s)?;
+            self.subcycle_step(c.contact, c.water, dt, c.force, s)?;
         } else {
             self.advance(dt)?;
         }
@@ -370,7 +388,8 @@ impl<V: Vector> Part<V> for FePart<V> {
         FePart::nearest_node(self, x)
     }
 
-    /// `{name}_F{axis}`, `_impulse_{axis}` and `_momentum_{axis}`, the energies
+    /// `{name}_F{axis}`, `_impulse_{axis}` and `_momentum_{axis}`, `_crossings` (particles
+    /// found behind a shell face they were in contact with, so far), the energies
     /// (`_contact_work`, `_kinetic`, `_internal`, `_plastic`, `_hourglass`,
     /// `_external_work`), and per probe `{probe}_u{axis}`, `_strain_outer`,
     /// `_strain_inner`, `_pressure`.
@@ -386,6 +405,7 @@ impl<V: Vector> Part<V> for FePart<V> {
         // before the first step the kinetic energy is that of the initial velocities
         let kinetic = if self.structure.time() == 0.0 { e.initial_kinetic } else { e.kinetic };
         row.put(format_args!("{n}_contact_work"), u.energy, self.work);
+        row.put(format_args!("{n}_crossings"), "-", self.crossings as f64);
         for (name, v) in [
             ("kinetic", kinetic),
             ("internal", e.internal),
@@ -405,8 +425,17 @@ impl<V: Vector> Part<V> for FePart<V> {
         }
     }
 
-    /// Hourglass energy above [`HOURGLASS_WARNING`] of the internal energy.
+    /// Particles that crossed the part's shell faces, and hourglass energy above
+    /// [`HOURGLASS_WARNING`] of the internal energy.
     fn warnings(&self, out: &mut Vec<String>) {
+        if self.crossings > 0 {
+            out.push(format!(
+                "part {}: {} particle crossings of its shell faces (a particle found behind a face it \
+                 was in contact with, pushed back): the water moved more than the contact's reach in a \
+                 step; lower the step or raise the contact thickness",
+                self.name, self.crossings
+            ));
+        }
         let e = self.structure.energies();
         if e.internal > 0.0 && e.hourglass > HOURGLASS_WARNING * e.internal {
             out.push(format!(
@@ -468,9 +497,27 @@ mod tests {
         let vel = [DVec2::ZERO, DVec2::new(0.0, 200.0), DVec2::ZERO, DVec2::ZERO];
         let mass = [1.0, 2.0, 3.0, 4.0];
         let mut s = Scratch::default();
-        part.near_particles(Slaves { pos: &pos, vel: &vel, mass: &mass }, t, dt, &mut s);
-        assert_eq!(s.ids, [0, 1]);
+        let water = Water { slaves: Slaves { pos: &pos, vel: &vel, mass: &mass }, ids: &[7, 5, 6, 4], dt_prev: 0.0 };
+        part.near_particles(water, t, dt, &mut s);
+        assert_eq!(s.index, [0, 1]);
+        assert_eq!(s.ids, [7, 5]);
         assert_eq!(s.mass, [1.0, 2.0]);
         assert_eq!(s.vel, [vel[0], vel[1]]);
+    }
+
+    #[test]
+    fn crossings_are_a_warning_and_a_history_column() {
+        let mut part = strip();
+        let mut out = Vec::new();
+        part.warnings(&mut out);
+        assert!(out.is_empty(), "{out:?}");
+        part.crossings = 3;
+        part.warnings(&mut out);
+        assert_eq!(out.len(), 1);
+        assert!(out[0].starts_with("part strip: 3 particle crossings"), "{}", out[0]);
+        let mut row = Row::with_header();
+        part.record(&mut row);
+        let k = row.header().unwrap().iter().position(|(n, _)| n == "strip_crossings").unwrap();
+        assert_eq!(row.values()[k], 3.0);
     }
 }

@@ -80,7 +80,9 @@ pub struct Scratch<V> {
     pub vel: Vec<V>,
     /// Particle masses.
     pub mass: Vec<f64>,
-    /// Particle ids or indices.
+    /// Particle indices.
+    pub index: Vec<u32>,
+    /// Stable particle ids.
     pub ids: Vec<u32>,
     /// Forces on particles.
     pub force: Vec<V>,

@@ -150,6 +150,8 @@ fn coupling_is_deterministic_and_exchanges_momentum(subcycle: bool) {
             }
             let p = fe(&s, 0);
             assert!(p.impulse.y > 0.0, "the water pushes the strip up");
+            assert_eq!(p.crossings(), 0);
+            assert!(s.warnings().is_empty(), "{:?}", s.warnings());
             assert!((p.impulse + s.exchange(0).impulse).length() <= 1e-12 * p.impulse.length());
             let e = p.structure.energies();
             let de = e.kinetic - e.initial_kinetic + e.internal + e.hourglass - e.external_work;
@@ -269,7 +271,7 @@ impl ditch_driver::Part<DVec2> for Piston {
         &self.face
     }
     fn couple(&mut self, c: &mut ditch_driver::Coupling<'_, DVec2>, _choice: &mut ditch_driver::StepChoice) {
-        c.contact.apply(c.water.slaves, &mut self.face, c.force);
+        c.contact.apply(c.water.slaves, c.water.ids, &mut self.face, c.force);
         self.load = -self.face.total_force().y;
     }
     fn step(&mut self, dt: f64, _c: &mut ditch_driver::Coupling<'_, DVec2>) -> Result<(), ditch_driver::PartError> {
