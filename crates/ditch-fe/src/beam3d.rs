@@ -74,6 +74,7 @@ pub(crate) struct Beam3Const {
 }
 
 /// Output of one 3D beam evaluation.
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct Beam3Out {
     pub f: [DVec3; 2],
     pub m: [DVec3; 2],

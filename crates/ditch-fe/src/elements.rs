@@ -2,13 +2,21 @@
 //! its shells, hexahedra, spring-dampers, 6-DOF links and 3D beams, and each set's part
 //! of the element pass (internal forces into the nodes, energies and stable step into a
 //! [`Pass`]). Element ids run through the sets in that order.
+//!
+//! Shells, hexes and beams are evaluated in parallel ([`evaluate`]), each element into
+//! its own output buffer kept in its set; the outputs are then added into the nodes, the
+//! energies summed and the stable step picked serially in element order, as the serial
+//! loop did, so that the results are the same bits whatever the thread count (issue 13).
+//! A set's buffer is allocated with the set, not at each pass. Springs and links are
+//! too cheap to gain from threads and stay serial.
 
 use ditch_math::DVec3;
+use rayon::prelude::*;
 
-use crate::beam3d::{self, Beam3Const};
+use crate::beam3d::{self, Beam3Const, Beam3Out};
 use crate::discrete;
 use crate::error::FeError;
-use crate::hex::{self, HexConst};
+use crate::hex::{self, HexConst, HexOut};
 use crate::integrator::{Pass, Space3};
 use crate::material::Material;
 use crate::model::dof;
@@ -17,6 +25,24 @@ use crate::shell::{self, MAX_IP, ShellConst, ShellOut, ShellStateMut};
 
 /// The nodes of a 3D model.
 type Nodes3 = Nodal<Space3>;
+
+/// Elements per rayon task, at least: a set of fewer than twice as many runs as one
+/// task on the calling thread, so that small models pay nothing for the pool (64 J2
+/// shells are about 40 us of work). The results do not depend on it.
+pub(crate) const PAR_MIN: usize = 64;
+
+/// `out[e] = kernel(e, state)` for every element e of a set, `state` its item of
+/// `states`, in parallel. Each element reads the nodes and writes only its own state and
+/// output, so every output is the serial loop's whatever the thread count; the caller
+/// adds them into the nodes in element order.
+pub(crate) fn evaluate<S, O, K>(states: S, out: &mut [O], kernel: K)
+where
+    S: IndexedParallelIterator,
+    O: Send,
+    K: Fn(usize, S::Item) -> O + Sync + Send,
+{
+    out.par_iter_mut().zip(states).enumerate().with_min_len(PAR_MIN).for_each(|(e, (o, s))| *o = kernel(e, s));
+}
 
 /// Belytschko-Tsay shells (a triangle repeats its last node).
 #[derive(Clone, Debug, Default)]
@@ -45,6 +71,8 @@ pub(crate) struct Shells {
     pub pressure: Vec<f64>,
     /// Factor on the stable step of each shell from mass scaling.
     pub dt_scale: Vec<f64>,
+    /// Output of each shell in the last pass (`None`: inverted).
+    out: Vec<Option<ShellOut>>,
 }
 
 impl Shells {
@@ -69,27 +97,31 @@ impl Shells {
             dg: vec![0.0; n * MAX_IP],
             pressure: vec![0.0; n],
             dt_scale,
+            out: vec![None; n],
         }
     }
 
-    /// Shell e over the step `dt` to the current positions.
-    fn shell(&mut self, e: usize, nodal: &Nodes3, materials: &[Material], dt: f64) -> Result<ShellOut, FeError> {
-        let nd = self.nodes[e];
-        let s = self.sec[e] as usize;
-        let x = nd.map(|n| nodal.x[n as usize]);
-        let v = nd.map(|n| nodal.v[n as usize]);
-        let w = nd.map(|n| nodal.w[n as usize]);
-        let r = e * MAX_IP..(e + 1) * MAX_IP;
-        let st = ShellStateMut {
-            sig: &mut self.sig[r.clone()],
-            ep: &mut self.ep[r.clone()],
-            tau: &mut self.tau[e],
-            hg: &mut self.hg[e],
-            strain: &mut self.strain[e],
-            dg: &mut self.dg[r],
-        };
-        let mat = &materials[self.mats[s]];
-        shell::bt_shell(&x, &v, &w, dt, &self.consts[s], mat, st).ok_or_else(|| nodal.clock.inverted(e))
+    /// Every shell over the step `dt` to the current positions, into `out`.
+    fn evaluate(&mut self, nodal: &Nodes3, materials: &[Material], dt: f64) {
+        let (nodes, sec, consts, mats) = (&self.nodes, &self.sec, &self.consts, &self.mats);
+        let states = (
+            self.sig.par_chunks_mut(MAX_IP),
+            self.ep.par_chunks_mut(MAX_IP),
+            self.tau.par_iter_mut(),
+            self.hg.par_iter_mut(),
+            self.strain.par_iter_mut(),
+            self.dg.par_chunks_mut(MAX_IP),
+        );
+        evaluate(states.into_par_iter(), &mut self.out, |e, (sig, ep, tau, hg, strain, dg)| {
+            let nd = nodes[e];
+            let s = sec[e] as usize;
+            // gathered one array at a time: `[x, v, w].map(..)` does not inline
+            let x = nd.map(|n| nodal.x[n as usize]);
+            let v = nd.map(|n| nodal.v[n as usize]);
+            let w = nd.map(|n| nodal.w[n as usize]);
+            let st = ShellStateMut { sig, ep, tau, hg, strain, dg };
+            shell::bt_shell(&x, &v, &w, dt, &consts[s], &materials[mats[s]], st)
+        });
     }
 
     /// Every shell's forces into `nodal`, its pressure load into `f_load`.
@@ -101,8 +133,9 @@ impl Shells {
         dt: f64,
         p: &mut Pass,
     ) -> Result<(), FeError> {
+        self.evaluate(nodal, materials, dt);
         for e in 0..self.nodes.len() {
-            let out = self.shell(e, nodal, materials, dt)?;
+            let out = self.out[e].as_ref().ok_or_else(|| nodal.clock.inverted(e))?;
             let nd = self.nodes[e];
             nodal.add_internal(&nd, &out.f, &out.m);
             let pe = self.pressure[e];
@@ -136,25 +169,29 @@ pub(crate) struct Hexes {
     pub hg: Vec<[f64; 12]>,
     /// Factor on the stable step of each hex from mass scaling.
     pub dt_scale: Vec<f64>,
+    /// Output of each hex in the last pass (`None`: inverted).
+    out: Vec<Option<HexOut>>,
 }
 
 impl Hexes {
     /// Unstressed hexes on `nodes` with sections `sec`.
     pub fn new(consts: Vec<HexConst>, nodes: Vec<[u32; 8]>, sec: Vec<u16>, dt_scale: Vec<f64>) -> Self {
         let n = nodes.len();
-        Self { consts, nodes, sec, sig: vec![[0.0; 6]; n], hg: vec![[0.0; 12]; n], dt_scale }
+        let (sig, hg, out) = (vec![[0.0; 6]; n], vec![[0.0; 12]; n], vec![None; n]);
+        Self { consts, nodes, sec, sig, hg, dt_scale, out }
     }
 
     /// Every hex's forces into `nodal`; `first` is the element id of hex 0.
     pub fn pass(&mut self, nodal: &mut Nodes3, dt: f64, first: usize, p: &mut Pass) -> Result<(), FeError> {
+        let (nodes, sec, consts) = (&self.nodes, &self.sec, &self.consts);
+        let states = self.sig.par_iter_mut().zip(self.hg.par_iter_mut());
+        evaluate(states, &mut self.out, |h, (sig, hg)| {
+            let [x, v] = [&nodal.x, &nodal.v].map(|q| nodes[h].map(|n| q[n as usize]));
+            hex::hex8(&x, &v, dt, &consts[sec[h] as usize], sig, hg)
+        });
         for h in 0..self.nodes.len() {
-            let nd = self.nodes[h];
-            let x = nd.map(|n| nodal.x[n as usize]);
-            let v = nd.map(|n| nodal.v[n as usize]);
-            let hc = &self.consts[self.sec[h] as usize];
-            let out = hex::hex8(&x, &v, dt, hc, &mut self.sig[h], &mut self.hg[h])
-                .ok_or_else(|| nodal.clock.inverted(first + h))?;
-            nodal.add_internal(&nd, &out.f, &[]);
+            let out = self.out[h].as_ref().ok_or_else(|| nodal.clock.inverted(first + h))?;
+            nodal.add_internal(&self.nodes[h], &out.f, &[]);
             p.internal += out.de_int;
             p.hourglass += out.de_hg;
             p.limit(out.dt * self.dt_scale[h], first + h);
@@ -253,18 +290,22 @@ pub(crate) struct Beams {
     pub e2: Vec<DVec3>,
     /// Resultants [N, V2, V3, T, M2, M3].
     pub res: Vec<[f64; 6]>,
+    /// Output of each beam in the last pass (`None`: collapsed).
+    pub out: Vec<Option<Beam3Out>>,
 }
 
 impl Beams {
     /// Every beam's forces and moments into `nodal`; `first` is the element id of beam 0.
     pub fn pass(&mut self, nodal: &mut Nodes3, dt: f64, first: usize, p: &mut Pass) -> Result<(), FeError> {
+        let (nodes, sec, consts) = (&self.nodes, &self.sec, &self.consts);
+        let states = self.e2.par_iter_mut().zip(self.res.par_iter_mut());
+        evaluate(states, &mut self.out, |b, (e2, res)| {
+            let [x, v, w] = [&nodal.x, &nodal.v, &nodal.w].map(|q| nodes[b].map(|n| q[n as usize]));
+            beam3d::beam3d(x, v, w, dt, e2, &consts[sec[b] as usize], res)
+        });
         for b in 0..self.nodes.len() {
-            let nd = self.nodes[b];
-            let [x, v, w] = [&nodal.x, &nodal.v, &nodal.w].map(|q| nd.map(|n| q[n as usize]));
-            let bc = &self.consts[self.sec[b] as usize];
-            let out = beam3d::beam3d(x, v, w, dt, &mut self.e2[b], bc, &mut self.res[b])
-                .ok_or_else(|| nodal.clock.inverted(first + b))?;
-            nodal.add_internal(&nd, &out.f, &out.m);
+            let out = self.out[b].as_ref().ok_or_else(|| nodal.clock.inverted(first + b))?;
+            nodal.add_internal(&self.nodes[b], &out.f, &out.m);
             p.internal += out.de;
             p.limit(out.dt, first + b);
         }

@@ -87,6 +87,7 @@ impl HexConst {
 }
 
 /// Output of one hex evaluation.
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct HexOut {
     pub f: [DVec3; 8],
     pub de_int: f64,

@@ -329,7 +329,7 @@ pub(crate) fn step<M: Explicit>(m: &mut M, dt: f64) -> Result<(), FeError> {
     if m.nodal().clock.started {
         if let Err(e) = m.element_pass() {
             // back to the last configuration in which every element was valid
-            // (stresses of the elements before the failing one hold one more increment)
+            // (the other elements of its set and of the sets before it hold one more increment)
             m.nodal().restore_positions();
             return Err(e);
         }

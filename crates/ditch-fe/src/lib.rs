@@ -35,7 +35,10 @@
 //! `v(n+1/2) = v(n-1/2) + dt a(n)`, `x(n+1) = x(n) + dt v(n+1/2)`; the element pass
 //! of step n+1 updates the stresses with v(n+1/2) on the mid-step geometry and
 //! computes the internal forces at x(n+1); one integrator serves both dimensions.
-//! Serial loops with a fixed order: results do not depend on the thread count.
+//! The element pass of a [`Model`] runs in parallel (rayon): each shell, hex and beam
+//! is evaluated into its own buffer, and the buffers are added into the nodes in
+//! element order, so results are the same bits whatever the thread count; the rest is
+//! serial loops in a fixed order.
 //!
 //! Contact facets ([`ContactFaces::surface`], [`ContactFaces::surface_half_thickness`]):
 //! shells, 2D beams and plate strips are mid-surfaces with their half thickness

@@ -387,11 +387,11 @@ impl ModelBuilder {
     /// The 3D beams with their lumped masses and scaled rotary inertias (as the
     /// Belytschko-Schwer beam, [`crate::beam3d`]); `first` is the element id of the first.
     fn lump_beams(&self, first: usize, lump: &mut Lumped) -> Result<Beams, FeError> {
-        let mut out = Beams { consts: self.beam_sections(first)?, ..Default::default() };
+        let mut beams = Beams { consts: self.beam_sections(first)?, ..Default::default() };
         for (i, &(nd, si, o)) in self.beams.iter().enumerate() {
             let id = first + i;
             assembly::check_nodes(id, &nd, self.parts.nodes.len())?;
-            assembly::check_section(id, si, out.consts.len(), "beam section")?;
+            assembly::check_section(id, si, beams.consts.len(), "beam section")?;
             let d = self.parts.nodes[nd[1]] - self.parts.nodes[nd[0]];
             let l = d.length();
             if !(l > 0.0) {
@@ -402,17 +402,18 @@ impl ModelBuilder {
             if !(p.length() > 1e-6 * o.length()) {
                 return Err(FeError::BadElement { element: id, why: "beam orientation vector along the beam".into() });
             }
-            let bc = &out.consts[si];
+            let bc = &beams.consts[si];
             let (mn, jn) = (0.5 * bc.rho_a * l, 0.5 * l * (bc.rho_i.max(bc.rho_a * l * l / 8.0)));
             for &n in &nd {
                 lump.add(n, mn, jn);
             }
-            out.nodes.push(nd.map(|n| n as u32));
-            out.sec.push(si as u16);
-            out.e2.push(p.normalize());
-            out.res.push([0.0; 6]);
+            beams.nodes.push(nd.map(|n| n as u32));
+            beams.sec.push(si as u16);
+            beams.e2.push(p.normalize());
+            beams.res.push([0.0; 6]);
+            beams.out.push(None);
         }
-        Ok(out)
+        Ok(beams)
     }
 }
 
