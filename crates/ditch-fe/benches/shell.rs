@@ -1,51 +1,55 @@
-//! Element throughput: Belytschko-Tsay shell internal forces (elastic-plastic, 5
-//! through-thickness points, every point yielding), one-point hex (elastic fluid),
-//! 2D co-rotational beam (elastic-plastic, 5 fibres). Serial: per core.
+//! Element throughput: Belytschko-Tsay shell internal forces on a 100 x 100 plate
+//! (`support/plate.rs`; elastic-plastic with 5 through-thickness points, every point
+//! yielding, or still elastic; elastic with 3 points), one-point hex (elastic fluid),
+//! 2D co-rotational beam (elastic-plastic, 5 fibres). On one rayon thread (per core),
+//! the yielding shells on all threads too: the `Melem/s` of group `bt_shell` are shell
+//! updates per second (issue 13).
 // the criterion macros generate undocumented public items
 #![allow(missing_docs)]
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use ditch_fe::mesh::{BoxMesh, PlateMesh};
-use ditch_fe::{BeamKind, BeamSection2d, Frame2dBuilder, Hourglass, Material, ModelBuilder, ShellSection};
+#[path = "support/plate.rs"]
+mod plate;
+
+use criterion::{Bencher, Criterion, Throughput, criterion_group, criterion_main};
+use ditch_fe::mesh::BoxMesh;
+use ditch_fe::{BeamKind, BeamSection2d, Frame2dBuilder, Hourglass, Material, ModelBuilder};
 use ditch_math::{DVec2, DVec3};
+use rayon::{ThreadPool, ThreadPoolBuilder};
 use std::hint::black_box;
 
+/// A pool of `n` threads (0: one per core).
+fn pool(n: usize) -> ThreadPool {
+    ThreadPoolBuilder::new().num_threads(n).build().unwrap()
+}
+
+/// Time `pass` on the threads of `pool`.
+fn on(pool: &ThreadPool, bch: &mut Bencher, mut pass: impl FnMut() + Send) {
+    pool.install(|| bch.iter(&mut pass));
+}
+
 fn shells(c: &mut Criterion) {
-    let mesh = PlateMesh { nx: 32, ny: 32, lx: 0.32, ly: 0.32, origin: [0.0; 3] };
+    let n = 100;
+    let (one, all) = (pool(1), pool(0));
     let mut g = c.benchmark_group("bt_shell");
-    g.throughput(Throughput::Elements((mesh.nx * mesh.ny) as u64));
+    g.throughput(Throughput::Elements((n * n) as u64));
     for (label, mat, nip, rate) in [
-        ("j2_5ip_all_points_yielding", Material::preset("al2024_t3").unwrap(), 5, 1.0),
-        ("j2_5ip_elastic_state", Material::preset("al2024_t3").unwrap(), 5, 1e-6),
-        ("elastic_3ip", Material::preset("al2024_t3_elastic").unwrap(), 3, 1.0),
+        ("j2_5ip_all_points_yielding", "al2024_t3", 5, 1.0),
+        ("j2_5ip_elastic_state", "al2024_t3", 5, 1e-6),
+        ("elastic_3ip", "al2024_t3_elastic", 3, 1.0),
     ] {
-        let mut b = ModelBuilder::new();
-        b.add_material(mat.clone());
-        let s = b.add_shell_section(ShellSection {
-            thickness: 0.002,
-            integration_points: nip,
-            material: mat.name.clone(),
-            hourglass: Hourglass::Stiffness(0.05),
-        });
-        mesh.add_to(&mut b, s).unwrap();
-        let mut m = b.build().unwrap();
-        // a stretching + bending velocity field: every point yields after a few passes
-        for j in 0..=mesh.ny {
-            for i in 0..=mesh.nx {
-                let n = mesh.node(i, j);
-                let p = m.position(n);
-                m.set_velocity(n, DVec3::new(p.x, 0.3 * p.y, 0.1 * p.x * p.y) * rate);
-                m.set_angular_velocity(n, DVec3::new(0.2 * p.y, -0.5 * p.x, 0.0) * rate);
-            }
-        }
-        let dt = 1e-4;
+        let mut m = plate::plate(n, Material::preset(mat).unwrap(), nip, rate);
         for _ in 0..100 {
-            m.update_internal_forces(dt).unwrap();
+            m.update_internal_forces(plate::DT).unwrap();
         }
-        if nip == 5 && rate == 1.0 {
-            assert!(m.shell_plastic_strain(0, 0) > 0.0 && m.shell_plastic_strain(500, 2) > 0.0);
+        let yielding = nip == 5 && rate == 1.0;
+        if yielding {
+            assert!((0..n * n).all(|e| (0..5).all(|k| m.shell_plastic_strain(e, k) > 0.0)));
         }
-        g.bench_function(label, |bch| bch.iter(|| black_box(m.update_internal_forces(dt)).unwrap()));
+        let mut pass = || black_box(m.update_internal_forces(plate::DT)).unwrap();
+        g.bench_function(format!("{label}_1_thread"), |bch| on(&one, bch, &mut pass));
+        if yielding {
+            g.bench_function(format!("{label}_all_threads"), |bch| on(&all, bch, &mut pass));
+        }
     }
     g.finish();
 }
@@ -62,7 +66,7 @@ fn hexes(c: &mut Criterion) {
     }
     let mut g = c.benchmark_group("hex8");
     g.throughput(Throughput::Elements((bm.nx * bm.ny * bm.nz) as u64));
-    g.bench_function("elastic_fluid", |bch| bch.iter(|| black_box(m.update_internal_forces(1e-5)).unwrap()));
+    g.bench_function("elastic_fluid", |bch| on(&pool(1), bch, || black_box(m.update_internal_forces(1e-5)).unwrap()));
     g.finish();
 }
 
@@ -99,7 +103,7 @@ fn beams(c: &mut Criterion) {
     assert!(f.fibre_plastic_strain(n / 2, 0) > 0.0);
     let mut g = c.benchmark_group("beam2d");
     g.throughput(Throughput::Elements(n as u64));
-    g.bench_function("strip_j2_5ip_step", |bch| bch.iter(|| black_box(f.step(1e-3)).unwrap()));
+    g.bench_function("strip_j2_5ip_step", |bch| on(&pool(1), bch, || black_box(f.step(1e-3)).unwrap()));
     g.finish();
 }
 
