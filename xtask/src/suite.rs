@@ -31,12 +31,13 @@ impl From<CaseRow> for Output {
 /// How a case is run and measured.
 pub type Runner = fn(&mut Ctx) -> anyhow::Result<Output>;
 
-/// Every case, in the order they run. The search timings come first, in a fresh
-/// process: after the heavy cases the same builds measured up to 1.5x slower (the
+/// Every case, in the order they run. The search and shell timings come first, in a
+/// fresh process: after the heavy cases the same builds measured up to 1.5x slower (the
 /// allocator's state, not the search).
 pub const CASES: &[(&str, Runner)] = &[
     ("multilevel_search_2d", cases::search::run),
     ("multilevel_search_3d", cases::search::run),
+    ("fe_shell_speed", cases::fe_speed::run),
     ("hydrostatic_2d", cases::hydrostatic::run),
     ("hydrostatic_3d", cases::hydrostatic::run),
     ("hydrostatic_2d_graded", cases::hydrostatic::run),

@@ -13,7 +13,7 @@ use crate::suite::{Ctx, Output};
 use harness::{CantileverCase, FirstYieldCase, PlateCase, PlateSupport, VibrationCase};
 
 /// The case file's parameters.
-fn params<T: DeserializeOwned>(ctx: &Ctx) -> anyhow::Result<T> {
+pub(super) fn params<T: DeserializeOwned>(ctx: &Ctx) -> anyhow::Result<T> {
     ron::from_str(&ctx.text()?).with_context(|| ctx.case_path(ctx.name).display().to_string())
 }
 

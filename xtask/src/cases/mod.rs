@@ -6,6 +6,7 @@ pub mod ditching;
 pub mod ditching_elastic;
 pub mod fe;
 mod fe_harness;
+pub mod fe_speed;
 pub mod floating_box;
 pub mod hydrostatic;
 pub mod lobovsky;
