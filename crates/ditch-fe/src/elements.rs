@@ -114,11 +114,11 @@ impl Shells {
         );
         evaluate(states.into_par_iter(), &mut self.out, |e, (sig, ep, tau, hg, strain, dg)| {
             let nd = nodes[e];
-            let s = sec[e] as usize;
-            // gathered one array at a time: `[x, v, w].map(..)` does not inline
-            let x = nd.map(|n| nodal.x[n as usize]);
-            let v = nd.map(|n| nodal.v[n as usize]);
-            let w = nd.map(|n| nodal.w[n as usize]);
+            let ([mut x, mut v, mut w], s) = ([[DVec3::ZERO; 4]; 3], sec[e] as usize);
+            // one loop: three `nd.map(..)` stalled on their stores (perf, 8 % of the pass)
+            for (i, &n) in nd.iter().enumerate() {
+                (x[i], v[i], w[i]) = (nodal.x[n as usize], nodal.v[n as usize], nodal.w[n as usize]);
+            }
             let st = ShellStateMut { sig, ep, tau, hg, strain, dg };
             shell::bt_shell(&x, &v, &w, dt, &consts[s], &materials[mats[s]], st)
         });

@@ -16,9 +16,12 @@
 //! * [`Material::uniaxial_update`]: the one-dimensional radial return (Simo & Hughes
 //!   1998, Sec. 1.4, Box 1.5) for beam fibres.
 
+use std::slice;
+
 use serde::{Deserialize, Serialize};
 
 use crate::error::FeError;
+use crate::shell::MAX_IP;
 
 /// Isotropic hardening law: yield stress as a function of equivalent plastic strain.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -307,17 +310,43 @@ impl Material {
         de: [f64; 3],
         guess: &mut f64,
     ) -> f64 {
-        let t = [sig[0] + k.c11 * de[0] + k.c12 * de[1], sig[1] + k.c12 * de[0] + k.c11 * de[1], sig[2] + k.g * de[2]];
+        let mut diss = [0.0];
+        let (sig, ep, guess) = (slice::from_mut(sig), slice::from_mut(ep), slice::from_mut(guess));
+        self.plane_stress_update_points(k, sig, ep, &[de], guess, &mut diss);
+        diss[0]
+    }
+
+    /// [`Material::plane_stress_update_g`] of up to [`MAX_IP`] points at once (those of a
+    /// shell): point i's stress `sig[i]`, plastic strain `ep[i]`, increment `de[i]` and
+    /// multiplier `guess[i]`, its dissipation into `diss[i]`. The J2 return iterates the
+    /// points in lockstep: they are independent, so that their divisions and roots
+    /// overlap instead of each waiting for the last; each point goes through the same
+    /// operations as alone, to the same bits.
+    #[inline]
+    pub(crate) fn plane_stress_update_points(
+        &self,
+        k: &ElasticConst,
+        sig: &mut [[f64; 3]],
+        ep: &mut [f64],
+        de: &[[f64; 3]],
+        guess: &mut [f64],
+        diss: &mut [f64],
+    ) {
+        let mut trial = [[0.0; 3]; MAX_IP];
+        for (t, (s, d)) in trial.iter_mut().zip(sig.iter().zip(de)) {
+            *t = [s[0] + k.c11 * d[0] + k.c12 * d[1], s[1] + k.c12 * d[0] + k.c11 * d[1], s[2] + k.g * d[2]];
+        }
+        let t = &trial[..sig.len()];
         match &self.model {
             // the curve as a closure: the linear law inlines into the iteration
             MaterialModel::J2 { hardening: Hardening::Linear { yield_stress, modulus } } => {
                 let (y, h) = (*yield_stress, *modulus);
-                plane_stress_return(k, t, sig, ep, guess, |e| (y + h * e, h))
+                plane_stress_return(k, t, sig, ep, guess, diss, |e| (y + h * e, h))
             }
-            MaterialModel::J2 { hardening } => plane_stress_return(k, t, sig, ep, guess, |e| hardening.eval(e)),
+            MaterialModel::J2 { hardening } => plane_stress_return(k, t, sig, ep, guess, diss, |e| hardening.eval(e)),
             _ => {
-                *sig = t;
-                0.0
+                sig.copy_from_slice(t);
+                diss.fill(0.0);
             }
         }
     }
@@ -374,99 +403,175 @@ impl Material {
     }
 }
 
-/// The plane-stress J2 return of [`Material::plane_stress_update_g`] from the trial
-/// stress `t` (see the module docs), for the hardening `curve(eps_p) = (sigma_y, H)`;
-/// returns the plastic dissipation density.
+/// The plane-stress J2 return of [`Material::plane_stress_update_points`] from the trial
+/// stresses `t` (see the module docs), for the hardening `curve(eps_p) = (sigma_y, H)`:
+/// one [`Newton`] step of every point still iterating, 100 at most for each, as alone.
 #[inline(always)]
 fn plane_stress_return(
     k: &ElasticConst,
-    t: [f64; 3],
-    sig: &mut [f64; 3],
-    ep: &mut f64,
-    guess: &mut f64,
+    t: &[[f64; 3]],
+    sig: &mut [[f64; 3]],
+    ep: &mut [f64],
+    guess: &mut [f64],
+    diss: &mut [f64],
     curve: impl Fn(f64) -> (f64, f64),
-) -> f64 {
-    let (g, ce) = (k.g, k.ce);
-    let seq2 = t[0] * t[0] - t[0] * t[1] + t[1] * t[1] + 3.0 * t[2] * t[2];
-    let (sy, h0) = curve(*ep);
-    if seq2 <= sy * sy {
-        *sig = t;
-        return 0.0;
+) {
+    let mut newton = [None; MAX_IP];
+    for i in 0..t.len() {
+        newton[i] = Newton::start(k, t[i], ep[i], guess[i], &curve);
+        if newton[i].is_none() {
+            sig[i] = t[i];
+            diss[i] = 0.0;
+        }
     }
-    let a16 = (t[0] + t[1]) * (t[0] + t[1]) / 6.0;
-    let a23 = 0.5 * (t[1] - t[0]) * (t[1] - t[0]) + 2.0 * t[2] * t[2];
-    let ep0 = *ep;
-    let s23 = (2.0f64 / 3.0).sqrt();
-    // residual f(dg), its derivative, phi, d phi / d dg and the projection factors
-    // r1 = 1 / (1 + ce dg), r2 = 1 / (1 + 2 G dg)
-    let eval = |dg: f64| {
+    for _ in 0..100 {
+        let mut busy = false;
+        for n in newton.iter_mut().flatten().filter(|n| n.last.is_none()) {
+            n.step(k, &curve);
+            busy |= n.last.is_none();
+        }
+        if !busy {
+            break;
+        }
+    }
+    for (i, n) in newton[..t.len()].iter().enumerate() {
+        if let Some(n) = n {
+            diss[i] = n.finish(k, t[i], &mut sig[i], &mut ep[i], &mut guess[i], &curve);
+        }
+    }
+}
+
+/// `sqrt(2/3)`.
+#[inline(always)]
+fn s23() -> f64 {
+    (2.0f64 / 3.0).sqrt()
+}
+
+/// The Newton iteration of one point's plane-stress return (the module docs), on the
+/// multiplier `dg` in its bracket `[lo, hi]`.
+#[derive(Clone, Copy)]
+struct Newton {
+    /// `(s11 + s22)^2 / 6` of the trial stress.
+    a16: f64,
+    /// `(s22 - s11)^2 / 2 + 2 s12^2` of the trial stress.
+    a23: f64,
+    /// Plastic strain before the increment.
+    ep0: f64,
+    /// Yield stress at `ep0`.
+    sy: f64,
+    dg: f64,
+    lo: f64,
+    hi: f64,
+    /// phi and the projection factors `[r1, r2]` at the accepted `dg`, once converged.
+    last: Option<(f64, [f64; 2])>,
+}
+
+impl Newton {
+    /// The iteration of trial stress `t` at plastic strain `ep`, from the last multiplier
+    /// `guess` of the point (0: none); `None` if `t` is inside the yield surface.
+    #[inline(always)]
+    fn start(k: &ElasticConst, t: [f64; 3], ep: f64, guess: f64, curve: impl Fn(f64) -> (f64, f64)) -> Option<Self> {
+        let seq2 = t[0] * t[0] - t[0] * t[1] + t[1] * t[1] + 3.0 * t[2] * t[2];
+        let (sy, h0) = curve(ep);
+        if seq2 <= sy * sy {
+            return None;
+        }
+        let a16 = (t[0] + t[1]) * (t[0] + t[1]) / 6.0;
+        let a23 = 0.5 * (t[1] - t[0]) * (t[1] - t[0]) + 2.0 * t[2] * t[2];
+        // start: the last multiplier of this point, else the radial return of the 3D
+        // problem, d eps_p ~ (q_tr - sigma_y) / (3 G + H), dg = 1.5 d eps_p / sigma_y
+        let dg = if guess > 0.0 {
+            guess
+        } else {
+            let dep0 = (seq2.sqrt() - sy) / (3.0 * k.g + h0.max(0.0));
+            1.5 * dep0 / curve(ep + dep0).0
+        };
+        Some(Self { a16, a23, ep0: ep, sy, dg, lo: 0.0, hi: f64::INFINITY, last: None })
+    }
+
+    /// Residual f(dg), its derivative, phi, d phi / d dg and the projection factors
+    /// `r1 = 1 / (1 + ce dg)`, `r2 = 1 / (1 + 2 G dg)`.
+    #[inline(always)]
+    fn eval(&self, k: &ElasticConst, curve: impl Fn(f64) -> (f64, f64), dg: f64) -> (f64, f64, f64, f64, [f64; 2]) {
+        let (g, ce) = (k.g, k.ce);
         let r = [1.0 / (1.0 + ce * dg), 1.0 / (1.0 + 2.0 * g * dg)];
-        let p1 = a16 * r[0] * r[0];
-        let p2 = a23 * r[1] * r[1];
+        let p1 = self.a16 * r[0] * r[0];
+        let p2 = self.a23 * r[1] * r[1];
         let dphi2 = -2.0 * ce * p1 * r[0] - 4.0 * g * p2 * r[1];
         let phi2 = p1 + p2;
         // 1 / phi2 beside the root rather than a division by phi after it
         let (phi, inv_phi2) = (phi2.sqrt(), 1.0 / phi2);
-        let (syn, h) = curve(ep0 + s23 * dg * phi);
+        let (syn, h) = curve(self.ep0 + s23() * dg * phi);
         // residual in stress form, phi - sqrt(2/3) sigma_y: same root as
         // 0.5 phi^2 - sigma_y^2 / 3, closer to linear in dg
         let dphi = 0.5 * dphi2 * phi * inv_phi2;
-        let f = phi - s23 * syn;
+        let f = phi - s23() * syn;
         let df = dphi - (2.0 / 3.0) * h * (phi + dg * dphi);
         (f, df, phi, dphi, r)
-    };
-    // start: the last multiplier of this point, else the radial return of the 3D
-    // problem, d eps_p ~ (q_tr - sigma_y) / (3 G + H), dg = 1.5 d eps_p / sigma_y
-    let mut dg = if *guess > 0.0 {
-        *guess
-    } else {
-        let dep0 = (seq2.sqrt() - sy) / (3.0 * g + h0.max(0.0));
-        1.5 * dep0 / curve(ep0 + dep0).0
-    };
-    // safeguarded Newton on [lo, hi], f(lo) > 0 > f(hi) (Simo & Hughes 1998 Sec. 3.4:
-    // f is decreasing in dg; convex for linear hardening); ends with phi and r at dg
-    let (mut lo, mut hi) = (0.0, f64::INFINITY);
-    let mut last = None;
-    for _ in 0..100 {
-        let (f, df, phi, dphi, r) = eval(dg);
+    }
+
+    /// One step of the safeguarded Newton iteration on `[lo, hi]`, `f(lo) > 0 > f(hi)`
+    /// (Simo & Hughes 1998 Sec. 3.4: f is decreasing in dg; convex for linear
+    /// hardening); sets `last` once converged.
+    #[inline(always)]
+    fn step(&mut self, k: &ElasticConst, curve: impl Fn(f64) -> (f64, f64)) {
+        let dg = self.dg;
+        let (f, df, phi, dphi, r) = self.eval(k, curve, dg);
         if f > 0.0 {
-            lo = dg;
+            self.lo = dg;
         } else {
-            hi = dg;
+            self.hi = dg;
         }
+        let (lo, hi) = (self.lo, self.hi);
         let mut next = if df < 0.0 { dg - f / df } else { f64::NAN };
         if !(next > lo && next < hi) {
             next = if hi.is_finite() { 0.5 * (lo + hi) } else { 2.0 * dg.max(1e-300) };
         }
-        if f.abs() <= 1e-16 * sy {
-            last = Some((phi, r));
-            break;
+        if f.abs() <= 1e-16 * self.sy {
+            self.last = Some((phi, r));
+            return;
         }
         let d = next - dg;
+        self.dg = next;
         if d.abs() <= 1e-6 * dg && next > lo && next < hi {
             // quadratic convergence: the error of `next` is about the square of this
             // correction (below 1e-12 relative); accept it without another residual,
             // phi and r to first order in d (their error is of the same order)
-            dg = next;
             let [r1, r2] = r;
-            last = Some((phi + dphi * d, [r1 - ce * r1 * r1 * d, r2 - 2.0 * g * r2 * r2 * d]));
-            break;
+            self.last = Some((phi + dphi * d, [r1 - k.ce * r1 * r1 * d, r2 - 2.0 * k.g * r2 * r2 * d]));
         }
-        dg = next;
     }
-    let (phi, [r1, r2]) = last.unwrap_or_else(|| {
-        let (_, _, phi, _, r) = eval(dg);
-        (phi, r)
-    });
-    *guess = dg;
-    let epn = ep0 + s23 * dg * phi;
-    let sum = (t[0] + t[1]) * r1;
-    let dif = (t[1] - t[0]) * r2;
-    let new = [0.5 * (sum - dif), 0.5 * (sum + dif), t[2] * r2];
-    let old = *sig;
-    *sig = new;
-    *ep = epn;
-    k.energy_product([old[0] + new[0], old[1] + new[1], old[2] + new[2]], [t[0] - new[0], t[1] - new[1], t[2] - new[2]])
+
+    /// The projected stress of trial stress `t` into `sig`, the plastic strain into `ep`
+    /// and the multiplier into `guess` (phi and r evaluated at `dg` if the iteration
+    /// did not converge); returns the plastic dissipation density.
+    #[inline(always)]
+    fn finish(
+        &self,
+        k: &ElasticConst,
+        t: [f64; 3],
+        sig: &mut [f64; 3],
+        ep: &mut f64,
+        guess: &mut f64,
+        curve: impl Fn(f64) -> (f64, f64),
+    ) -> f64 {
+        let (phi, [r1, r2]) = self.last.unwrap_or_else(|| {
+            let (_, _, phi, _, r) = self.eval(k, curve, self.dg);
+            (phi, r)
+        });
+        *guess = self.dg;
+        let epn = self.ep0 + s23() * self.dg * phi;
+        let sum = (t[0] + t[1]) * r1;
+        let dif = (t[1] - t[0]) * r2;
+        let new = [0.5 * (sum - dif), 0.5 * (sum + dif), t[2] * r2];
+        let old = *sig;
+        *sig = new;
+        *ep = epn;
+        k.energy_product(
+            [old[0] + new[0], old[1] + new[1], old[2] + new[2]],
+            [t[0] - new[0], t[1] - new[1], t[2] - new[2]],
+        )
+    }
 }
 
 /// Plane-stress elastic constants of a material.

@@ -317,16 +317,29 @@ pub(crate) fn bt_core(
         for (acc, r) in st.strain.iter_mut().zip([dxx, dyy, gxy, kxx, kyy, kxy]) {
             *acc += dt * r;
         }
-        // through-thickness stress update and plastic dissipation
-        let (mut de_int, mut de_pl) = (0.0, 0.0);
-        for k in 0..sc.nip {
+        // through-thickness stress update (all points at once) and plastic dissipation
+        let nip = sc.nip;
+        let mut de = [[0.0; 3]; MAX_IP];
+        for k in 0..nip {
             let z = sc.z[k];
-            let de = [dt * (dxx + z * kxx), dt * (dyy + z * kyy), dt * (gxy + z * kxy)];
-            let old = st.sig[k];
-            let dp = mat.plane_stress_update_g(&sc.k, &mut st.sig[k], &mut st.ep[k], de, &mut st.dg[k]);
-            let s = st.sig[k];
+            de[k] = [dt * (dxx + z * kxx), dt * (dyy + z * kyy), dt * (gxy + z * kxy)];
+        }
+        let mut old = [[0.0; 3]; MAX_IP];
+        old[..nip].copy_from_slice(&st.sig[..nip]);
+        let mut dp = [0.0; MAX_IP];
+        mat.plane_stress_update_points(
+            &sc.k,
+            &mut st.sig[..nip],
+            &mut st.ep[..nip],
+            &de[..nip],
+            &mut st.dg[..nip],
+            &mut dp[..nip],
+        );
+        let (mut de_int, mut de_pl) = (0.0, 0.0);
+        for k in 0..nip {
+            let (old, s, de) = (old[k], st.sig[k], de[k]);
             de_int += sc.wz[k] * 0.5 * ((old[0] + s[0]) * de[0] + (old[1] + s[1]) * de[1] + (old[2] + s[2]) * de[2]);
-            de_pl += sc.wz[k] * dp;
+            de_pl += sc.wz[k] * dp[k];
         }
         out.de_pl = de_pl * gm.area;
         let told = *st.tau;
