@@ -31,6 +31,10 @@
 //! ([`Frame2dBuilder::add_rigid_body`]); [`Frame2dBuilder::add_rigid_polyline`] makes
 //! a rigid outline whose segments are contact facets, with the mass and inertia of a
 //! uniform area (closed) or line (open).
+//!
+//! The element pass is a serial loop, unlike that of [`crate::Model`] (issue 13): the 2D
+//! strips of the cases have 20 to 100 beams, fewer than the 128 below which a set of
+//! the 3D model runs as one task anyway, and cost little beside their fluid.
 
 use ditch_math::{DVec2, Segment};
 use serde::{Deserialize, Serialize};
