@@ -21,7 +21,7 @@ use crate::integrator::{Pass, Space3};
 use crate::material::Material;
 use crate::model::dof;
 use crate::nodal::Nodal;
-use crate::shell::{self, MAX_IP, ShellConst, ShellOut, ShellStateMut};
+use crate::shell::{self, ShellConst, ShellOut, ShellState};
 
 /// The nodes of a 3D model.
 type Nodes3 = Nodal<Space3>;
@@ -31,7 +31,7 @@ type Nodes3 = Nodal<Space3>;
 /// shells are about 40 us of work). The results do not depend on it.
 pub(crate) const PAR_MIN: usize = 64;
 
-/// `out[e] = kernel(e, state)` for every element e of a set, `state` its item of
+/// `kernel(e, state, &mut out[e])` for every element e of a set, `state` its item of
 /// `states`, in parallel. Each element reads the nodes and writes only its own state and
 /// output, so every output is the serial loop's whatever the thread count; the caller
 /// adds them into the nodes in element order.
@@ -39,9 +39,9 @@ pub(crate) fn evaluate<S, O, K>(states: S, out: &mut [O], kernel: K)
 where
     S: IndexedParallelIterator,
     O: Send,
-    K: Fn(usize, S::Item) -> O + Sync + Send,
+    K: Fn(usize, S::Item, &mut O) + Sync + Send,
 {
-    out.par_iter_mut().zip(states).enumerate().with_min_len(PAR_MIN).for_each(|(e, (o, s))| *o = kernel(e, s));
+    out.par_iter_mut().zip(states).enumerate().with_min_len(PAR_MIN).for_each(|(e, (o, s))| kernel(e, s, o));
 }
 
 /// Belytschko-Tsay shells (a triangle repeats its last node).
@@ -55,18 +55,8 @@ pub(crate) struct Shells {
     pub nodes: Vec<[u32; 4]>,
     /// Section of each shell.
     pub sec: Vec<u16>,
-    /// Stress [s_xx, s_yy, s_xy] at each thickness point, [`MAX_IP`] per shell.
-    pub sig: Vec<[f64; 3]>,
-    /// Equivalent plastic strain at each thickness point.
-    pub ep: Vec<f64>,
-    /// Transverse shear stresses.
-    pub tau: Vec<[f64; 2]>,
-    /// Hourglass generalised stresses.
-    pub hg: Vec<[f64; 5]>,
-    /// Accumulated mid-surface strain and curvature.
-    pub strain: Vec<[f64; 6]>,
-    /// Last plastic multiplier of each thickness point.
-    pub dg: Vec<f64>,
+    /// State of each shell: stresses, plastic strains, strains.
+    pub state: Vec<ShellState>,
     /// Uniform pressure on each shell.
     pub pressure: Vec<f64>,
     /// Factor on the stable step of each shell from mass scaling.
@@ -89,12 +79,7 @@ impl Shells {
             mats,
             nodes,
             sec,
-            sig: vec![[0.0; 3]; n * MAX_IP],
-            ep: vec![0.0; n * MAX_IP],
-            tau: vec![[0.0; 2]; n],
-            hg: vec![[0.0; 5]; n],
-            strain: vec![[0.0; 6]; n],
-            dg: vec![0.0; n * MAX_IP],
+            state: vec![ShellState::default(); n],
             pressure: vec![0.0; n],
             dt_scale,
             out: vec![None; n],
@@ -104,23 +89,17 @@ impl Shells {
     /// Every shell over the step `dt` to the current positions, into `out`.
     fn evaluate(&mut self, nodal: &Nodes3, materials: &[Material], dt: f64) {
         let (nodes, sec, consts, mats) = (&self.nodes, &self.sec, &self.consts, &self.mats);
-        let states = (
-            self.sig.par_chunks_mut(MAX_IP),
-            self.ep.par_chunks_mut(MAX_IP),
-            self.tau.par_iter_mut(),
-            self.hg.par_iter_mut(),
-            self.strain.par_iter_mut(),
-            self.dg.par_chunks_mut(MAX_IP),
-        );
-        evaluate(states.into_par_iter(), &mut self.out, |e, (sig, ep, tau, hg, strain, dg)| {
+        evaluate(self.state.par_iter_mut(), &mut self.out, |e, st, out| {
             let nd = nodes[e];
             let ([mut x, mut v, mut w], s) = ([[DVec3::ZERO; 4]; 3], sec[e] as usize);
             // one loop: three `nd.map(..)` stalled on their stores (perf, 8 % of the pass)
             for (i, &n) in nd.iter().enumerate() {
                 (x[i], v[i], w[i]) = (nodal.x[n as usize], nodal.v[n as usize], nodal.w[n as usize]);
             }
-            let st = ShellStateMut { sig, ep, tau, hg, strain, dg };
-            shell::bt_shell(&x, &v, &w, dt, &consts[s], &materials[mats[s]], st)
+            let o = out.get_or_insert_with(ShellOut::default);
+            if !shell::bt_shell(&x, &v, &w, dt, &consts[s], &materials[mats[s]], st, o) {
+                *out = None;
+            }
         });
     }
 
@@ -185,9 +164,9 @@ impl Hexes {
     pub fn pass(&mut self, nodal: &mut Nodes3, dt: f64, first: usize, p: &mut Pass) -> Result<(), FeError> {
         let (nodes, sec, consts) = (&self.nodes, &self.sec, &self.consts);
         let states = self.sig.par_iter_mut().zip(self.hg.par_iter_mut());
-        evaluate(states, &mut self.out, |h, (sig, hg)| {
+        evaluate(states, &mut self.out, |h, (sig, hg), out| {
             let [x, v] = [&nodal.x, &nodal.v].map(|q| nodes[h].map(|n| q[n as usize]));
-            hex::hex8(&x, &v, dt, &consts[sec[h] as usize], sig, hg)
+            *out = hex::hex8(&x, &v, dt, &consts[sec[h] as usize], sig, hg);
         });
         for h in 0..self.nodes.len() {
             let out = self.out[h].as_ref().ok_or_else(|| nodal.clock.inverted(first + h))?;
@@ -299,9 +278,9 @@ impl Beams {
     pub fn pass(&mut self, nodal: &mut Nodes3, dt: f64, first: usize, p: &mut Pass) -> Result<(), FeError> {
         let (nodes, sec, consts) = (&self.nodes, &self.sec, &self.consts);
         let states = self.e2.par_iter_mut().zip(self.res.par_iter_mut());
-        evaluate(states, &mut self.out, |b, (e2, res)| {
+        evaluate(states, &mut self.out, |b, (e2, res), out| {
             let [x, v, w] = [&nodal.x, &nodal.v, &nodal.w].map(|q| nodes[b].map(|n| q[n as usize]));
-            beam3d::beam3d(x, v, w, dt, e2, &consts[sec[b] as usize], res)
+            *out = beam3d::beam3d(x, v, w, dt, e2, &consts[sec[b] as usize], res);
         });
         for b in 0..self.nodes.len() {
             let out = self.out[b].as_ref().ok_or_else(|| nodal.clock.inverted(first + b))?;

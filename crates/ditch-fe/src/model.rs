@@ -12,7 +12,7 @@ use crate::hex::{self, HexConst};
 use crate::integrator::{Explicit, Pass, Space3, StepCoef, Sums};
 use crate::material::{Material, MaterialModel};
 use crate::nodal::{Nodal, nodal_methods};
-use crate::shell::{self, Hourglass, MAX_IP, QuadGeom, ShellConst, ShellStateMut};
+use crate::shell::{self, Hourglass, QuadGeom, ShellConst, ShellOut, ShellState};
 
 /// DOF bit masks for [`Model::fix`] (global axes).
 pub mod dof {
@@ -567,7 +567,7 @@ impl Model {
     }
     /// Stress [s_xx, s_yy, s_xy] (local frame) at thickness point k of shell e.
     pub fn shell_stress(&self, e: usize, k: usize) -> [f64; 3] {
-        self.shells.sig[e * MAX_IP + k]
+        self.shells.state[e].sig[k]
     }
     /// Co-rotational frame [e1, e2, e3] of shell e at the current configuration
     /// (the frame its stresses are stored in); `None` if degenerate.
@@ -579,7 +579,7 @@ impl Model {
     /// e: what a strain gauge bonded at z reads (z = +-t/2: the outer and inner
     /// surfaces). Accumulated co-rotational increments (logarithmic-like strain).
     pub fn shell_strain(&self, e: usize, z: f64) -> [f64; 3] {
-        let s = self.shells.strain[e];
+        let s = self.shells.state[e].strain;
         [s[0] + z * s[3], s[1] + z * s[4], s[2] + z * s[5]]
     }
     /// Thickness of shell e.
@@ -588,15 +588,15 @@ impl Model {
     }
     /// Hourglass generalised stresses of shell e.
     pub fn shell_hourglass(&self, e: usize) -> [f64; 5] {
-        self.shells.hg[e]
+        self.shells.state[e].hg
     }
     /// Transverse shear stresses [t_xz, t_yz] of shell e.
     pub fn shell_transverse_shear(&self, e: usize) -> [f64; 2] {
-        self.shells.tau[e]
+        self.shells.state[e].tau
     }
     /// Equivalent plastic strain at thickness point k of shell e.
     pub fn shell_plastic_strain(&self, e: usize, k: usize) -> f64 {
-        self.shells.ep[e * MAX_IP + k]
+        self.shells.state[e].ep[k]
     }
     /// Thickness coordinate (m, from the mid-surface) of point k of shell e.
     pub fn shell_point_z(&self, e: usize, k: usize) -> f64 {
@@ -678,23 +678,12 @@ impl Model {
             } else {
                 w[node][d - 3] = eps;
             }
-            let mut sig = [[0.0; 3]; MAX_IP];
-            let mut ep = [0.0; MAX_IP];
-            let mut tau = [0.0; 2];
-            let mut hg = [0.0; 5];
-            let st = ShellStateMut {
-                sig: &mut sig,
-                ep: &mut ep,
-                tau: &mut tau,
-                hg: &mut hg,
-                strain: &mut [0.0; 6],
-                dg: &mut [0.0; MAX_IP],
-            };
             let mut sc1 = sc.clone();
             if let Hourglass::Viscous(_) = sc1.hg {
                 sc1.hg = Hourglass::Stiffness(0.0);
             }
-            let out = shell::bt_core(&x, &g, Some(&g), &v, &w, 1.0, &sc1, mat, st);
+            let (mut st, mut out) = (ShellState::default(), ShellOut::default());
+            shell::bt_core(&x, &g, Some(&g), &v, &w, 1.0, &sc1, mat, &mut st, &mut out);
             for i in 0..4 {
                 for c in 0..3 {
                     k[6 * i + c][j] = out.f[i][c] / eps;

@@ -187,21 +187,23 @@ pub(crate) fn hourglass_gamma(g: &QuadGeom) -> ([f64; 4], f64) {
     (gam, bb)
 }
 
-/// Mutable per-element state of a shell.
-pub(crate) struct ShellStateMut<'a> {
+/// The state of a shell, what its kernel carries from one pass to the next (one block
+/// per shell: its pass reads and writes it alone).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct ShellState {
     /// In-plane stress [s_xx, s_yy, s_xy] at each thickness point (local frame).
-    pub sig: &'a mut [[f64; 3]],
+    pub sig: [[f64; 3]; MAX_IP],
     /// Equivalent plastic strain at each thickness point.
-    pub ep: &'a mut [f64],
+    pub ep: [f64; MAX_IP],
     /// Transverse shear stresses [t_xz, t_yz] (uniform through the thickness).
-    pub tau: &'a mut [f64; 2],
+    pub tau: [f64; 2],
     /// Hourglass generalised stresses: membrane x, y; transverse; rotation x, y.
-    pub hg: &'a mut [f64; 5],
+    pub hg: [f64; 5],
     /// Accumulated mid-surface strain [e_xx, e_yy, g_xy] and curvature [k_xx, k_yy, 2 k_xy]
     /// (sums of the co-rotational increments; the strain at depth z is `e + z k`).
-    pub strain: &'a mut [f64; 6],
+    pub strain: [f64; 6],
     /// Last plastic multiplier of each thickness point (Newton start).
-    pub dg: &'a mut [f64],
+    pub dg: [f64; MAX_IP],
 }
 
 /// Output of one shell evaluation.
@@ -221,10 +223,12 @@ pub(crate) struct ShellOut {
 ///
 /// `x`: current positions; `dt`: the step that moved the nodes from `x - dt v` to `x`
 /// (0 at the first call: no stress update); `v`, `w`: nodal translational and
-/// angular velocities over that step. Updates the state and returns the forces
-/// (internal, i.e. resisting: acceleration = (f_ext - f) / m). `None` if the
-/// element is degenerate or inverted.
+/// angular velocities over that step. Updates the state and writes the forces
+/// (internal, i.e. resisting: acceleration = (f_ext - f) / m) into `out`, in place (a
+/// returned value was copied into the pass's buffer). `false`, state and `out`
+/// untouched, if the element is degenerate or inverted.
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn bt_shell(
     x: &[DVec3; 4],
     v: &[DVec3; 4],
@@ -232,22 +236,24 @@ pub(crate) fn bt_shell(
     dt: f64,
     sc: &ShellConst,
     mat: &Material,
-    st: ShellStateMut<'_>,
-) -> Option<ShellOut> {
-    let gc = quad_geom(x)?;
+    st: &mut ShellState,
+    out: &mut ShellOut,
+) -> bool {
+    let Some(gc) = quad_geom(x) else { return false };
     if dt > 0.0 {
         // mid-step geometry for the rates
         let h = 0.5 * dt;
         let xm = [x[0] - v[0] * h, x[1] - v[1] * h, x[2] - v[2] * h, x[3] - v[3] * h];
-        let gm = quad_geom(&xm)?;
-        Some(bt_core(x, &gc, Some(&gm), v, w, dt, sc, mat, st))
+        let Some(gm) = quad_geom(&xm) else { return false };
+        bt_core(x, &gc, Some(&gm), v, w, dt, sc, mat, st, out);
     } else {
-        Some(bt_core(x, &gc, None, v, w, dt, sc, mat, st))
+        bt_core(x, &gc, None, v, w, dt, sc, mat, st, out);
     }
+    true
 }
 
-/// The kernel on given current (`gc`) and rate (`gm`) geometries; `gm = None`: no
-/// stress update.
+/// The kernel on given current (`gc`) and rate (`gm`) geometries, into `out`; `gm =
+/// None`: no stress update.
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn bt_core(
@@ -259,12 +265,14 @@ pub(crate) fn bt_core(
     dt: f64,
     sc: &ShellConst,
     mat: &Material,
-    st: ShellStateMut<'_>,
-) -> ShellOut {
+    st: &mut ShellState,
+    out: &mut ShellOut,
+) {
     let gc = *gc;
     // centre values of the shape functions: 1/4 each, or 1/3 for a triangle (node 3 twice)
     let nw = if gc.tri { [1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0, 1.0 / 6.0] } else { [0.25; 4] };
-    let mut out = ShellOut { area: gc.area, normal: gc.e[2], ..Default::default() };
+    (out.area, out.normal) = (gc.area, gc.e[2]);
+    (out.de_int, out.de_pl, out.de_hg) = (0.0, 0.0, 0.0);
     let (gam, bb) = hourglass_gamma(&gc);
     let t = sc.t;
     let a = gc.area;
@@ -342,7 +350,7 @@ pub(crate) fn bt_core(
             de_pl += sc.wz[k] * dp[k];
         }
         out.de_pl = de_pl * gm.area;
-        let told = *st.tau;
+        let told = st.tau;
         st.tau[0] += ks * g * dt * gxz;
         st.tau[1] += ks * g * dt * gyz;
         de_int += t * 0.5 * dt * ((told[0] + st.tau[0]) * gxz + (told[1] + st.tau[1]) * gyz);
@@ -394,7 +402,7 @@ pub(crate) fn bt_core(
     let qx = t * st.tau[0];
     let qy = t * st.tau[1];
     let [e1, e2, e3] = gc.e;
-    let hq = *st.hg;
+    let hq = st.hg;
     for i in 0..4 {
         let (b1, b2) = (gc.b1[i], gc.b2[i]);
         let fx = a * (b1 * n[0] + b2 * n[2]) + gam[i] * hq[0];
@@ -408,7 +416,6 @@ pub(crate) fn bt_core(
     // stable step: characteristic length = area / longest side (Hallquist 2006, Sec. 7)
     // triangle: 2 A / longest side (its smallest altitude)
     out.dt = if gc.tri { 2.0 * a } else { a } / lmax2.sqrt() / sc.c_wave;
-    out
 }
 
 #[cfg(test)]
