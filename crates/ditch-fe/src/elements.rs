@@ -44,6 +44,15 @@ where
     out.par_iter_mut().zip(states).enumerate().with_min_len(PAR_MIN).for_each(|(e, (o, s))| kernel(e, s, o));
 }
 
+/// `kernel` writing an element's output into its slot `out` in place (a copy of the
+/// output costs a few percent of a shell); the slot is `None` where it fails (inverted).
+#[inline]
+fn in_place<O: Default>(out: &mut Option<O>, kernel: impl FnOnce(&mut O) -> bool) {
+    if !kernel(out.get_or_insert_with(O::default)) {
+        *out = None;
+    }
+}
+
 /// Belytschko-Tsay shells (a triangle repeats its last node).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Shells {
@@ -96,10 +105,7 @@ impl Shells {
             for (i, &n) in nd.iter().enumerate() {
                 (x[i], v[i], w[i]) = (nodal.x[n as usize], nodal.v[n as usize], nodal.w[n as usize]);
             }
-            let o = out.get_or_insert_with(ShellOut::default);
-            if !shell::bt_shell(&x, &v, &w, dt, &consts[s], &materials[mats[s]], st, o) {
-                *out = None;
-            }
+            in_place(out, |o| shell::bt_shell(&x, &v, &w, dt, &consts[s], &materials[mats[s]], st, o));
         });
     }
 
@@ -165,8 +171,11 @@ impl Hexes {
         let (nodes, sec, consts) = (&self.nodes, &self.sec, &self.consts);
         let states = self.sig.par_iter_mut().zip(self.hg.par_iter_mut());
         evaluate(states, &mut self.out, |h, (sig, hg), out| {
-            let [x, v] = [&nodal.x, &nodal.v].map(|q| nodes[h].map(|n| q[n as usize]));
-            *out = hex::hex8(&x, &v, dt, &consts[sec[h] as usize], sig, hg);
+            let [mut x, mut v] = [[DVec3::ZERO; 8]; 2];
+            for (i, &n) in nodes[h].iter().enumerate() {
+                (x[i], v[i]) = (nodal.x[n as usize], nodal.v[n as usize]);
+            }
+            in_place(out, |o| hex::hex8(&x, &v, dt, &consts[sec[h] as usize], sig, hg, o));
         });
         for h in 0..self.nodes.len() {
             let out = self.out[h].as_ref().ok_or_else(|| nodal.clock.inverted(first + h))?;

@@ -87,7 +87,7 @@ impl HexConst {
 }
 
 /// Output of one hex evaluation.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct HexOut {
     pub f: [DVec3; 8],
     pub de_int: f64,
@@ -134,8 +134,10 @@ pub(crate) fn check_initial(x: &[DVec3; 8]) -> Result<f64, &'static str> {
     Ok(g.vol)
 }
 
-/// Hex internal forces; updates stress `sig` [xx, yy, zz, xy, yz, zx] and hourglass
-/// stresses with the rates of the step `dt` (0: no update). `None` if inverted.
+/// Hex internal forces into `out`, in place (a returned value was copied into the
+/// pass's buffer); updates stress `sig` [xx, yy, zz, xy, yz, zx] and hourglass stresses
+/// with the rates of the step `dt` (0: no update). `false`, the stresses untouched, if
+/// inverted.
 #[inline]
 pub(crate) fn hex8(
     x: &[DVec3; 8],
@@ -144,9 +146,10 @@ pub(crate) fn hex8(
     hc: &HexConst,
     sig: &mut [f64; 6],
     hq: &mut [f64; 12],
-) -> Option<HexOut> {
-    let gc = geom(x)?;
-    let mut out = HexOut { f: [DVec3::ZERO; 8], de_int: 0.0, de_hg: 0.0, dt: 0.0 };
+    out: &mut HexOut,
+) -> bool {
+    let Some(gc) = geom(x) else { return false };
+    (out.de_int, out.de_hg) = (0.0, 0.0);
     let bb: f64 = gc.b.iter().map(|b| b.length_squared()).sum();
     let gam = |g: &HexGeom| -> [[f64; 8]; 4] {
         let mut out = [[0.0; 8]; 4];
@@ -166,7 +169,7 @@ pub(crate) fn hex8(
     if dt > 0.0 {
         let h = 0.5 * dt;
         let xm: [DVec3; 8] = std::array::from_fn(|i| x[i] - v[i] * h);
-        let gm = geom(&xm)?;
+        let Some(gm) = geom(&xm) else { return false };
         let mut l = DMat3::ZERO; // velocity gradient L_ij = v_i,j
         for i in 0..8 {
             l += DMat3::from_cols(v[i] * gm.b[i].x, v[i] * gm.b[i].y, v[i] * gm.b[i].z);
@@ -231,7 +234,7 @@ pub(crate) fn hex8(
         amax = amax.max(a);
     }
     out.dt = gc.vol / amax / hc.c_wave;
-    Some(out)
+    true
 }
 
 /// Faces used by exactly one hex, outward normal.

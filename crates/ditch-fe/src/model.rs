@@ -8,7 +8,7 @@ use crate::beam3d::{self, Beam3Const, BeamSection3d};
 use crate::discrete::{LinkSpec, RigidBodySpec, SpringSpec};
 use crate::elements::{Beams, Hexes, Link, Shells, Springs, links_pass};
 use crate::error::FeError;
-use crate::hex::{self, HexConst};
+use crate::hex::{self, HexConst, HexOut};
 use crate::integrator::{Explicit, Pass, Space3, StepCoef, Sums};
 use crate::material::{Material, MaterialModel};
 use crate::nodal::{Nodal, nodal_methods};
@@ -771,7 +771,8 @@ impl Model {
             let xs: [DVec3; 8] = std::array::from_fn(|i| x[i] + v[i]);
             let mut sig = [0.0; 6];
             let mut hg = [0.0; 12];
-            let out = hex::hex8(&xs, &v, 1.0, &hc1, &mut sig, &mut hg).expect("valid element");
+            let mut out = HexOut::default();
+            assert!(hex::hex8(&xs, &v, 1.0, &hc1, &mut sig, &mut hg, &mut out), "valid element");
             for i in 0..8 {
                 for c in 0..3 {
                     k[3 * i + c][j] = out.f[i][c] / eps;
