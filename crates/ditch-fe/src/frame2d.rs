@@ -352,34 +352,42 @@ pub(crate) fn beam2d(
     let e0 = u / l0;
     let kap = (t2 - t1) / l0;
     let gam = -0.5 * (t1 + t2);
-    let s = sc.s;
-    let mat = sc.mat;
+    let (s, mat, nip) = (sc.s, sc.mat, sc.s.nip);
+    let ([mut dd, mut old, mut diss], mut st) = ([[0.0; MAX_IP]; 3], [[0.0; 3]; MAX_IP]);
+    for k in 0..nip {
+        let en = e0 - s.z[k] * kap;
+        (dd[k], eps[k], old[k]) = (en - eps[k], en, sig[k][0]);
+        st[k] = [sig[k][0], sig[k][1], 0.0];
+    }
+    match s.kind {
+        BeamKind::Beam => {
+            for k in 0..nip {
+                diss[k] = mat.uniaxial_update(&mut sig[k][0], &mut ep[k], dd[k]);
+            }
+        }
+        BeamKind::PlateStrip => {
+            // every fibre at once (the shell's lockstep return), each from a cold start
+            let de = dd.map(|d| [d, 0.0, 0.0]);
+            mat.plane_stress_update_points::<MAX_IP>(
+                &s.k,
+                &mut st[..nip],
+                &mut ep[..nip],
+                &de[..nip],
+                &mut [0.0; MAX_IP][..nip],
+                &mut diss[..nip],
+            );
+            for k in 0..nip {
+                sig[k] = [st[k][0], st[k][1]];
+            }
+        }
+    }
     let (mut nf, mut mf, mut de, mut dp) = (0.0, 0.0, 0.0, 0.0);
-    for k in 0..s.nip {
-        let z = s.z[k];
-        let en = e0 - z * kap;
-        let dd = en - eps[k];
-        eps[k] = en;
-        let old = sig[k][0];
-        let diss = match s.kind {
-            BeamKind::Beam => {
-                let mut sx = sig[k][0];
-                let d = mat.uniaxial_update(&mut sx, &mut ep[k], dd);
-                sig[k][0] = sx;
-                d
-            }
-            BeamKind::PlateStrip => {
-                let mut st = [sig[k][0], sig[k][1], 0.0];
-                let d = mat.plane_stress_update_k(&s.k, &mut st, &mut ep[k], [dd, 0.0, 0.0]);
-                sig[k] = [st[0], st[1]];
-                d
-            }
-        };
+    for k in 0..nip {
         let sx = sig[k][0];
-        de += s.wz[k] * 0.5 * (old + sx) * dd;
-        dp += s.wz[k] * diss;
+        de += s.wz[k] * 0.5 * (old[k] + sx) * dd[k];
+        dp += s.wz[k] * diss[k];
         nf += s.wz[k] * sx;
-        mf += s.wz[k] * z * sx;
+        mf += s.wz[k] * s.z[k] * sx;
     }
     let v = s.shear_stiff * gam;
     let m1 = mf - 0.5 * v * l0;

@@ -21,7 +21,6 @@ use std::slice;
 use serde::{Deserialize, Serialize};
 
 use crate::error::FeError;
-use crate::shell::MAX_IP;
 
 /// Isotropic hardening law: yield stress as a function of equivalent plastic strain.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -312,18 +311,18 @@ impl Material {
     ) -> f64 {
         let mut diss = [0.0];
         let (sig, ep, guess) = (slice::from_mut(sig), slice::from_mut(ep), slice::from_mut(guess));
-        self.plane_stress_update_points(k, sig, ep, &[de], guess, &mut diss);
+        self.plane_stress_update_points::<1>(k, sig, ep, &[de], guess, &mut diss);
         diss[0]
     }
 
-    /// [`Material::plane_stress_update_g`] of up to [`MAX_IP`] points at once (those of a
+    /// [`Material::plane_stress_update_g`] of up to `N` points at once (those of a
     /// shell): point i's stress `sig[i]`, plastic strain `ep[i]`, increment `de[i]` and
     /// multiplier `guess[i]`, its dissipation into `diss[i]`. The J2 return iterates the
     /// points in lockstep: they are independent, so that their divisions and roots
     /// overlap instead of each waiting for the last; each point goes through the same
     /// operations as alone, to the same bits.
     #[inline]
-    pub(crate) fn plane_stress_update_points(
+    pub(crate) fn plane_stress_update_points<const N: usize>(
         &self,
         k: &ElasticConst,
         sig: &mut [[f64; 3]],
@@ -332,7 +331,7 @@ impl Material {
         guess: &mut [f64],
         diss: &mut [f64],
     ) {
-        let mut trial = [[0.0; 3]; MAX_IP];
+        let mut trial = [[0.0; 3]; N];
         for (t, (s, d)) in trial.iter_mut().zip(sig.iter().zip(de)) {
             *t = [s[0] + k.c11 * d[0] + k.c12 * d[1], s[1] + k.c12 * d[0] + k.c11 * d[1], s[2] + k.g * d[2]];
         }
@@ -341,9 +340,11 @@ impl Material {
             // the curve as a closure: the linear law inlines into the iteration
             MaterialModel::J2 { hardening: Hardening::Linear { yield_stress, modulus } } => {
                 let (y, h) = (*yield_stress, *modulus);
-                plane_stress_return(k, t, sig, ep, guess, diss, |e| (y + h * e, h))
+                plane_stress_return::<N>(k, t, sig, ep, guess, diss, |e| (y + h * e, h))
             }
-            MaterialModel::J2 { hardening } => plane_stress_return(k, t, sig, ep, guess, diss, |e| hardening.eval(e)),
+            MaterialModel::J2 { hardening } => {
+                plane_stress_return::<N>(k, t, sig, ep, guess, diss, |e| hardening.eval(e))
+            }
             _ => {
                 sig.copy_from_slice(t);
                 diss.fill(0.0);
@@ -407,7 +408,7 @@ impl Material {
 /// stresses `t` (see the module docs), for the hardening `curve(eps_p) = (sigma_y, H)`:
 /// one [`Newton`] step of every point still iterating, 100 at most for each, as alone.
 #[inline(always)]
-fn plane_stress_return(
+fn plane_stress_return<const N: usize>(
     k: &ElasticConst,
     t: &[[f64; 3]],
     sig: &mut [[f64; 3]],
@@ -416,7 +417,7 @@ fn plane_stress_return(
     diss: &mut [f64],
     curve: impl Fn(f64) -> (f64, f64),
 ) {
-    let mut newton = [None; MAX_IP];
+    let mut newton = [None; N];
     for i in 0..t.len() {
         newton[i] = Newton::start(k, t[i], ep[i], guess[i], &curve);
         if newton[i].is_none() {

@@ -335,7 +335,7 @@ pub(crate) fn bt_core(
         let mut old = [[0.0; 3]; MAX_IP];
         old[..nip].copy_from_slice(&st.sig[..nip]);
         let mut dp = [0.0; MAX_IP];
-        mat.plane_stress_update_points(
+        mat.plane_stress_update_points::<MAX_IP>(
             &sc.k,
             &mut st.sig[..nip],
             &mut st.ep[..nip],
