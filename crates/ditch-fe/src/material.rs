@@ -315,12 +315,12 @@ impl Material {
         diss[0]
     }
 
-    /// [`Material::plane_stress_update_g`] of up to `N` points at once (those of a
-    /// shell): point i's stress `sig[i]`, plastic strain `ep[i]`, increment `de[i]` and
-    /// multiplier `guess[i]`, its dissipation into `diss[i]`. The J2 return iterates the
-    /// points in lockstep: they are independent, so that their divisions and roots
-    /// overlap instead of each waiting for the last; each point goes through the same
-    /// operations as alone, to the same bits.
+    /// [`Material::plane_stress_update_g`] of up to `N` points at once (those through a
+    /// shell or a plate strip): point i's stress `sig[i]`, plastic strain `ep[i]`,
+    /// increment `de[i]` and multiplier `guess[i]`, its dissipation into `diss[i]`. The
+    /// J2 return iterates the points in lockstep: they are independent, so that their
+    /// divisions and roots overlap instead of each waiting for the last; each point goes
+    /// through the same operations as alone, to the same bits.
     #[inline]
     pub(crate) fn plane_stress_update_points<const N: usize>(
         &self,
