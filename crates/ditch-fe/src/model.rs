@@ -8,11 +8,11 @@ use crate::beam3d::{self, Beam3Const, BeamSection3d};
 use crate::discrete::{LinkSpec, RigidBodySpec, SpringSpec};
 use crate::elements::{Beams, Hexes, Link, Shells, Springs, links_pass};
 use crate::error::FeError;
-use crate::hex::{self, HexConst};
+use crate::hex::{self, HexConst, HexOut};
 use crate::integrator::{Explicit, Pass, Space3, StepCoef, Sums};
 use crate::material::{Material, MaterialModel};
 use crate::nodal::{Nodal, nodal_methods};
-use crate::shell::{self, Hourglass, MAX_IP, QuadGeom, ShellConst, ShellStateMut};
+use crate::shell::{self, Hourglass, QuadGeom, ShellConst, ShellOut, ShellState};
 
 /// DOF bit masks for [`Model::fix`] (global axes).
 pub mod dof {
@@ -392,11 +392,11 @@ impl ModelBuilder {
     /// The 3D beams with their lumped masses and scaled rotary inertias (as the
     /// Belytschko-Schwer beam, [`crate::beam3d`]); `first` is the element id of the first.
     fn lump_beams(&self, first: usize, lump: &mut Lumped) -> Result<Beams, FeError> {
-        let mut out = Beams { consts: self.beam_sections(first)?, ..Default::default() };
+        let mut beams = Beams { consts: self.beam_sections(first)?, ..Default::default() };
         for (i, &(nd, si, o)) in self.beams.iter().enumerate() {
             let id = first + i;
             assembly::check_nodes(id, &nd, self.parts.nodes.len())?;
-            assembly::check_section(id, si, out.consts.len(), "beam section")?;
+            assembly::check_section(id, si, beams.consts.len(), "beam section")?;
             let d = self.parts.nodes[nd[1]] - self.parts.nodes[nd[0]];
             let l = d.length();
             if !(l > 0.0) {
@@ -407,17 +407,18 @@ impl ModelBuilder {
             if !(p.length() > 1e-6 * o.length()) {
                 return Err(FeError::BadElement { element: id, why: "beam orientation vector along the beam".into() });
             }
-            let bc = &out.consts[si];
+            let bc = &beams.consts[si];
             let (mn, jn) = (0.5 * bc.rho_a * l, 0.5 * l * (bc.rho_i.max(bc.rho_a * l * l / 8.0)));
             for &n in &nd {
                 lump.add(n, mn, jn);
             }
-            out.nodes.push(nd.map(|n| n as u32));
-            out.sec.push(si as u16);
-            out.e2.push(p.normalize());
-            out.res.push([0.0; 6]);
+            beams.nodes.push(nd.map(|n| n as u32));
+            beams.sec.push(si as u16);
+            beams.e2.push(p.normalize());
+            beams.res.push([0.0; 6]);
+            beams.out.push(None);
         }
-        Ok(out)
+        Ok(beams)
     }
 }
 
@@ -571,7 +572,7 @@ impl Model {
     }
     /// Stress [s_xx, s_yy, s_xy] (local frame) at thickness point k of shell e.
     pub fn shell_stress(&self, e: usize, k: usize) -> [f64; 3] {
-        self.shells.sig[e * MAX_IP + k]
+        self.shells.state[e].sig[k]
     }
     /// Co-rotational frame [e1, e2, e3] of shell e at the current configuration
     /// (the frame its stresses are stored in); `None` if degenerate.
@@ -583,7 +584,7 @@ impl Model {
     /// e: what a strain gauge bonded at z reads (z = +-t/2: the outer and inner
     /// surfaces). Accumulated co-rotational increments (logarithmic-like strain).
     pub fn shell_strain(&self, e: usize, z: f64) -> [f64; 3] {
-        let s = self.shells.strain[e];
+        let s = self.shells.state[e].strain;
         [s[0] + z * s[3], s[1] + z * s[4], s[2] + z * s[5]]
     }
     /// Thickness of shell e.
@@ -592,15 +593,15 @@ impl Model {
     }
     /// Hourglass generalised stresses of shell e.
     pub fn shell_hourglass(&self, e: usize) -> [f64; 5] {
-        self.shells.hg[e]
+        self.shells.state[e].hg
     }
     /// Transverse shear stresses [t_xz, t_yz] of shell e.
     pub fn shell_transverse_shear(&self, e: usize) -> [f64; 2] {
-        self.shells.tau[e]
+        self.shells.state[e].tau
     }
     /// Equivalent plastic strain at thickness point k of shell e.
     pub fn shell_plastic_strain(&self, e: usize, k: usize) -> f64 {
-        self.shells.ep[e * MAX_IP + k]
+        self.shells.state[e].ep[k]
     }
     /// Thickness coordinate (m, from the mid-surface) of point k of shell e.
     pub fn shell_point_z(&self, e: usize, k: usize) -> f64 {
@@ -682,23 +683,12 @@ impl Model {
             } else {
                 w[node][d - 3] = eps;
             }
-            let mut sig = [[0.0; 3]; MAX_IP];
-            let mut ep = [0.0; MAX_IP];
-            let mut tau = [0.0; 2];
-            let mut hg = [0.0; 5];
-            let st = ShellStateMut {
-                sig: &mut sig,
-                ep: &mut ep,
-                tau: &mut tau,
-                hg: &mut hg,
-                strain: &mut [0.0; 6],
-                dg: &mut [0.0; MAX_IP],
-            };
             let mut sc1 = sc.clone();
             if let Hourglass::Viscous(_) = sc1.hg {
                 sc1.hg = Hourglass::Stiffness(0.0);
             }
-            let out = shell::bt_core(&x, &g, Some(&g), &v, &w, 1.0, &sc1, mat, st);
+            let (mut st, mut out) = (ShellState::default(), ShellOut::default());
+            shell::bt_core(&x, &g, Some(&g), &v, &w, 1.0, &sc1, mat, &mut st, &mut out);
             for i in 0..4 {
                 for c in 0..3 {
                     k[6 * i + c][j] = out.f[i][c] / eps;
@@ -786,7 +776,8 @@ impl Model {
             let xs: [DVec3; 8] = std::array::from_fn(|i| x[i] + v[i]);
             let mut sig = [0.0; 6];
             let mut hg = [0.0; 12];
-            let out = hex::hex8(&xs, &v, 1.0, &hc1, &mut sig, &mut hg).expect("valid element");
+            let mut out = HexOut::default();
+            assert!(hex::hex8(&xs, &v, 1.0, &hc1, &mut sig, &mut hg, &mut out), "valid element");
             for i in 0..8 {
                 for c in 0..3 {
                     k[3 * i + c][j] = out.f[i][c] / eps;
