@@ -47,8 +47,6 @@ pub struct FePart<V: Vector> {
     /// panics (the case check refuses it with the field named).
     pub subcycle: bool,
     loaded: Vec<u32>,
-    // the structure's last step, for the span of its next kick
-    dt_prev: f64,
     // particles found on the wrong side of a shell face they were in contact with
     crossings: u64,
     // the tied contact of an `Interface::Tied` part, made by the scene, and the lumped
@@ -150,7 +148,6 @@ impl<V: Vector> FePart<V> {
             interface: Interface::Contact,
             subcycle: false,
             loaded,
-            dt_prev: 0.0,
             crossings: 0,
             tied: None,
         };
@@ -249,7 +246,7 @@ impl<V: Vector> FePart<V> {
             let near = Slaves { pos: &s.pos, vel: &s.vel, mass: &s.mass };
             contact.apply(near, &s.ids, &mut self.surface, &mut s.force);
             self.crossings += contact.crossings() as u64;
-            let weight = ditch_math::kick(self.dt_prev, h) / fluid_kick;
+            let weight = ditch_math::kick(self.structure.last_step(), h) / fluid_kick;
             for (&i, &fk) in s.index.iter().zip(s.force.iter()) {
                 force[i as usize] += fk * weight;
             }
@@ -332,9 +329,8 @@ impl<V: Vector> FePart<V> {
     /// the span h of the structure's kick ([`ditch_math::kick`]), central differences:
     /// I += F(n) h, W += F(n) . (v(n-1/2) + v(n+1/2)) / 2 h (the surface still holds v(n-1/2)).
     pub fn advance(&mut self, dt: f64) -> Result<(), FeError> {
-        let h = ditch_math::kick(self.dt_prev, dt);
+        let h = ditch_math::kick(self.structure.last_step(), dt);
         self.structure.step(dt)?;
-        self.dt_prev = dt;
         for &i in &self.loaded {
             let i = i as usize;
             let v = (self.surface.node_vel[i] + self.structure.node_velocity(i)) * 0.5;

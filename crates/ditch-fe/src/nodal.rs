@@ -266,6 +266,11 @@ macro_rules! nodal_methods {
         pub fn time(&self) -> f64 {
             self.nodal.clock.time
         }
+        /// The last step taken [s] (0 before the first): the next step `dt` kicks the
+        /// velocities over [`ditch_math::kick`]`(last_step, dt)`.
+        pub fn last_step(&self) -> f64 {
+            self.nodal.clock.dt_prev
+        }
         /// Steps taken.
         pub fn steps(&self) -> u64 {
             self.nodal.clock.steps

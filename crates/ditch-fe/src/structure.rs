@@ -42,6 +42,9 @@ pub trait Dynamics {
     fn energies(&self) -> Energies;
     /// Simulated time.
     fn time(&self) -> f64;
+    /// The last step taken [s] (0 before the first): a step `dt` kicks the velocities
+    /// over [`ditch_math::kick`]`(last_step, dt)`.
+    fn last_step(&self) -> f64;
 }
 
 /// The outer faces of a structure a contact pushes on, as node ids.
@@ -117,6 +120,9 @@ impl Dynamics for Model {
     fn time(&self) -> f64 {
         Model::time(self)
     }
+    fn last_step(&self) -> f64 {
+        Model::last_step(self)
+    }
 }
 
 impl ContactFaces for Model {
@@ -188,6 +194,9 @@ impl Dynamics for Frame2d {
     }
     fn time(&self) -> f64 {
         Frame2d::time(self)
+    }
+    fn last_step(&self) -> f64 {
+        Frame2d::last_step(self)
     }
 }
 
