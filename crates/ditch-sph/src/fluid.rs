@@ -241,7 +241,8 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
                 fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
             }
             Correction::DeltaSph { delta } => {
-                renormalised_gradient::<V, K>(fields.pos, fields.rho, vol, fields.h, nl, per, &mut self.grad);
+                renormalised_gradient::<V, K>(fields.pos, fields.rho, vol, fields.h, nl, per, &mut self.grad[..n]);
+                mirror_gradients(&self.planes, &self.ghosts, self.gravity, fields, &mut self.grad);
                 let d = DeltaSph { coef: 2.0 * delta * c0, rho: fields.rho, vol, grad: &self.grad };
                 fluid_rates::<V, K, _>(fields, nl, visc, self.gravity, &d, acc, drho)
             }
@@ -417,5 +418,74 @@ impl<V: Vector, K: Kernel, E: EquationOfState> Fluid<V, K, E> {
     /// change of h large enough to matter triggers).
     pub fn max_h(&self) -> f64 {
         self.hmax
+    }
+}
+
+/// The density gradient of each ghost, from its source's (`grad[..n_fluid]`, filled)
+/// rather than from the ghost's own truncated neighbourhood: the gradient of the
+/// field the ghost carries. A ghost at x_g = R x_s + b holds
+/// p_g = p_s + rho_s g.(x_g - x_s) (see `update_ghost_fields`), so
+/// grad rho_g = [(c_s^2 + g.(x_g - x_s)) R grad rho_s + rho_s (g - R g)] / c_g^2;
+/// in a hydrostatic column it continues the fluid's rho g / c^2 below the floor.
+fn mirror_gradients<V: Vector>(planes: &[MirrorPlane], ghosts: &Ghosts, g: V, f: Fields<'_, V>, grad: &mut [V]) {
+    let (fluid, ghost) = grad.split_at_mut(grad.len() - ghosts.len());
+    ghost.par_iter_mut().enumerate().for_each(|(k, out)| {
+        let (s, gi) = (ghosts.src[k] as usize, fluid.len() + k);
+        let (_, r_grad) = mirror(planes, ghosts.mask[k], f.pos[s], fluid[s]);
+        let (_, r_g) = mirror(planes, ghosts.mask[k], f.pos[s], g);
+        let cs2 = f.c[s] * f.c[s];
+        *out = (r_grad * (cs2 + g.dot(f.pos[gi] - f.pos[s])) + (g - r_g) * f.rho[s]) / (f.c[gi] * f.c[gi]);
+    });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ditch_kernels::{Tait, Wendland};
+    use ditch_math::DVec2;
+
+    /// The mirrored ghost gradient is the gradient of the field the ghost carries:
+    /// checked by central differences of the ghost construction (p_g = p_s +
+    /// rho_s g.(x_g - x_s)) about the source's linearised density, at a floor, a
+    /// wall and their corner.
+    #[test]
+    fn ghost_gradient_is_the_gradient_of_the_ghost_field() {
+        let (dx, n, eos) = (0.01, 12, Tait::water(20.0));
+        let g = DVec2::new(0.0, -9.81);
+        let mut parts = Particles::default();
+        for k in 0..n * n {
+            let x = DVec2::new((k % n) as f64 + 0.5, (k / n) as f64 + 0.5) * dx;
+            let rho = 1000.0 + 3.0 * (0.12 - x.y) + 0.5 * x.x;
+            parts.push(x, DVec2::ZERO, rho, 1000.0 * dx * dx, 1.3 * dx);
+        }
+        let planes = vec![
+            MirrorPlane { axis: 1, position: 0.0, side: 1.0 },
+            MirrorPlane { axis: 0, position: 0.0, side: 1.0 },
+        ];
+        let params = FluidParams { correction: Correction::DeltaSph { delta: 0.1 }, ..FluidParams::default() };
+        let mut f: Fluid<DVec2, Wendland, Tait> = Fluid::new(parts, eos, params, g, planes);
+        f.refresh_neighbours(true);
+        f.compute_rates();
+        let (nf, p) = (f.parts.n_fluid, &f.parts);
+        let mut masks = [0usize; 4];
+        for k in 0..f.ghosts.len() {
+            let (s, mask) = (f.ghosts.src[k] as usize, f.ghosts.mask[k]);
+            let (xs, rs, gs) = (p.pos[s], p.rho_n[s], f.grad[s]);
+            // The ghost's density at x, its source's field linearised about x_s.
+            let field = |x: DVec2| {
+                let (x_src, _) = mirror(&f.planes, mask, x, DVec2::ZERO);
+                let r = rs + gs.dot(x_src - xs);
+                eos.density(eos.pressure(r) + r * g.dot(x - x_src))
+            };
+            let (xg, e) = (p.pos[nf + k], 1e-6);
+            let fd = DVec2::new(
+                field(xg + DVec2::X * e) - field(xg - DVec2::X * e),
+                field(xg + DVec2::Y * e) - field(xg - DVec2::Y * e),
+            ) / (2.0 * e);
+            let err = (f.grad[nf + k] - fd).length();
+            assert!(err < 1e-6 * fd.length(), "ghost {k} (mask {mask}): {:?} vs {fd:?}", f.grad[nf + k]);
+            masks[mask as usize] += 1;
+        }
+        assert!(masks[1] > 0 && masks[2] > 0 && masks[3] > 0, "{masks:?}");
     }
 }
