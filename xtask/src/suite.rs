@@ -52,6 +52,7 @@ pub const CASES: &[(&str, Runner)] = &[
     ("floating_box_3d", cases::floating_box::run),
     ("elastic_plate_slam_2d", cases::strip::plate_slam),
     ("strip_drop_2d", cases::strip::drop),
+    ("plate_slam_3d", cases::strip::plate_slam_3d),
     ("tied_column", cases::tied_column::run),
     ("ditching_2d_6deg", cases::ditching::run),
     ("ditching_2d_10deg", cases::ditching::run),

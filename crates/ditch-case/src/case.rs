@@ -437,4 +437,24 @@ mod tests {
         let e = parse(&case.replace("dim: 3", "dim: 2")).unwrap_err().to_string();
         assert!(!e.is_empty());
     }
+
+    #[test]
+    fn gauge_frames_are_checked_and_named() {
+        let plate = r#"structures: [(name: "panel",
+            model: Plate(nx: 2, ny: 2, lx: 0.1, ly: 0.1, origin: (0.0, 0.0, 0.2),
+                         section: (thickness: 0.003, integration_points: 5, material: "al2024_t3")),
+            frames: [(name: "panel", x: [1.0, 0.0, 0.0], y: [0.0, -1.0, 0.0])],
+            probes: [(name: "g", point: [0.05, 0.05, 0.2], frame: Some("panel"))])],
+        )"#;
+        let three = GOOD.replace("dim: 2", "dim: 3").replace("[0.0, 0.0]", "[0.0, 0.0, 0.0]");
+        let three = three.replace("[0.2, 0.1]", "[0.2, 0.2, 0.1]").replace("[0.5, 0.3]", "[0.5, 0.5, 0.3]");
+        let case = three.trim_end().trim_end_matches(')').to_string() + plate;
+        let c = parse(&case).unwrap();
+        let [x, y] = c.structures[0].frames[0].axes().unwrap();
+        assert_eq!((x.to_array(), y.to_array(), x.cross(y).z), ([1.0, 0.0, 0.0], [0.0, -1.0, 0.0], -1.0));
+        let e = parse(&case.replace("frame: Some(\"panel\")", "frame: Some(\"hull\")")).unwrap_err().to_string();
+        assert!(e.contains("`frame` = hull (probe g)") && e.contains("no frame of that name"), "{e}");
+        let e = parse(&case.replace("y: [0.0, -1.0, 0.0]", "y: [2.0, 0.0, 0.0]")).unwrap_err().to_string();
+        assert!(e.contains("`frames`") && e.contains("not parallel"), "{e}");
+    }
 }

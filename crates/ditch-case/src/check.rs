@@ -237,11 +237,38 @@ impl<'a> Checker<'a> {
             }
         }
         st.probes.iter().try_for_each(|p| self.vec_in(sec, "point", &p.point))?;
+        self.frames(st)?;
         self.interface(st)?;
         if !(st.safety > 0.0 && st.safety <= 1.0) {
             return Err(self.err_in(sec, "safety", st.safety.to_string(), "must be in (0, 1]"));
         }
         self.model(st)
+    }
+
+    /// Gauge frames: 3D, each an x and a y not parallel to it; each probe's frame named.
+    fn frames(&self, st: &StructureSpec) -> Checked {
+        let sec = "structures";
+        for f in &st.frames {
+            if self.case.dim != 3 {
+                return Err(self.err_in(sec, "frames", f.name.clone(), "gauge frames are 3D"));
+            }
+            self.vec_in(sec, "x", &f.x)?;
+            self.vec_in(sec, "y", &f.y)?;
+            if f.axes().is_none() {
+                let why = "x must be non-zero and y not parallel to it";
+                return Err(self.err_in(sec, "frames", format!("{} x {:?} y {:?}", f.name, f.x, f.y), why));
+            }
+        }
+        for p in &st.probes {
+            match &p.frame {
+                Some(name) if !st.frames.iter().any(|f| &f.name == name) => {
+                    let why = "no frame of that name in the structure's `frames`";
+                    return Err(self.err_in(sec, "frame", format!("{name} (probe {})", p.name), why));
+                }
+                _ => {}
+            }
+        }
+        Ok(())
     }
 
     fn interface(&self, st: &StructureSpec) -> Checked {

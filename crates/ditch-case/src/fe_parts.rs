@@ -328,7 +328,11 @@ fn finish<V: Vector>(spec: &StructureSpec, mut part: FePart<V>) -> FePart<V> {
     part.interface = spec.interface;
     part.subcycle = spec.subcycle;
     for p in &spec.probes {
-        part.add_probe(&p.name, V::from_slice(&p.point));
+        let frame = p.frame.as_ref().and_then(|n| spec.frames.iter().find(|f| &f.name == n));
+        match frame.and_then(|f| f.axes()) {
+            Some(axes) => part.add_probe_in(&p.name, V::from_slice(&p.point), axes),
+            None => part.add_probe(&p.name, V::from_slice(&p.point)),
+        }
     }
     part
 }

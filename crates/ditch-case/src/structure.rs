@@ -33,6 +33,9 @@ pub struct StructureSpec {
     /// Points whose displacement and gauge strains are recorded.
     #[serde(default)]
     pub probes: Vec<ProbeSpec>,
+    /// 3D: named frames the probes' strain gauges are read in.
+    #[serde(default)]
+    pub frames: Vec<GaugeFrame>,
     /// Safety factor on the elements' stable step (default 0.9).
     #[serde(default = "default_safety")]
     pub safety: f64,
@@ -197,7 +200,8 @@ pub enum Dof {
 }
 
 /// A recorded point: the nearest node's displacement and the nearest element's gauge
-/// strains.
+/// strains (3D: along x and y of its frame, on the outer surface, the side x cross y
+/// points to, and the inner one).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeSpec {
@@ -205,4 +209,29 @@ pub struct ProbeSpec {
     pub name: String,
     /// Point [m].
     pub point: Vec<f64>,
+    /// 3D: the name of one of the structure's `frames` (default global x, y; outer = +z).
+    #[serde(default)]
+    pub frame: Option<String>,
+}
+
+/// 3D: gauge directions, x and y (y is made normal to x); the outer surface is the one
+/// x cross y points to.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaugeFrame {
+    /// Name the probes use.
+    pub name: String,
+    /// Direction x.
+    pub x: Vec<f64>,
+    /// Direction y (in the plane of x and y, not parallel to x).
+    pub y: Vec<f64>,
+}
+
+impl GaugeFrame {
+    /// The orthonormal (x, y) of the frame, `None` if x is zero or y parallel to it.
+    pub fn axes(&self) -> Option<[ditch_math::DVec3; 2]> {
+        use ditch_math::DVec3;
+        let (x, y) = (DVec3::from_slice(&self.x).try_normalize()?, DVec3::from_slice(&self.y));
+        Some([x, (y - x * y.dot(x)).try_normalize()?])
+    }
 }

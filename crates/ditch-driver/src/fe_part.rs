@@ -7,7 +7,7 @@ use std::any::Any;
 
 use ditch_contact::{Contact, MasterSurface, Slaves, TiedContact, TiedParams};
 use ditch_fe::{CellNodes, FeError, FieldFrame, Structure};
-use ditch_math::Vector;
+use ditch_math::{DVec3, Vector};
 use serde::Deserialize;
 
 use crate::part::{Coupling, Limit, Part, PartError, Scratch, StepChoice, Water};
@@ -94,6 +94,9 @@ pub struct FeProbe {
     pub node: usize,
     /// Element id (a cell of `Structure::fields`).
     pub element: usize,
+    /// 3D: the gauges' directions x and y (global, unit); the outer surface is the one
+    /// x cross y points to. Unused in 2D (the beam axis and normal).
+    pub frame: [DVec3; 2],
 }
 
 /// Contact faces of a structure's facets: a 2D segment `[a, b]` as `[a, b, a]`, a 3D
@@ -155,8 +158,13 @@ impl<V: Vector> FePart<V> {
         part
     }
 
-    /// Record the point nearest `x`: its node and element.
+    /// Record the point nearest `x`: its node and element, gauges along global x and y.
     pub fn add_probe(&mut self, name: &str, x: V) {
+        self.add_probe_in(name, x, [DVec3::X, DVec3::Y]);
+    }
+
+    /// Record the point nearest `x`, 3D gauges along the unit directions `frame` (x, y).
+    pub fn add_probe_in(&mut self, name: &str, x: V, frame: [DVec3; 2]) {
         let node = FePart::nearest_node(self, x);
         let s = &self.structure;
         let d2 = |p: V| (p - x).norm2();
@@ -167,7 +175,7 @@ impl<V: Vector> FePart<V> {
         };
         let element =
             (0..fr.cells.len()).min_by(|&a, &b| d2(centre(&fr.cells[a])).total_cmp(&d2(centre(&fr.cells[b]))));
-        self.probes.push(FeProbe { name: name.into(), node, element: element.unwrap_or(0) });
+        self.probes.push(FeProbe { name: name.into(), node, element: element.unwrap_or(0), frame });
     }
 
     /// The node nearest `x` now.
@@ -387,8 +395,9 @@ impl<V: Vector> Part<V> for FePart<V> {
     /// `{name}_F{axis}`, `_impulse_{axis}` and `_momentum_{axis}`, `_crossings` (particles
     /// found behind a shell face they were in contact with, so far), the energies
     /// (`_contact_work`, `_kinetic`, `_internal`, `_plastic`, `_hourglass`,
-    /// `_external_work`), and per probe `{probe}_u{axis}`, `_strain_outer`,
-    /// `_strain_inner`, `_pressure`.
+    /// `_external_work`), and per probe `{probe}_u{axis}`, the gauge strains (2D
+    /// `_strain_outer`, `_strain_inner`; 3D `_strain_x_outer`, `_strain_x_inner`,
+    /// `_strain_y_outer`, `_strain_y_inner` in the probe's frame) and `_pressure`.
     fn record(&self, row: &mut Row) {
         let (u, n) = (Units::of::<V>(), &self.name);
         u.put_vector(row, format_args!("{n}_F"), u.force, self.force);
@@ -414,9 +423,18 @@ impl<V: Vector> Part<V> for FePart<V> {
         for pr in &self.probes {
             let p = &pr.name;
             u.put_vector(row, format_args!("{p}_u"), "m", self.structure.node_displacement(pr.node));
-            let [outer, inner] = self.structure.gauge_strains(pr.element);
-            row.put(format_args!("{p}_strain_outer"), "-", outer);
-            row.put(format_args!("{p}_strain_inner"), "-", inner);
+            let [x, y] = pr.frame;
+            if V::DIM == 2 {
+                let [outer, inner] = self.structure.gauge_strains(pr.element, x, x.cross(y));
+                row.put(format_args!("{p}_strain_outer"), "-", outer);
+                row.put(format_args!("{p}_strain_inner"), "-", inner);
+            } else {
+                for (a, d) in [("x", x), ("y", y)] {
+                    let [outer, inner] = self.structure.gauge_strains(pr.element, d, x.cross(y));
+                    row.put(format_args!("{p}_strain_{a}_outer"), "-", outer);
+                    row.put(format_args!("{p}_strain_{a}_inner"), "-", inner);
+                }
+            }
             row.put(format_args!("{p}_pressure"), "Pa", self.structure.cell_pressure(pr.element));
         }
     }
@@ -446,10 +464,13 @@ impl<V: Vector> Part<V> for FePart<V> {
         }
     }
 
-    /// The structure's fields and the nodal `contact_force`.
+    /// The structure's fields, the nodal `contact_force` and each cell's net
+    /// `contact_pressure` ([`crate::cell_contact_pressures`]).
     fn frame(&self) -> FieldFrame {
         let mut fr = self.structure.fields();
-        fr.point_fields.push(("contact_force", self.surface.node_force.iter().map(|f| f.to_xyz()).collect()));
+        let force: Vec<[f64; 3]> = self.surface.node_force.iter().map(|f| f.to_xyz()).collect();
+        fr.cell_fields.push(("contact_pressure", crate::cell_contact_pressures(&fr, &force)));
+        fr.point_fields.push(("contact_force", force));
         fr
     }
 

@@ -48,6 +48,7 @@
 
 mod body;
 mod domain;
+mod face_pressure;
 mod fe_part;
 mod part;
 mod probe;
@@ -55,6 +56,7 @@ mod scene;
 
 pub use body::RigidBody;
 pub use domain::{DomainCondition, Follow};
+pub use face_pressure::cell_contact_pressures;
 pub use fe_part::{FePart, FeProbe, HOURGLASS_WARNING, Interface};
 pub use part::{Coupling, DT_LIMITS, Limit, Part, PartError, Scratch, StepChoice, Water};
 pub use probe::{FluidTotals, Gauge, Probe, Row, Units};

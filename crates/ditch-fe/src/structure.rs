@@ -67,10 +67,12 @@ pub trait ContactFaces {
 pub trait Output {
     /// Mesh and results for output ([`FieldFrame`]).
     fn fields(&self) -> FieldFrame;
-    /// What strain gauges bonded on the outer and inner surfaces of element `cell` (a cell
-    /// of [`Output::fields`]) read along its first axis (the beam axis in 2D, the
-    /// element frame's x in 3D); 0 for cells without surfaces (hexes, rigid facets).
-    fn gauge_strains(&self, cell: usize) -> [f64; 2];
+    /// What strain gauges bonded on the two surfaces of element `cell` (a cell of
+    /// [`Output::fields`]) read: 3D shells along `dir` (global, projected on the shell's
+    /// plane), `[on the surface that `side` points to, on the other]`; 2D beams along
+    /// the beam axis, `[outer, inner]` (the normal's side first) whatever `dir` and
+    /// `side`; 0 for cells without surfaces (hexes, rigid facets).
+    fn gauge_strains(&self, cell: usize, dir: DVec3, side: DVec3) -> [f64; 2];
     /// Mean pressure -tr(sigma)/3 of solid element `cell` (a cell of [`Output::fields`]):
     /// what a pressure transducer in an elastic-fluid block reads; 0 for other cells.
     fn cell_pressure(&self, cell: usize) -> f64;
@@ -138,12 +140,13 @@ impl Output for Model {
     fn fields(&self) -> FieldFrame {
         Model::fields(self)
     }
-    fn gauge_strains(&self, cell: usize) -> [f64; 2] {
-        if cell < self.n_shells() {
-            let t = 0.5 * self.shell_thickness(cell);
-            [self.shell_strain(cell, t)[0], self.shell_strain(cell, -t)[0]]
-        } else {
-            [0.0; 2]
+    fn gauge_strains(&self, cell: usize, dir: DVec3, side: DVec3) -> [f64; 2] {
+        match (cell < self.n_shells()).then(|| self.shell_frame(cell)).flatten() {
+            Some(e) => {
+                let t = 0.5 * self.shell_thickness(cell) * e[2].dot(side).signum();
+                [gauge_reading(self.shell_strain(cell, t), e, dir), gauge_reading(self.shell_strain(cell, -t), e, dir)]
+            }
+            None => [0.0; 2],
         }
     }
     fn cell_pressure(&self, cell: usize) -> f64 {
@@ -155,6 +158,19 @@ impl Output for Model {
             _ => 0.0,
         }
     }
+}
+
+/// The normal strain along `dir` of a membrane strain `[e_xx, e_yy, g_xy]` (engineering
+/// shear) given in the shell frame `e`: with (c, s) the direction's components along
+/// e1, e2 (normalised), e = e_xx c^2 + e_yy s^2 + g_xy c s; 0 for a direction normal
+/// to the shell.
+fn gauge_reading(strain: [f64; 3], e: [DVec3; 3], dir: DVec3) -> f64 {
+    let (c, s) = (dir.dot(e[0]), dir.dot(e[1]));
+    let l2 = c * c + s * s;
+    if l2 < 1e-12 * dir.length_squared() {
+        return 0.0;
+    }
+    (strain[0] * c * c + strain[1] * s * s + strain[2] * c * s) / l2
 }
 
 impl Dynamics for Frame2d {
@@ -213,7 +229,7 @@ impl Output for Frame2d {
     fn fields(&self) -> FieldFrame {
         Frame2d::fields(self)
     }
-    fn gauge_strains(&self, cell: usize) -> [f64; 2] {
+    fn gauge_strains(&self, cell: usize, _dir: DVec3, _side: DVec3) -> [f64; 2] {
         if cell < self.n_beams() { self.surface_strains(cell) } else { [0.0; 2] }
     }
     fn cell_pressure(&self, _cell: usize) -> f64 {
@@ -260,5 +276,21 @@ mod tests {
         let mut f = b.build().unwrap();
         assert!(drive(&mut f, 3, DVec2::new(0.0, 1.0)) > 0.0);
         assert_eq!(segments_geometry(&f).len(), 4);
+    }
+
+    /// A gauge reads the strain tensor's normal component along its direction, in any
+    /// in-plane frame, whatever the direction's length or out-of-plane part.
+    #[test]
+    fn a_gauge_reads_the_normal_strain_along_its_direction() {
+        let (a, b, g) = (1e-3, -4e-4, 6e-4);
+        let id = [DVec3::X, DVec3::Y, DVec3::Z];
+        assert!((gauge_reading([a, b, g], id, DVec3::X * 3.0) - a).abs() < 1e-15);
+        assert!((gauge_reading([a, b, g], id, DVec3::new(0.0, 1.0, 5.0)) - b).abs() < 1e-15);
+        let diag = gauge_reading([a, b, g], id, DVec3::new(1.0, 1.0, 0.0));
+        assert!((diag - 0.5 * (a + b + g)).abs() < 1e-15, "{diag}");
+        // the shell frame turned 90 deg about z: global x is its -e2
+        let turned = [DVec3::Y, -DVec3::X, DVec3::Z];
+        assert!((gauge_reading([a, b, g], turned, DVec3::X) - b).abs() < 1e-15);
+        assert_eq!(gauge_reading([a, b, g], id, DVec3::Z), 0.0);
     }
 }

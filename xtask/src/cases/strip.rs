@@ -1,6 +1,7 @@
 //! The 2D SPH-FE coupling cases (issue 5): an aluminium plate strip falling flat onto
 //! water, its energy balance, the momentum it exchanges with the water, its deflection
-//! under refinement; the thin strip's drop as a stability case.
+//! under refinement; the thin strip's drop as a stability case; the same strip as a 3D
+//! shell across a periodic width against the 2D strip (issue 13).
 
 use anyhow::{Context, bail};
 use ditch_case::structure::ModelSpec;
@@ -108,6 +109,56 @@ pub fn plate_slam(ctx: &mut Ctx) -> anyhow::Result<Output> {
     }
     c.metric("wall_time_all_levels", outcomes.iter().map(|o| o.wall_s).sum(), "s", "2 threads");
     Ok(ctx.row_of(&case, &outcomes[k])?.into())
+}
+
+/// Peak over the run of |column| [-].
+fn peak(o: &RunOutcome, name: &str) -> anyhow::Result<f64> {
+    Ok(col(o, name)?.iter().fold(0.0, |m, v| m.max(v.abs())))
+}
+
+/// plate_slam_3d at `f` times its dx (elements along and across divided by f), and the
+/// 2D case at the same dx, elements and time integration (subcycled or not).
+fn slam_pair(ctx: &Ctx, case: &Case, f: f64) -> anyhow::Result<(Case, Case)> {
+    let mut c3 = case.clone();
+    c3.dx *= f;
+    let st = c3.structures.first_mut().context("the case needs a structure")?;
+    let ModelSpec::Plate { nx, ny, .. } = &mut st.model else { bail!("the case needs a Plate structure") };
+    (*nx, *ny) = ((*nx as f64 / f).round() as usize, (*ny as f64 / f).round() as usize);
+    let (nx, subcycle) = (*nx, st.subcycle);
+    let mut c2 = refined(&ctx.case_named("elastic_plate_slam_2d")?, c3.dx, nx);
+    c2.structures.iter_mut().for_each(|s| s.subcycle = subcycle);
+    Ok((c3, c2))
+}
+
+/// plate_slam_3d: the 3D shell strip against the 2D plate strip at the same dx.
+pub fn plate_slam_3d(ctx: &mut Ctx) -> anyhow::Result<Output> {
+    let case = ctx.case()?;
+    let width = case.domain.as_ref().and_then(|d| d.periodic.iter().find(|p| p.axis == 1)).map(|p| p.length());
+    let width = width.context("the case needs a periodic y axis")?;
+    let levels = ctx.checks.params(if ctx.mode == Mode::Quick { "quick_levels" } else { "full_levels" })?.to_vec();
+    let mut first = None;
+    for &f in &levels {
+        let (c3, c2) = slam_pair(ctx, &case, f)?;
+        let (o3, o2) = (go(&c3, None, vec![])?, go(&c2, None, vec![])?);
+        let at = format!("_dx{:.0}mm", c3.dx * 1e3);
+        let (d3, d2) = (peak_deflection(&o3)?, peak_deflection(&o2)?);
+        let (i3, i2) = (last(&col(&o3, "strip_impulse_z")?) / width, last(&col(&o2, "strip_impulse_z")?));
+        let (ex, ey) = (peak(&o3, "mid_strain_x_outer")?, peak(&o3, "mid_strain_y_outer")?);
+        let c = &mut ctx.checks;
+        c.metric(&format!("deflection_difference{at}"), (d3 - d2).abs() / d2, "-", "2D case, same dx");
+        c.metric(&format!("impulse_difference{at}"), (i3 - i2).abs() / i2.abs(), "-", "2D case, per unit width");
+        c.metric(&format!("strain_difference{at}"), (ex - peak(&o2, "mid_strain_outer")?).abs() / ex, "-", "centre, outer");
+        c.metric(&format!("y_strain_ratio{at}"), ey.max(peak(&o3, "mid_strain_y_inner")?) / ex, "-", "plane strain");
+        c.metric(&format!("energy_balance_error{at}"), energy_error(&o3, "strip")?, "-", "contact work = FE energy change");
+        c.metric(&format!("crossings{at}"), last(&col(&o3, "strip_crossings")?), "-", "particles behind the shell");
+        c.metric(&format!("peak_deflection_3d{at}"), d3 * 1e3, "mm", "mid - edge");
+        c.metric(&format!("peak_deflection_2d{at}"), d2 * 1e3, "mm", "mid - edge");
+        c.metric(&format!("wall_time_3d{at}"), o3.wall_s, "s", "2 threads");
+        c.metric(&format!("wall_time_2d{at}"), o2.wall_s, "s", "2 threads");
+        first.get_or_insert((c3, o3));
+    }
+    let (c3, o3) = first.context("no levels")?;
+    Ok(ctx.row_of(&c3, &o3)?.into())
 }
 
 /// strip_drop_2d: the thin strip runs to the end with its energy balanced.
