@@ -253,10 +253,15 @@ pub enum Shape {
         #[serde(default)]
         half: bool,
     },
-    /// A 2D polyline, drawn clockwise around the solid so its normals face the water.
+    /// A 2D polyline, drawn clockwise around the solid so its normals face the water. In
+    /// 3D, the same outline in the x-z plane extruded along y over `span`, open at its
+    /// ends (a 2D section across a periodic width).
     Polyline {
         /// Points [[x, z], ...] [m].
         points: Vec<Vec<f64>>,
+        /// 3D: the y range [y_min, y_max] of the extrusion [m].
+        #[serde(default)]
+        span: Option<Vec<f64>>,
     },
     /// An axis-aligned solid box, faces pointing out.
     Box {

@@ -170,12 +170,20 @@ impl<'a> Checker<'a> {
                     ));
                 }
             }
-            Shape::Polyline { points } => {
-                if dim != 2 || points.len() < 2 {
+            Shape::Polyline { points, span } => {
+                if points.len() < 2 || points.iter().any(|p| p.len() != 2 || p.iter().any(|x| !x.is_finite())) {
                     let n = format!("{} points", points.len());
-                    return Err(self.err("points", n, "a 2D polyline needs 2 or more points"));
+                    return Err(self.err("points", n, "a polyline needs 2 or more finite [x, z] points"));
                 }
-                points.iter().try_for_each(|p| self.vec_in("", "points", p))?;
+                match (dim, span) {
+                    (2, None) => {}
+                    (3, Some(s)) if s.len() == 2 && s[0].is_finite() && s[1] > s[0] => {}
+                    (2, Some(s)) => return Err(self.err("span", format!("{s:?}"), "a 2D polyline has no span")),
+                    _ => {
+                        let why = "a 3D polyline is extruded over span: [y_min, y_max], y_max > y_min";
+                        return Err(self.err("span", format!("{span:?}"), why));
+                    }
+                }
             }
             Shape::Box { min, max } => {
                 self.vec_in("bodies", "min", min)?;

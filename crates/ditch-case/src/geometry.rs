@@ -55,7 +55,7 @@ pub(crate) fn outline(name: &str, shape: &Shape) -> Result<Vec<DVec2>, BuildErro
             let left = a + DVec2::new(-half_width, rise);
             if *half { vec![right, a] } else { vec![right, a, left, right] }
         }
-        Shape::Polyline { points } => points.iter().map(|p| DVec2::from_slice(p)).collect(),
+        Shape::Polyline { points, .. } => points.iter().map(|p| DVec2::from_slice(p)).collect(),
         Shape::Box { min, max } => {
             let (lo, hi) = (DVec2::from_slice(min), DVec2::from_slice(max));
             vec![DVec2::new(lo.x, hi.y), hi, DVec2::new(hi.x, lo.y), lo, DVec2::new(lo.x, hi.y)]
@@ -125,6 +125,19 @@ pub(crate) fn box_faces(lo: DVec3, hi: DVec3, face: f64, outward: bool, names: &
     (nodes, tris)
 }
 
+/// A 2D outline `points` ([x, z]) extruded along y over `span`, each segment a strip of
+/// triangles at most `face` across with normals u x y: in the x-z plane the 2D
+/// segment's normal (to the left of a -> b), so a clockwise outline faces out.
+fn extruded(points: &[Vec<f64>], span: &[f64], face: f64) -> (Vec<DVec3>, Vec<[u32; 3]>) {
+    let at = |p: &[f64]| DVec3::new(p[0], span[0], p[1]);
+    let (mut nodes, mut tris) = (Vec::new(), Vec::new());
+    for w in points.windows(2) {
+        let (a, b) = (at(&w[0]), at(&w[1]));
+        quad_grid(a, b - a, DVec3::Y * (span[1] - span[0]), face, &mut nodes, &mut tris);
+    }
+    (nodes, tris)
+}
+
 pub(crate) const ALL_SIDES: &[&str] = &["x_min", "x_max", "y_min", "y_max", "z_min", "z_max"];
 
 impl Geometry for DVec3 {
@@ -144,7 +157,8 @@ impl Geometry for DVec3 {
             Shape::Triangles { nodes, triangles } => {
                 (nodes.iter().map(|p| DVec3::from_slice(p)).collect(), triangles.clone())
             }
-            _ => return Err(BuildError::part(name, "wedges and polylines are 2D shapes")),
+            Shape::Polyline { points, span: Some(span) } => extruded(points, span, face),
+            _ => return Err(BuildError::part(name, "wedges and polylines without a span are 2D shapes")),
         };
         Ok(RigidBody::triangles(name, nodes, tris, velocity))
     }
@@ -183,5 +197,29 @@ mod tests {
             let mid = 0.5 * (f.a + f.b);
             assert!((mid - DVec2::new(0.5, 0.25)).dot(f.normal()) > 0.0);
         }
+    }
+
+    /// A 3D polyline is its 2D outline extruded: the same normals in the x-z plane, the
+    /// lateral area perimeter times span.
+    #[test]
+    fn an_extruded_polyline_keeps_the_2d_normals() {
+        let points = vec![vec![0.0, 0.0], vec![0.0, 0.1], vec![1.0, 0.1], vec![1.0, 0.0], vec![0.0, 0.0]];
+        let shape = Shape::Polyline { points: points.clone(), span: Some(vec![-0.1, 0.15]) };
+        let b3 = DVec3::body("b", &shape, DVec3::ZERO, 0.05).unwrap();
+        let b2 = DVec2::body("b", &Shape::Polyline { points, span: None }, DVec2::ZERO, 0.05).unwrap();
+        let mut area = 0.0;
+        for k in 0..b3.surface.faces.len() {
+            let f = b3.surface.face(k);
+            let c = (f.v[0] + f.v[1] + f.v[2]) / 3.0;
+            assert!(c.y > -0.1 && c.y < 0.15 && f.normal().y.abs() < 1e-12);
+            // the 2D body's segment under this triangle has the same normal
+            let off =
+                |j: &usize| (0.5 * (b2.surface.face(*j).a + b2.surface.face(*j).b) - DVec2::new(c.x, c.z)).length();
+            let near = b2.surface.face((0..b2.surface.faces.len()).min_by(|i, j| off(i).total_cmp(&off(j))).unwrap());
+            let n2 = near.normal();
+            assert!((f.normal() - DVec3::new(n2.x, 0.0, n2.y)).length() < 1e-12, "{:?} vs {n2:?}", f.normal());
+            area += f.measure();
+        }
+        assert!((area - 2.2 * 0.25).abs() < 1e-12, "{area}");
     }
 }

@@ -458,10 +458,8 @@ mod tests {
             let rho = 1000.0 + 3.0 * (0.12 - x.y) + 0.5 * x.x;
             parts.push(x, DVec2::ZERO, rho, 1000.0 * dx * dx, 1.3 * dx);
         }
-        let planes = vec![
-            MirrorPlane { axis: 1, position: 0.0, side: 1.0 },
-            MirrorPlane { axis: 0, position: 0.0, side: 1.0 },
-        ];
+        let planes =
+            vec![MirrorPlane { axis: 1, position: 0.0, side: 1.0 }, MirrorPlane { axis: 0, position: 0.0, side: 1.0 }];
         let params = FluidParams { correction: Correction::DeltaSph { delta: 0.1 }, ..FluidParams::default() };
         let mut f: Fluid<DVec2, Wendland, Tait> = Fluid::new(parts, eos, params, g, planes);
         f.refresh_neighbours(true);

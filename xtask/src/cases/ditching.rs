@@ -21,7 +21,7 @@ use crate::suite::{Ctx, Output, col, go};
 pub fn pitch(case: &Case) -> anyhow::Result<f64> {
     let points: &[Vec<f64>] = match (case.bodies.first(), case.structures.first().map(|s| &s.model)) {
         (Some(b), _) => match &b.shape {
-            Shape::Polyline { points } => points,
+            Shape::Polyline { points, .. } => points,
             _ => bail!("the plate is a Polyline body"),
         },
         (None, Some(ModelSpec::Strip { points, .. })) => points,

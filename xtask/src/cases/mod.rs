@@ -3,6 +3,7 @@
 
 pub mod dam_break;
 pub mod ditching;
+pub mod ditching_3d;
 pub mod ditching_elastic;
 pub mod fe;
 mod fe_harness;

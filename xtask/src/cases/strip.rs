@@ -147,9 +147,19 @@ pub fn plate_slam_3d(ctx: &mut Ctx) -> anyhow::Result<Output> {
         let c = &mut ctx.checks;
         c.metric(&format!("deflection_difference{at}"), (d3 - d2).abs() / d2, "-", "2D case, same dx");
         c.metric(&format!("impulse_difference{at}"), (i3 - i2).abs() / i2.abs(), "-", "2D case, per unit width");
-        c.metric(&format!("strain_difference{at}"), (ex - peak(&o2, "mid_strain_outer")?).abs() / ex, "-", "centre, outer");
+        c.metric(
+            &format!("strain_difference{at}"),
+            (ex - peak(&o2, "mid_strain_outer")?).abs() / ex,
+            "-",
+            "centre, outer",
+        );
         c.metric(&format!("y_strain_ratio{at}"), ey.max(peak(&o3, "mid_strain_y_inner")?) / ex, "-", "plane strain");
-        c.metric(&format!("energy_balance_error{at}"), energy_error(&o3, "strip")?, "-", "contact work = FE energy change");
+        c.metric(
+            &format!("energy_balance_error{at}"),
+            energy_error(&o3, "strip")?,
+            "-",
+            "contact work = FE energy change",
+        );
         c.metric(&format!("crossings{at}"), last(&col(&o3, "strip_crossings")?), "-", "particles behind the shell");
         c.metric(&format!("peak_deflection_3d{at}"), d3 * 1e3, "mm", "mid - edge");
         c.metric(&format!("peak_deflection_2d{at}"), d2 * 1e3, "mm", "mid - edge");
