@@ -79,6 +79,11 @@ pub fn max_norm(v: &[[f64; 3]]) -> f64 {
     v.iter().map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()).fold(0.0, f64::max)
 }
 
+/// The largest |y|.
+pub fn peak_abs(y: &[f64]) -> f64 {
+    y.iter().fold(0.0, |m, v| m.max(v.abs()))
+}
+
 /// The last entry of a history (NaN for an empty one).
 pub fn last(y: &[f64]) -> f64 {
     y.last().copied().unwrap_or(f64::NAN)

@@ -58,6 +58,7 @@ pub const CASES: &[(&str, Runner)] = &[
     ("ditching_2d_10deg", cases::ditching::run),
     ("ditching_2d_elastic", cases::ditching_elastic::run),
     ("ditching_3d_strip", cases::ditching_3d::run),
+    ("ditching_3d_strip_elastic", cases::ditching_3d::elastic),
     ("fe_clamped_plate", cases::fe::plate),
     ("fe_simply_supported_plate", cases::fe::plate),
     ("fe_plate_frequency", cases::fe::frequency),

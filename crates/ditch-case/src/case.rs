@@ -461,5 +461,16 @@ mod tests {
         assert!(e.contains("`frame` = hull (probe g)") && e.contains("no frame of that name"), "{e}");
         let e = parse(&case.replace("y: [0.0, -1.0, 0.0]", "y: [2.0, 0.0, 0.0]")).unwrap_err().to_string();
         assert!(e.contains("`frames`") && e.contains("not parallel"), "{e}");
+        // a placement: on a mesh, with a non-zero axis
+        let placed = case.replace("frames:", "place: Some((angle_deg: -6.0)), frames:");
+        assert_eq!(parse(&placed).unwrap().structures[0].place.as_ref().unwrap().angle_deg, -6.0);
+        let e = parse(&placed.replace("(angle_deg: -6.0)", "(axis: Some([0.0, 0.0, 0.0]), angle_deg: -6.0)"));
+        assert!(e.unwrap_err().to_string().contains("non-zero axis"));
+        let rigid = placed.replace(
+            "Plate(nx: 2, ny: 2, lx: 0.1, ly: 0.1, origin: (0.0, 0.0, 0.2),\n                         section: (thickness: 0.003, integration_points: 5, material: \"al2024_t3\"))",
+            "Rigid(shape: Box(min: [0.0, 0.0, 0.2], max: [0.1, 0.1, 0.3]), mass: 1.0)",
+        );
+        let e = parse(&rigid).unwrap_err().to_string();
+        assert!(e.contains("`place` = panel") && e.contains("3D meshes"), "{e}");
     }
 }

@@ -246,6 +246,7 @@ impl<'a> Checker<'a> {
         }
         st.probes.iter().try_for_each(|p| self.vec_in(sec, "point", &p.point))?;
         self.frames(st)?;
+        self.placement(st)?;
         self.interface(st)?;
         if !(st.safety > 0.0 && st.safety <= 1.0) {
             return Err(self.err_in(sec, "safety", st.safety.to_string(), "must be in (0, 1]"));
@@ -275,6 +276,29 @@ impl<'a> Checker<'a> {
                 }
                 _ => {}
             }
+        }
+        Ok(())
+    }
+
+    /// A placement: 3D meshes only, a non-zero axis and finite values.
+    fn placement(&self, st: &StructureSpec) -> Checked {
+        let (sec, Some(p)) = ("structures", &st.place) else { return Ok(()) };
+        if self.case.dim != 3 || matches!(st.model, ModelSpec::Rigid { .. } | ModelSpec::Strip { .. }) {
+            let why = "places 3D meshes (Plate, Solid, Gmsh); a rigid shape is placed by its own coordinates";
+            return Err(self.err_in(sec, "place", st.name.clone(), why));
+        }
+        for (field, v) in [("axis", &p.axis), ("about", &p.about), ("translate", &p.translate)] {
+            if let Some(v) = v {
+                self.vec_in(sec, field, v)?;
+            }
+        }
+        if p.rotation().is_none() {
+            return Err(self.err_in(
+                sec,
+                "angle_deg",
+                format!("{} about {:?}", p.angle_deg, p.axis),
+                "a finite angle about a non-zero axis",
+            ));
         }
         Ok(())
     }

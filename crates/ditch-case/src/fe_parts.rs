@@ -137,7 +137,7 @@ impl StructureGeometry for DVec2 {
             (0..f.n_nodes()).for_each(|i| f.set_velocity(i, DVec2::from_slice(v)));
         }
         support(spec, &nodes, &mut f, |m| mask_2d(m, &spec.name), &[(0, dof2::X), (1, dof2::Z)])?;
-        Ok(finish(spec, FePart::new(&spec.name, Box::new(f))))
+        Ok(probes_2d(spec, finish(spec, FePart::new(&spec.name, Box::new(f)))))
     }
 }
 
@@ -165,7 +165,7 @@ fn rigid_2d(
     if guided {
         (0..3).for_each(|d| f.prescribe_rigid_velocity(body, d, if d < 2 { v[d] } else { 0.0 }));
     }
-    Ok(finish(spec, FePart::new(name, Box::new(f))))
+    Ok(probes_2d(spec, finish(spec, FePart::new(name, Box::new(f)))))
 }
 
 /// A 2D plate strip or beam along the spec's polyline, `elements` per segment, with its
@@ -212,9 +212,13 @@ impl StructureGeometry for DVec3 {
             b.add_material(m.clone());
         }
         let rigid = mesh_3d(spec, dir, face, &mut b)?;
+        // in the part's own coordinates: what the supports, masses and probes name
         let nodes: Vec<DVec3> = (0..b.n_nodes()).map(|i| b.node(i)).collect();
         for pm in &spec.masses {
             b.add_point_mass(nearest(&nodes, DVec3::from_slice(&pm.point)), pm.mass, 0.0);
+        }
+        if let Some(p) = &spec.place {
+            b.map_nodes(|x| p.apply(x));
         }
         let mut m: Model = b.build().map_err(fe(name))?;
         if let ModelSpec::Solid { hydrostatic: Some(level), .. } = &spec.model {
@@ -232,7 +236,21 @@ impl StructureGeometry for DVec3 {
             (0..m.n_nodes()).for_each(|i| m.set_velocity(i, DVec3::from_slice(v)));
         }
         support(spec, &nodes, &mut m, |f| Ok(mask_3d(f)), &[(0, dof::X), (1, dof::Y), (2, dof::Z)])?;
-        Ok(finish(spec, FePart::new(name, Box::new(m))))
+        let mut part = finish(spec, FePart::new(name, Box::new(m)));
+        probes_3d(spec, &mut part);
+        Ok(part)
+    }
+}
+
+/// The probes of a 3D part, their points placed with the part and gauges along their
+/// frames (turned with it), or global x and y.
+fn probes_3d(spec: &StructureSpec, part: &mut FePart<DVec3>) {
+    let place = |x: DVec3| spec.place.as_ref().map_or(x, |p| p.apply(x));
+    let turn = |d: DVec3| spec.place.as_ref().and_then(|p| p.rotation()).map_or(d, |r| r * d);
+    for p in &spec.probes {
+        let frame = p.frame.as_ref().and_then(|n| spec.frames.iter().find(|f| &f.name == n));
+        let [x, y] = frame.and_then(|f| f.axes()).unwrap_or([DVec3::X, DVec3::Y]);
+        part.add_probe_in(&p.name, place(DVec3::from_slice(&p.point)), [turn(x), turn(y)]);
     }
 }
 
@@ -327,12 +345,11 @@ fn finish<V: Vector>(spec: &StructureSpec, mut part: FePart<V>) -> FePart<V> {
     part.safety = spec.safety;
     part.interface = spec.interface;
     part.subcycle = spec.subcycle;
-    for p in &spec.probes {
-        let frame = p.frame.as_ref().and_then(|n| spec.frames.iter().find(|f| &f.name == n));
-        match frame.and_then(|f| f.axes()) {
-            Some(axes) => part.add_probe_in(&p.name, V::from_slice(&p.point), axes),
-            None => part.add_probe(&p.name, V::from_slice(&p.point)),
-        }
-    }
+    part
+}
+
+/// The probes of a 2D part.
+fn probes_2d(spec: &StructureSpec, mut part: FePart<DVec2>) -> FePart<DVec2> {
+    spec.probes.iter().for_each(|p| part.add_probe(&p.name, DVec2::from_slice(&p.point)));
     part
 }

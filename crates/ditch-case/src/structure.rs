@@ -36,6 +36,11 @@ pub struct StructureSpec {
     /// 3D: named frames the probes' strain gauges are read in.
     #[serde(default)]
     pub frames: Vec<GaugeFrame>,
+    /// 3D meshes (`Plate`, `Solid`, `Gmsh`): a rigid placement of the part's nodes. The
+    /// supports' boxes, the masses' and probes' points and the frames are given in the
+    /// part's own coordinates (before placement); velocities in the scene's.
+    #[serde(default)]
+    pub place: Option<Placement>,
     /// Safety factor on the elements' stable step (default 0.9).
     #[serde(default = "default_safety")]
     pub safety: f64,
@@ -233,5 +238,69 @@ impl GaugeFrame {
         use ditch_math::DVec3;
         let (x, y) = (DVec3::from_slice(&self.x).try_normalize()?, DVec3::from_slice(&self.y));
         Some([x, (y - x * y.dot(x)).try_normalize()?])
+    }
+}
+
+/// A rigid placement x' = R (x - about) + about + translate, R the rotation by
+/// `angle_deg` about `axis` (right-handed; a pitch nose-up by theta about +y is
+/// `angle_deg: -theta`).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Placement {
+    /// Rotation axis (default +y).
+    #[serde(default)]
+    pub axis: Option<Vec<f64>>,
+    /// Rotation angle [deg] (default 0).
+    #[serde(default)]
+    pub angle_deg: f64,
+    /// Point the rotation is about [m] (default the origin).
+    #[serde(default)]
+    pub about: Option<Vec<f64>>,
+    /// Translation after the rotation [m] (default none).
+    #[serde(default)]
+    pub translate: Option<Vec<f64>>,
+}
+
+impl Placement {
+    /// The rotation, `None` for a zero or non-finite axis.
+    pub fn rotation(&self) -> Option<ditch_math::DMat3> {
+        let axis = self.axis.as_deref().map_or(ditch_math::DVec3::Y, ditch_math::DVec3::from_slice);
+        let axis = axis.try_normalize()?;
+        self.angle_deg.is_finite().then(|| ditch_math::DMat3::from_axis_angle(axis, self.angle_deg.to_radians()))
+    }
+
+    /// The placed point of `x`.
+    pub fn apply(&self, x: ditch_math::DVec3) -> ditch_math::DVec3 {
+        use ditch_math::DVec3;
+        let about = self.about.as_deref().map_or(DVec3::ZERO, DVec3::from_slice);
+        let shift = self.translate.as_deref().map_or(DVec3::ZERO, DVec3::from_slice);
+        self.rotation().unwrap_or(ditch_math::DMat3::IDENTITY) * (x - about) + about + shift
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ditch_math::DVec3;
+
+    /// A nose-up pitch theta about +y is `angle_deg: -theta`: the chord's far end rises by
+    /// sin theta, then the whole moves by `translate`; `about` is a fixed point.
+    #[test]
+    fn a_placement_pitches_then_moves() {
+        let p = Placement { axis: None, angle_deg: -6.0, about: None, translate: Some(vec![0.5, 0.0, 0.1]) };
+        let (s, c) = 6f64.to_radians().sin_cos();
+        let x = p.apply(DVec3::X);
+        assert!((x - DVec3::new(0.5 + c, 0.0, 0.1 + s)).length() < 1e-15, "{x:?}");
+        let q = Placement {
+            axis: Some(vec![0.0, 0.0, 2.0]),
+            angle_deg: 90.0,
+            about: Some(vec![1.0, 0.0, 0.0]),
+            translate: None,
+        };
+        assert!((q.apply(DVec3::new(1.0, 0.0, 3.0)) - DVec3::new(1.0, 0.0, 3.0)).length() < 1e-15);
+        assert!((q.apply(DVec3::new(2.0, 0.0, 0.0)) - DVec3::new(1.0, 1.0, 0.0)).length() < 1e-15);
+        assert!(
+            Placement { axis: Some(vec![0.0; 3]), angle_deg: 1.0, about: None, translate: None }.rotation().is_none()
+        );
     }
 }

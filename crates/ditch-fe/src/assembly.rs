@@ -271,6 +271,11 @@ macro_rules! builder_methods {
         pub fn node(&self, i: usize) -> $V {
             self.parts.nodes[i]
         }
+        /// Move every node by `f` (a mesh placed by a rigid transform before it is
+        /// built; rigid bodies keep the centres they were given).
+        pub fn map_nodes(&mut self, f: impl Fn($V) -> $V) {
+            self.parts.nodes.iter_mut().for_each(|x| *x = f(*x));
+        }
         /// Define a material (its name shadows presets and earlier materials of that name).
         pub fn add_material(&mut self, m: $crate::Material) {
             self.parts.materials.push(m);

@@ -32,7 +32,7 @@ pub fn pitch(case: &Case) -> anyhow::Result<f64> {
     Ok(((w[1][1] - w[0][1]) / (w[1][0] - w[0][0])).atan().abs())
 }
 
-/// The plate's velocity (U forward, V down) [m/s], of its body or strip.
+/// The plate's velocity (U forward, V down) [m/s], of its body or strip (2D or 3D).
 pub fn velocity(case: &Case) -> anyhow::Result<(f64, f64)> {
     let v = match (case.bodies.first(), case.structures.first()) {
         (Some(b), _) => b.velocity.clone(),
@@ -40,7 +40,7 @@ pub fn velocity(case: &Case) -> anyhow::Result<(f64, f64)> {
         _ => None,
     };
     let v = v.context("the plate needs a velocity")?;
-    Ok((v[0], -v[1]))
+    Ok((v[0], -v[v.len() - 1]))
 }
 
 /// `F_z cos(theta) - F_x sin(theta)` of part `name` [N/m].

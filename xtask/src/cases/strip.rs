@@ -8,7 +8,7 @@ use ditch_case::structure::ModelSpec;
 use ditch_case::{Case, RunOutcome};
 
 use crate::Mode;
-use crate::analysis::{convergence, last};
+use crate::analysis::{convergence, last, peak_abs};
 use crate::suite::{Ctx, Output, col, go};
 
 /// |W_contact - (dK + internal + hourglass)| / |W_contact| of part `p` at the end.
@@ -111,11 +111,6 @@ pub fn plate_slam(ctx: &mut Ctx) -> anyhow::Result<Output> {
     Ok(ctx.row_of(&case, &outcomes[k])?.into())
 }
 
-/// Peak over the run of |column| [-].
-fn peak(o: &RunOutcome, name: &str) -> anyhow::Result<f64> {
-    Ok(col(o, name)?.iter().fold(0.0, |m, v| m.max(v.abs())))
-}
-
 /// plate_slam_3d at `f` times its dx (elements along and across divided by f), and the
 /// 2D case at the same dx, elements and time integration (subcycled or not).
 fn slam_pair(ctx: &Ctx, case: &Case, f: f64) -> anyhow::Result<(Case, Case)> {
@@ -143,17 +138,22 @@ pub fn plate_slam_3d(ctx: &mut Ctx) -> anyhow::Result<Output> {
         let at = format!("_dx{:.0}mm", c3.dx * 1e3);
         let (d3, d2) = (peak_deflection(&o3)?, peak_deflection(&o2)?);
         let (i3, i2) = (last(&col(&o3, "strip_impulse_z")?) / width, last(&col(&o2, "strip_impulse_z")?));
-        let (ex, ey) = (peak(&o3, "mid_strain_x_outer")?, peak(&o3, "mid_strain_y_outer")?);
+        let (ex, ey) = (peak_abs(&col(&o3, "mid_strain_x_outer")?), peak_abs(&col(&o3, "mid_strain_y_outer")?));
         let c = &mut ctx.checks;
         c.metric(&format!("deflection_difference{at}"), (d3 - d2).abs() / d2, "-", "2D case, same dx");
         c.metric(&format!("impulse_difference{at}"), (i3 - i2).abs() / i2.abs(), "-", "2D case, per unit width");
         c.metric(
             &format!("strain_difference{at}"),
-            (ex - peak(&o2, "mid_strain_outer")?).abs() / ex,
+            (ex - peak_abs(&col(&o2, "mid_strain_outer")?)).abs() / ex,
             "-",
             "centre, outer",
         );
-        c.metric(&format!("y_strain_ratio{at}"), ey.max(peak(&o3, "mid_strain_y_inner")?) / ex, "-", "plane strain");
+        c.metric(
+            &format!("y_strain_ratio{at}"),
+            ey.max(peak_abs(&col(&o3, "mid_strain_y_inner")?)) / ex,
+            "-",
+            "plane strain",
+        );
         c.metric(
             &format!("energy_balance_error{at}"),
             energy_error(&o3, "strip")?,
