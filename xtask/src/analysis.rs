@@ -79,6 +79,11 @@ pub fn max_norm(v: &[[f64; 3]]) -> f64 {
     v.iter().map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()).fold(0.0, f64::max)
 }
 
+/// The peak of the running mean of y(t) over a window w (a load cell's low-pass).
+pub fn peak_of_mean(t: &[f64], y: &[f64], w: f64) -> f64 {
+    smooth(t, y, w).into_iter().fold(0.0, f64::max)
+}
+
 /// The largest |y|.
 pub fn peak_abs(y: &[f64]) -> f64 {
     y.iter().fold(0.0, |m, v| m.max(v.abs()))

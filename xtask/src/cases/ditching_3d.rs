@@ -4,32 +4,31 @@
 //! length and time integration.
 
 use anyhow::Context;
+use ditch_case::Case;
 use ditch_case::structure::ModelSpec;
-use ditch_case::{Case, RunOutcome};
 
 use crate::Mode;
-use crate::analysis::{impulse, interp, last, peak_abs, rms_rel, smooth};
+use crate::analysis::{impulse, interp, last, peak_abs, peak_of_mean, rms_rel, smooth};
 use crate::cases::ditching::{normal_force, pitch, velocity};
+use crate::cases::ditching_elastic::peak_deflection;
+use crate::cases::periodic_width;
 use crate::suite::{Ctx, Output, col, go};
 
 /// The 2D cases these are made from.
 const FLAT: &str = "ditching_2d_6deg";
 const FLAT_ELASTIC: &str = "ditching_2d_elastic";
 
-/// The periodic width in y [m].
-fn width(case: &Case) -> anyhow::Result<f64> {
-    let d = case.domain.as_ref().context("the case needs a domain")?;
-    let y = d.periodic.iter().find(|p| p.axis == 1).context("the case needs a periodic y axis")?;
-    Ok(y.length())
+/// The run's end: `quick_run_fraction` of t_end in --quick, t_end in --full.
+fn run_end(ctx: &Ctx, case: &Case) -> anyhow::Result<f64> {
+    let fraction = if ctx.mode == Mode::Quick { ctx.checks.param("quick_run_fraction")? } else { 1.0 };
+    Ok(fraction * case.t_end)
 }
 
 /// ditching_3d_strip.
 pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let case = ctx.case()?;
     let (theta, (u, _)) = (pitch(&case)?, velocity(&case)?);
-    let w = width(&case)?;
-    let fraction = if ctx.mode == Mode::Quick { ctx.checks.param("quick_run_fraction")? } else { 1.0 };
-    let t_end = fraction * case.t_end;
+    let (w, t_end) = (periodic_width(&case)?, run_end(ctx, &case)?);
     let window = ctx.checks.param("load_cell_window")?;
     let mut flat = ctx.case_named(FLAT)?;
     flat.dx = case.dx;
@@ -38,8 +37,7 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let f3: Vec<f64> = normal_force(&o3, "plate", theta)?.iter().map(|f| f / w).collect();
     let f2 = normal_force(&o2, "plate", theta)?;
     let (i3, i2) = (impulse(&t3, &f3), impulse(&t2, &f2));
-    let peak = |t: &[f64], f: &[f64]| smooth(t, f, window).into_iter().fold(0.0, f64::max);
-    let (p3, p2) = (peak(&t3, &f3), peak(&t2, &f2));
+    let (p3, p2) = (peak_of_mean(&t3, &f3, window), peak_of_mean(&t2, &f2, window));
     let (g3, g2) = (col(&o3, "centre_p")?, col(&o2, "centre_p")?);
     let (gs3, gs2) = (smooth(&t3, &g3, window), smooth(&t2, &g2, window));
     let on_t3: Vec<f64> = t3.iter().map(|&t| interp(&t2, &gs2, t)).collect();
@@ -50,9 +48,8 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
     c.metric("impulse_2d", i2, "N s/m", "normal force over the run");
     c.metric("peak_force_3d", p3, "N/m", "load-cell running mean");
     c.metric("peak_force_2d", p2, "N/m", "load-cell running mean");
-    let gp = |g: &[f64]| g.iter().cloned().fold(0.0, f64::max);
-    c.metric("centre_pressure_peak_3d", gp(&gs3), "Pa", "centre gauge, running mean");
-    c.metric("centre_pressure_peak_2d", gp(&gs2), "Pa", "centre gauge, running mean");
+    c.metric("centre_pressure_peak_3d", peak_of_mean(&t3, &g3, window), "Pa", "centre gauge, running mean");
+    c.metric("centre_pressure_peak_2d", peak_of_mean(&t2, &g2, window), "Pa", "centre gauge, running mean");
     c.metric(
         "centre_pressure_rms_difference",
         rms_rel(&t3, &gs3, &on_t3, 0.1 * t_end, t_end),
@@ -67,21 +64,11 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
     Ok(ctx.row_of(&case, &o3)?.into())
 }
 
-/// Peak over the run of the deflection of probe `p` normal to the plate (pitch theta)
-/// relative to the supports moving at (u, -v) [m].
-fn peak_deflection(o: &RunOutcome, p: &str, theta: f64, (u, v): (f64, f64)) -> anyhow::Result<f64> {
-    let (t, ux, uz) = (col(o, "t")?, col(o, &format!("{p}_ux"))?, col(o, &format!("{p}_uz"))?);
-    let n = (-theta.sin(), theta.cos());
-    Ok((0..t.len()).map(|k| ((ux[k] - u * t[k]) * n.0 + (uz[k] + v * t[k]) * n.1).abs()).fold(0.0, f64::max))
-}
-
 /// ditching_3d_strip_elastic.
 pub fn elastic(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let case = ctx.case()?;
     let (theta, uv) = (pitch_of_shell(&case)?, velocity(&case)?);
-    let w = width(&case)?;
-    let fraction = if ctx.mode == Mode::Quick { ctx.checks.param("quick_run_fraction")? } else { 1.0 };
-    let t_end = fraction * case.t_end;
+    let (w, t_end) = (periodic_width(&case)?, run_end(ctx, &case)?);
     let st = case.structures.first().context("the case needs a structure")?;
     let (ModelSpec::Plate { nx, section, .. }, subcycle) = (&st.model, st.subcycle) else {
         anyhow::bail!("the case needs a Plate structure")

@@ -6,7 +6,7 @@ use ditch_case::structure::ModelSpec;
 use ditch_case::{Case, RunOptions, RunOutcome, run_case};
 
 use crate::Mode;
-use crate::analysis::{impulse, smooth};
+use crate::analysis::{impulse, peak_of_mean};
 use crate::cases::ditching::{normal_force, pitch, velocity};
 use crate::suite::{Ctx, Output, col, go};
 
@@ -49,7 +49,7 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let (case, rigid) = cases(ctx)?;
     let (theta, (u, v)) = (pitch(&case)?, velocity(&rigid)?);
     let window = ctx.checks.param("load_cell_window")?;
-    let peak = |t: &[f64], f: &[f64]| smooth(t, f, window).into_iter().fold(0.0, f64::max);
+    let peak = |t: &[f64], f: &[f64]| peak_of_mean(t, f, window);
     let r = go(&rigid, None, vec![])?;
     let (tr, fr) = (col(&r, "t")?, normal_force(&r, "plate", theta)?);
     let (i_rigid, p_rigid) = (impulse(&tr, &fr), peak(&tr, &fr));
@@ -121,7 +121,7 @@ fn subcycled(
     theta: f64,
 ) -> anyhow::Result<()> {
     let window = ctx.checks.param("load_cell_window")?;
-    let peak = |t: &[f64], f: &[f64]| smooth(t, f, window).into_iter().fold(0.0, f64::max);
+    let peak = |t: &[f64], f: &[f64]| peak_of_mean(t, f, window);
     let (tt, f) = (col(o, "t")?, normal_force(o, "strip", theta)?);
     let (ts, fs) = (col(os, "t")?, normal_force(os, "strip", theta)?);
     let diff = impulse(&ts, &fs) / impulse(&tt, &f) - 1.0;
@@ -139,6 +139,14 @@ fn subcycled(
     Ok(())
 }
 
+/// Peak over the run of the deflection of probe `p` normal to the plate (pitch theta)
+/// relative to the supports moving at (u, -v) [m].
+pub fn peak_deflection(o: &RunOutcome, p: &str, theta: f64, (u, v): (f64, f64)) -> anyhow::Result<f64> {
+    let (t, ux, uz) = (col(o, "t")?, col(o, &format!("{p}_ux"))?, col(o, &format!("{p}_uz"))?);
+    let n = (-theta.sin(), theta.cos());
+    Ok((0..t.len()).map(|k| ((ux[k] - u * t[k]) * n.0 + (uz[k] + v * t[k]) * n.1).abs()).fold(0.0, f64::max))
+}
+
 /// Plastic work, and per probe the peak deflection normal to the plate relative to the
 /// moving supports and the peak surface strain.
 fn strip_readings(ctx: &mut Ctx, label: &str, o: &RunOutcome, theta: f64, u: f64, v: f64) -> anyhow::Result<()> {
@@ -149,12 +157,8 @@ fn strip_readings(ctx: &mut Ctx, label: &str, o: &RunOutcome, theta: f64, u: f64
         "J/m",
         "J2, Al 2024-T3",
     );
-    let tt = col(o, "t")?;
-    let n = (-theta.sin(), theta.cos());
     for p in ["rear", "centre", "front"] {
-        let (ux, uz) = (col(o, &format!("{p}_ux"))?, col(o, &format!("{p}_uz"))?);
-        let d =
-            (0..tt.len()).map(|k| ((ux[k] - u * tt[k]) * n.0 + (uz[k] + v * tt[k]) * n.1).abs()).fold(0.0, f64::max);
+        let d = peak_deflection(o, p, theta, (u, v))?;
         k.metric(&format!("peak_deflection_{p}_{label}"), d * 1e3, "mm", "normal to the plate");
         let e = col(o, &format!("{p}_strain_outer"))?
             .into_iter()

@@ -19,7 +19,17 @@ pub mod wedge;
 
 use std::path::Path;
 
+use anyhow::Context;
+use ditch_case::Case;
+
 use crate::report::CaseRow;
+
+/// The period of a case's periodic y axis [m]: the width a 2D case is made 3D across.
+pub fn periodic_width(case: &Case) -> anyhow::Result<f64> {
+    let d = case.domain.as_ref().context("the case needs a domain")?;
+    let y = d.periodic.iter().find(|p| p.axis == 1).context("the case needs a periodic y axis")?;
+    Ok(y.length())
+}
 
 /// Plot the speed-against-error series of the rows' resolution studies to `path`
 /// (nothing when there is none, as in --quick).

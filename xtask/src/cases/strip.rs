@@ -128,8 +128,7 @@ fn slam_pair(ctx: &Ctx, case: &Case, f: f64) -> anyhow::Result<(Case, Case)> {
 /// plate_slam_3d: the 3D shell strip against the 2D plate strip at the same dx.
 pub fn plate_slam_3d(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let case = ctx.case()?;
-    let width = case.domain.as_ref().and_then(|d| d.periodic.iter().find(|p| p.axis == 1)).map(|p| p.length());
-    let width = width.context("the case needs a periodic y axis")?;
+    let width = crate::cases::periodic_width(&case)?;
     let levels = ctx.checks.params(if ctx.mode == Mode::Quick { "quick_levels" } else { "full_levels" })?.to_vec();
     let mut first = None;
     for &f in &levels {
