@@ -2,7 +2,7 @@
 //! serial code's results, recorded as hashes, and runs under one and two rayon threads
 //! compared bit for bit.
 
-#[path = "../benches/support/plate.rs"]
+#[path = "../../benches/support/plate.rs"]
 mod plate;
 
 use ditch_fe::mesh::{BoxMesh, PlateMesh};
