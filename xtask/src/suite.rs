@@ -53,6 +53,7 @@ pub const CASES: &[(&str, Runner)] = &[
     ("elastic_plate_slam_2d", cases::strip::plate_slam),
     ("strip_drop_2d", cases::strip::drop),
     ("plate_slam_3d", cases::strip::plate_slam_3d),
+    ("thin_shell_hold", cases::shell_hold::run),
     ("tied_column", cases::tied_column::run),
     ("ditching_2d_6deg", cases::ditching::run),
     ("ditching_2d_10deg", cases::ditching::run),

@@ -472,5 +472,21 @@ mod tests {
         );
         let e = parse(&rigid).unwrap_err().to_string();
         assert!(e.contains("`place` = panel") && e.contains("3D meshes"), "{e}");
+        // a support's motion: a vector per point, times increasing, not with a velocity
+        let moving = |m: &str| {
+            case.replace(
+                "frames:",
+                &format!("supports: [(min: [0.0, 0.0, 0.1], max: [0.0, 0.1, 0.3], fix: Clamped, {m})], frames:"),
+            )
+        };
+        let good = moving("motion: Some([(0.0, [0.0, 0.0, -10.0]), (0.002, [0.0, 0.0, 10.0])])");
+        let h = parse(&good).unwrap().structures[0].supports[0].history(2).unwrap().unwrap();
+        assert_eq!((h.at(0.0), h.at(0.001), h.at(1.0)), (-10.0, 0.0, 10.0));
+        let e = parse(&good.replace("0.002", "-0.002")).unwrap_err().to_string();
+        assert!(e.contains("`motion`") && e.contains("point 1 at t = -0.002 s"), "{e}");
+        let e = parse(&good.replace("[0.0, 0.0, 10.0]", "[0.0, 10.0]")).unwrap_err().to_string();
+        assert!(e.contains("`motion` = [0.0, 10.0]") && e.contains("3 finite components"), "{e}");
+        let both = good.replace("motion:", "velocity: Some([0.0, 0.0, 1.0]), motion:");
+        assert!(parse(&both).unwrap_err().to_string().contains("a velocity or a motion, not both"));
     }
 }

@@ -8,7 +8,7 @@ use ditch_driver::Interface;
 
 use crate::case::{Block, Body, Case, DomainSpec, Follow, GaugeSpec, Shape, Tank, tank_walls};
 use crate::error::CaseError;
-use crate::structure::{ModelSpec, StructureSpec};
+use crate::structure::{ModelSpec, StructureSpec, Support};
 
 /// The checks of one case text; `path` and `text` locate the fields in messages.
 pub(crate) struct Checker<'a> {
@@ -237,6 +237,7 @@ impl<'a> Checker<'a> {
             if let Some(v) = &s.velocity {
                 self.vec_in(sec, "velocity", v)?;
             }
+            self.motion(s)?;
         }
         for m in &st.masses {
             self.vec_in(sec, "point", &m.point)?;
@@ -252,6 +253,20 @@ impl<'a> Checker<'a> {
             return Err(self.err_in(sec, "safety", st.safety.to_string(), "must be in (0, 1]"));
         }
         self.model(st)
+    }
+
+    /// A support's motion: not with a velocity, each point's velocity a vector, times
+    /// increasing.
+    fn motion(&self, s: &Support) -> Checked {
+        let (sec, Some(m)) = ("structures", &s.motion) else { return Ok(()) };
+        if s.velocity.is_some() {
+            return Err(self.err_in(sec, "motion", format!("{m:?}"), "give a velocity or a motion, not both"));
+        }
+        m.iter().try_for_each(|(_, v)| self.vec_in(sec, "motion", v))?;
+        match s.history(0) {
+            Some(Err(e)) => Err(self.err_in(sec, "motion", format!("{m:?}"), &e.to_string())),
+            _ => Ok(()),
+        }
     }
 
     /// Gauge frames: 3D, each an x and a y not parallel to it; each probe's frame named.

@@ -5,11 +5,11 @@
 use std::path::Path;
 
 use ditch_driver::FePart;
-use ditch_fe::RigidBodySpec;
 use ditch_fe::{
     BeamKind, BeamSection2d, FeError, Frame2d, Frame2dBuilder, Hourglass, Model, ModelBuilder, dof, dof2,
     gmsh::GmshMesh, mesh::PlateMesh,
 };
+use ditch_fe::{RigidBodySpec, VelocityHistory};
 use ditch_math::{DVec2, DVec3, Vector};
 
 use crate::case::Shape;
@@ -79,6 +79,8 @@ trait Supported {
     fn fix(&mut self, node: usize, mask: u8);
     /// Prescribe velocity `v` on translation `axis` of `node`.
     fn prescribe(&mut self, node: usize, axis: usize, v: f64) -> Result<(), FeError>;
+    /// Prescribe the velocity of translation `axis` of `node` along `h`.
+    fn follow(&mut self, node: usize, axis: usize, h: &VelocityHistory) -> Result<(), FeError>;
 }
 
 impl Supported for Frame2d {
@@ -87,6 +89,9 @@ impl Supported for Frame2d {
     }
     fn prescribe(&mut self, node: usize, axis: usize, v: f64) -> Result<(), FeError> {
         self.prescribe_velocity(node, axis, v)
+    }
+    fn follow(&mut self, node: usize, axis: usize, h: &VelocityHistory) -> Result<(), FeError> {
+        self.prescribe_history(node, axis, h)
     }
 }
 
@@ -97,11 +102,14 @@ impl Supported for Model {
     fn prescribe(&mut self, node: usize, axis: usize, v: f64) -> Result<(), FeError> {
         self.prescribe_velocity(node, axis, v)
     }
+    fn follow(&mut self, node: usize, axis: usize, h: &VelocityHistory) -> Result<(), FeError> {
+        self.prescribe_history(node, axis, h)
+    }
 }
 
 /// Apply the supports of `spec` to the nodes inside their boxes. `mask` maps a support
 /// to its DOFs, `trans` lists (axis, bit) of the translations: a moving support
-/// (a velocity given) prescribes them instead of holding them.
+/// (a velocity or a motion given) prescribes them instead of holding them.
 fn support<V: Vector, S: Supported>(
     spec: &StructureSpec,
     nodes: &[V],
@@ -112,14 +120,22 @@ fn support<V: Vector, S: Supported>(
     let all_trans = trans.iter().fold(0, |m, t| m | t.1);
     for sup in &spec.supports {
         let m = mask(&sup.fix)?;
+        let axes: Vec<usize> = trans.iter().filter(|t| m & t.1 != 0).map(|t| t.0).collect();
+        let histories: Vec<Option<VelocityHistory>> =
+            axes.iter().map(|&a| sup.history(a).transpose()).collect::<Result<_, _>>().map_err(fe(&spec.name))?;
+        let moving = sup.velocity.is_some() || sup.motion.is_some();
         for (i, _) in nodes.iter().enumerate().filter(|(_, x)| in_box(**x, sup)) {
-            let Some(v) = &sup.velocity else {
+            if !moving {
                 s.fix(i, m);
                 continue;
-            };
+            }
             s.fix(i, m & !all_trans);
-            for &(a, _) in trans.iter().filter(|t| m & t.1 != 0) {
-                s.prescribe(i, a, v[a]).map_err(fe(&spec.name))?;
+            for (&a, h) in axes.iter().zip(&histories) {
+                match h {
+                    Some(h) => s.follow(i, a, h),
+                    None => s.prescribe(i, a, sup.velocity.as_ref().map_or(0.0, |v| v[a])),
+                }
+                .map_err(fe(&spec.name))?;
             }
         }
     }

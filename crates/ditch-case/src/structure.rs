@@ -162,6 +162,21 @@ pub struct Support {
     /// support moving at constant speed carries the structure (a guided panel).
     #[serde(default)]
     pub velocity: Option<Vec<f64>>,
+    /// Or a velocity that changes in time [(s, m/s)]: points `(t, [vx, vy, vz])`,
+    /// piecewise linear between them and held before the first and after the last (a
+    /// panel carried into the water and pulled back out). Read at each FE step's mid-step
+    /// time.
+    #[serde(default)]
+    pub motion: Option<Vec<(f64, Vec<f64>)>>,
+}
+
+impl Support {
+    /// The history of translation `axis` of [`Self::motion`].
+    pub fn history(&self, axis: usize) -> Option<Result<ditch_fe::VelocityHistory, ditch_fe::FeError>> {
+        let m = self.motion.as_ref()?;
+        let points: Vec<(f64, f64)> = m.iter().map(|(t, v)| (*t, v.get(axis).copied().unwrap_or(f64::NAN))).collect();
+        Some(ditch_fe::VelocityHistory::new(&points))
+    }
 }
 
 /// A concentrated mass (kg; kg/m in 2D) at the node nearest `point`, with no rotary inertia.

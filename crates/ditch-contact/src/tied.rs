@@ -173,6 +173,33 @@ impl<V: Vector> TiedContact<V> {
         self.ties.retain(keep);
     }
 
+    /// Drop the ties whose slave is now farther than `reach` [m] from its tie point (the
+    /// point of the last step): a slave a periodic boundary wrapped to the other side of
+    /// the domain, which its tie would pull back across it. The slave's springs hold it
+    /// within a fraction of the tie thickness of that point, so a reach of a few tie
+    /// distances drops only jumps. Returns how many were dropped; [`TiedContact::tie`]
+    /// ties those slaves again where they are.
+    pub fn release_jumped(
+        &mut self,
+        slaves: Slaves<'_, V>,
+        ids: &[u32],
+        surface: &MasterSurface<V>,
+        reach: f64,
+    ) -> usize {
+        self.refresh_index(ids);
+        let (index, before) = (&self.index, self.ties.len());
+        self.ties.retain(|t| {
+            let i = index[t.id as usize];
+            if i == NONE {
+                return true;
+            }
+            let nodes = surface.faces[t.face as usize];
+            let xf = (0..<V::Face as Face<V>>::NV).fold(V::ZERO, |a, v| a + surface.nodes[nodes[v] as usize] * t.w[v]);
+            (slaves.pos[i as usize] - xf).norm2() <= reach * reach
+        });
+        before - self.ties.len()
+    }
+
     /// Largest stable step of the slaves on their springs [s]: t / (sqrt(kappa) c), infinite
     /// with no ties.
     pub fn stable_dt(&self) -> f64 {
@@ -477,6 +504,19 @@ mod tests {
         let renewed = t.ties()[1];
         assert_eq!((renewed.id, renewed.face, renewed.offset), (9, 0, 0.006));
         assert!((renewed.w[0] - 0.9).abs() < 1e-12 && (renewed.w[1] - 0.1).abs() < 1e-12, "{renewed:?}");
+    }
+
+    /// A slave that jumped (a periodic wrap) loses its tie; one that moved a little keeps it.
+    #[test]
+    fn a_jumped_slave_is_released() {
+        let s = floor();
+        let (vel, mass, ids) = ([DVec2::ZERO; 2], [0.1; 2], [4, 9]);
+        let mut t = TiedContact::new(params(), 50.0);
+        let pos = [DVec2::new(-0.5, 0.004), DVec2::new(0.5, 0.004)];
+        t.tie(Slaves { pos: &pos, vel: &vel, mass: &mass }, &ids, &s, 0.01);
+        let moved = [DVec2::new(-0.49, 0.006), DVec2::new(-0.9, 0.004)];
+        assert_eq!(t.release_jumped(Slaves { pos: &moved, vel: &vel, mass: &mass }, &ids, &s, 0.03), 1);
+        assert_eq!(t.ties().iter().map(|t| t.id).collect::<Vec<_>>(), vec![4]);
     }
 
     /// The id map follows a re-sort: forces go to the same particles whatever their index.

@@ -25,6 +25,10 @@ pub trait DomainCondition<V: Vector>: Send + Sync {
     fn apply(&mut self, parts: &mut Particles<V>, dt: f64, follow: Option<V>);
     /// Its history columns, if it has any.
     fn record(&self, _row: &mut Row) {}
+    /// The translating window, (axis, lo, hi) now, if it moves one.
+    fn window(&self) -> Option<(usize, f64, f64)> {
+        None
+    }
 }
 
 impl<V: Vector> DomainCondition<V> for Domain<V> {
@@ -36,6 +40,11 @@ impl<V: Vector> DomainCondition<V> for Domain<V> {
             self.translate(u[axis] - self.shift());
         }
         Domain::apply(self, parts, dt);
+    }
+
+    fn window(&self) -> Option<(usize, f64, f64)> {
+        let a = self.periodic.iter().find(|a| a.translating)?;
+        Some((a.axis, a.lo + self.shift(), a.hi + self.shift()))
     }
 
     /// `domain_shift` (how far the translating faces moved) and `wrapped` (particles

@@ -81,6 +81,8 @@ struct Tied<V> {
     distance: f64,
     node_mass: Vec<f64>,
     started: bool,
+    // the nodes frozen outside a translating window
+    frozen: Vec<bool>,
 }
 
 /// A recorded point of a part: its nearest node (displacement) and the nearest element
@@ -205,15 +207,19 @@ impl<V: Vector> FePart<V> {
             params.thickness = thickness;
         }
         let node_mass = (0..self.structure.n_nodes()).map(|i| self.structure.node_mass(i)).collect();
-        self.tied = Some(Tied { contact: TiedContact::new(params, c_ref), distance, node_mass, started: false });
+        let contact = TiedContact::new(params, c_ref);
+        self.tied = Some(Tied { contact, distance, node_mass, started: false, frozen: Vec::new() });
     }
 
     /// The tied contact's forces on the particles into `force` and on the faces into the
-    /// surface (tying the particles within reach at the first call); returns its stable
+    /// surface (tying the particles within reach at the first call, and again those a
+    /// periodic wrap took from their ties: found more than twice the tie distance from
+    /// their tie point, they are released and tied where they are); returns its stable
     /// step, or `None` for a part in sliding contact.
     fn apply_ties(&mut self, slaves: Slaves<'_, V>, ids: &[u32], force: &mut [V]) -> Option<f64> {
         let t = self.tied.as_mut()?;
-        if !t.started {
+        let jumped = t.started && t.contact.release_jumped(slaves, ids, &self.surface, 2.0 * t.distance) > 0;
+        if !t.started || jumped {
             t.contact.tie(slaves, ids, &self.surface, t.distance);
             t.started = true;
         }
@@ -393,11 +399,13 @@ impl<V: Vector> Part<V> for FePart<V> {
     }
 
     /// `{name}_F{axis}`, `_impulse_{axis}` and `_momentum_{axis}`, `_crossings` (particles
-    /// found behind a shell face they were in contact with, so far), the energies
-    /// (`_contact_work`, `_kinetic`, `_internal`, `_plastic`, `_hourglass`,
-    /// `_external_work`), and per probe `{probe}_u{axis}`, the gauge strains (2D
-    /// `_strain_outer`, `_strain_inner`; 3D `_strain_x_outer`, `_strain_x_inner`,
-    /// `_strain_y_outer`, `_strain_y_inner` in the probe's frame) and `_pressure`.
+    /// found behind a shell face they were in contact with, so far), the largest
+    /// equivalent plastic strain `_plastic_strain_max`, for a tied part the particles tied
+    /// (`_tied`) and its nodes frozen outside a translating window (`_frozen`), the energies (`_contact_work`,
+    /// `_kinetic`, `_internal`, `_plastic`, `_hourglass`, `_external_work`), and per probe
+    /// `{probe}_u{axis}`, the gauge strains (2D `_strain_outer`, `_strain_inner`; 3D
+    /// `_strain_x_outer`, `_strain_x_inner`, `_strain_y_outer`, `_strain_y_inner` in the
+    /// probe's frame), `_pressure` and `_plastic_strain` (the largest through the thickness).
     fn record(&self, row: &mut Row) {
         let (u, n) = (Units::of::<V>(), &self.name);
         u.put_vector(row, format_args!("{n}_F"), u.force, self.force);
@@ -411,6 +419,11 @@ impl<V: Vector> Part<V> for FePart<V> {
         let kinetic = if self.structure.time() == 0.0 { e.initial_kinetic } else { e.kinetic };
         row.put(format_args!("{n}_contact_work"), u.energy, self.work);
         row.put(format_args!("{n}_crossings"), "-", self.crossings as f64);
+        row.put(format_args!("{n}_plastic_strain_max"), "-", self.structure.max_plastic_strain());
+        if let Some(t) = &self.tied {
+            row.put(format_args!("{n}_tied"), "-", t.contact.n_tied() as f64);
+            row.put(format_args!("{n}_frozen"), "-", t.frozen.iter().filter(|&&f| f).count() as f64);
+        }
         for (name, v) in [
             ("kinetic", kinetic),
             ("internal", e.internal),
@@ -436,6 +449,24 @@ impl<V: Vector> Part<V> for FePart<V> {
                 }
             }
             row.put(format_args!("{p}_pressure"), "Pa", self.structure.cell_pressure(pr.element));
+            row.put(format_args!("{p}_plastic_strain"), "-", self.structure.cell_plastic_strain(pr.element));
+        }
+    }
+
+    /// A tied part (the far field of a translating domain) freezes its nodes outside the
+    /// window, as Groenenboom & Siemann (2015, section 4.2) do: no water loads them there,
+    /// so they would spring out of their hydrostatic state before the window reaches them.
+    /// They thaw as it arrives.
+    fn window(&mut self, axis: usize, lo: f64, hi: f64) {
+        let Some(t) = self.tied.as_mut() else { return };
+        t.frozen.resize(self.structure.n_nodes(), false);
+        for (i, frozen) in t.frozen.iter_mut().enumerate() {
+            let x = self.structure.node_position(i)[axis];
+            let outside = x < lo || x > hi;
+            if outside != *frozen {
+                *frozen = outside;
+                self.structure.freeze(i, outside);
+            }
         }
     }
 

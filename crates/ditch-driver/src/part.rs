@@ -151,6 +151,10 @@ pub trait Part<V: Vector>: Any + Send + Sync {
     /// What a user should know of the part's run so far, one sentence each (for the
     /// run's summary; none by default).
     fn warnings(&self, _out: &mut Vec<String>) {}
+    /// The translating window of the domain now: particles only between `lo` and `hi`
+    /// along `axis` (after each step; nothing by default). A far field under the window
+    /// freezes what lies outside it.
+    fn window(&mut self, _axis: usize, _lo: f64, _hi: f64) {}
     /// Mesh and fields for a frame.
     fn frame(&self) -> FieldFrame;
     /// The part as `Any`, to reach its own type ([`crate::Scene::part`]).

@@ -177,6 +177,9 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         for c in &mut self.conditions {
             c.apply(&mut f.parts, dt, follow);
         }
+        if let Some((axis, lo, hi)) = self.conditions.iter().find_map(|c| c.window()) {
+            self.parts.iter_mut().for_each(|p| p.window(axis, lo, hi));
+        }
         // last: it may re-sort the particles, which the contact bookkeeping above indexes
         f.regularize(self.step + 1);
         self.t += dt;

@@ -2,7 +2,8 @@
 //! the blow-up and time-step-floor diagnoses.
 
 use ditch_contact::TiedParams;
-use ditch_driver::{FePart, Interface, RigidBody, Scene, SceneError};
+use ditch_domain::{Domain, PeriodicAxis};
+use ditch_driver::{FePart, Follow, Interface, RigidBody, Scene, SceneError};
 use ditch_fe::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder};
 use ditch_kernels::{Tait, Wendland};
 use ditch_math::DVec2;
@@ -332,4 +333,50 @@ fn a_new_kind_of_part_needs_only_its_trait_and_one_registration() {
     let weight = 1000.0 * 9.81 * 0.2 * 0.1;
     assert!(load > 0.5 * weight, "load {load} against the weight {weight}");
     assert_eq!(s.parts[0].frame().cells.len(), 1);
+}
+
+/// A translating periodic window over a tied floor (the far field of a ditching pool):
+/// the window moves one period at 2 m/s over water at rest, so every particle of the
+/// tied layer is wrapped from the rear face to the front once. Each is released from
+/// its tie at the rear and tied again to the floor where it lands (with a tangential
+/// tie, a stale one would pull it back across the window and blow the run up); the
+/// water stays at rest and as many particles are tied at the end as at the start.
+#[test]
+fn ties_are_remade_after_a_periodic_wrap() {
+    let dx = 0.01;
+    let mut parts = Particles::default();
+    for k in 0..200 {
+        let x = DVec2::new((k % 20) as f64 + 0.5, (k / 20) as f64 + 0.5) * dx;
+        parts.push(x, DVec2::ZERO, 1000.0, 0.1, 1.3 * dx);
+    }
+    let fluid = Fluid::new(parts, Tait::water(40.0), FluidParams::default(), DVec2::new(0.0, -9.81), vec![]);
+    let mut s = Scene::new(fluid, Default::default(), dx);
+    // a rigid floor held in place, its segments 1 dx long under the whole path
+    let mut b = Frame2dBuilder::new();
+    let pts: Vec<DVec2> = (0..=60).map(|k| DVec2::new(-0.1 + k as f64 * dx, 0.0)).collect();
+    b.add_rigid_polyline(&pts, false, 10.0, None).unwrap();
+    let mut floor = b.build().unwrap();
+    floor.fix_rigid_body(0, ditch_fe::dof2::ALL);
+    let mut part = FePart::new("floor", Box::new(floor));
+    let params = TiedParams { tangential: ditch_contact::Tangential::Tied, ..TiedParams::default() };
+    part.interface = Interface::Tied { params, distance: 0.6 * dx };
+    s.add_fe_part(part);
+    let carrier = [DVec2::new(0.15, 0.5), DVec2::new(0.05, 0.5)];
+    let c = s.add_part(Box::new(RigidBody::polyline("carrier", &carrier, DVec2::new(2.0, 0.0))));
+    let axis = PeriodicAxis { axis: 0, lo: 0.0, hi: 0.2, translating: true };
+    let domain = Domain::new(vec![axis], vec![], &s.fluid.parts);
+    s.fluid.set_periodic(domain.periodic_box());
+    s.conditions.push(Box::new(domain));
+    s.follow = Some(Follow { part: c, node: 0 });
+    s.step().unwrap();
+    let tied = fe(&s, 0).n_tied();
+    assert_eq!(tied, 20, "the bottom layer");
+    while s.t < 0.105 {
+        s.step().unwrap();
+    }
+    let p = &s.fluid.parts;
+    assert!((0..p.n_fluid).all(|i| p.pos[i].x > 0.2), "every particle wrapped to the front");
+    let v_max = (0..p.n_fluid).map(|i| p.vel[i].length()).fold(0.0, f64::max);
+    assert!(v_max < 0.2, "the water stays at rest: {v_max} m/s");
+    assert_eq!(fe(&s, 0).n_tied(), tied);
 }

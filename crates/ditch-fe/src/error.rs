@@ -85,6 +85,9 @@ pub enum FeError {
         /// What is wrong.
         why: String,
     },
+    /// A velocity history ([`crate::motion::VelocityHistory`]) that cannot be used.
+    #[error("velocity history: {0}")]
+    BadHistory(String),
     /// An implicit solve ([`crate::implicit`]) failed.
     #[error("implicit solve: {0}")]
     Solve(String),

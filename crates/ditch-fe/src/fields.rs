@@ -69,7 +69,7 @@ impl Frame2d {
             let [nf, vf, mf] = self.section_forces(e);
             let (outer, inner) = self.outer_inner_fibres(e);
             let [gauge_outer, gauge_inner] = self.surface_strains(e);
-            let ep = (0..self.fibres(e)).map(|k| self.fibre_plastic_strain(e, k)).fold(0.0, f64::max);
+            let ep = self.beam_plastic_strain(e);
             let row =
                 [nf, vf, mf, self.fibre_stress(e, outer), self.fibre_stress(e, inner), gauge_outer, gauge_inner, ep];
             for (col, v) in f.iter_mut().zip(row) {
@@ -145,7 +145,7 @@ impl Model {
             let outer = (0..nip).max_by(|a, b| z(a).total_cmp(&z(b))).unwrap_or(0);
             let inner = (0..nip).min_by(|a, b| z(a).total_cmp(&z(b))).unwrap_or(0);
             let (so, si) = (self.shell_strain(e, 0.5 * t), self.shell_strain(e, -0.5 * t));
-            let ep = (0..nip).map(|k| self.shell_plastic_strain(e, k)).fold(0.0, f64::max);
+            let ep = self.shell_max_plastic_strain(e);
             let row = [
                 t,
                 von_mises_plane(self.shell_stress(e, outer)),

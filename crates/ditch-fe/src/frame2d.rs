@@ -494,6 +494,10 @@ impl Frame2d {
     pub fn fibre_plastic_strain(&self, e: usize, k: usize) -> f64 {
         self.ep[e * MAX_IP + k]
     }
+    /// The largest equivalent plastic strain over the fibres of beam e.
+    pub fn beam_plastic_strain(&self, e: usize) -> f64 {
+        (0..self.fibres(e)).map(|k| self.fibre_plastic_strain(e, k)).fold(0.0, f64::max)
+    }
     /// Section depth (thickness) of beam e [m].
     pub fn thickness(&self, e: usize) -> f64 {
         self.secs[self.sec[e] as usize].thickness

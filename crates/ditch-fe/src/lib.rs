@@ -12,8 +12,8 @@
 //!   hourglass control; 8-node one-point hexahedra ([`hex`]) with elastic or
 //!   elastic-fluid material; 3D co-rotational resultant beams ([`beam3d`]) with
 //!   section forces (load cells); spring-dampers, 6-DOF point links and rigid bodies
-//!   ([`discrete`]); point masses, fixed and prescribed-velocity DOFs, pressure loads,
-//!   gravity, mass-proportional damping (dynamic relaxation), optional mass scaling
+//!   ([`discrete`]); point masses, fixed and prescribed-velocity DOFs (constant or
+//!   along a [`VelocityHistory`]), pressure loads, gravity, mass-proportional damping (dynamic relaxation), optional mass scaling
 //!   (off by default, the added mass reported), energies.
 //! * [`Frame2d`] (2D, the x-z plane, nodes with x, z, rotation): co-rotational
 //!   Timoshenko beams with through-thickness fibres, as beams or as plate strips per
@@ -87,6 +87,7 @@ mod integrator;
 pub mod material;
 pub mod mesh;
 pub mod model;
+pub mod motion;
 mod nodal;
 pub mod shell;
 pub mod structure;
@@ -98,6 +99,7 @@ pub use fields::{CellNodes, FieldFrame};
 pub use frame2d::{BeamKind, BeamSection2d, Frame2d, Frame2dBuilder, RigidBody2dSpec, dof2};
 pub use material::{Hardening, Material, MaterialModel};
 pub use model::{Energies, Model, ModelBuilder, ShellSection, dof};
+pub use motion::VelocityHistory;
 pub use shell::Hourglass;
 pub use structure::{ContactFaces, Dynamics, Output, Structure};
 

@@ -603,6 +603,10 @@ impl Model {
     pub fn shell_plastic_strain(&self, e: usize, k: usize) -> f64 {
         self.shells.state[e].ep[k]
     }
+    /// The largest equivalent plastic strain through the thickness of shell e.
+    pub fn shell_max_plastic_strain(&self, e: usize) -> f64 {
+        (0..self.shell_integration_points(e)).map(|k| self.shell_plastic_strain(e, k)).fold(0.0, f64::max)
+    }
     /// Thickness coordinate (m, from the mid-surface) of point k of shell e.
     pub fn shell_point_z(&self, e: usize, k: usize) -> f64 {
         self.shells.consts[self.shells.sec[e] as usize].z[k]

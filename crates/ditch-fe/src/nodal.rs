@@ -7,6 +7,7 @@
 
 use crate::error::FeError;
 use crate::integrator::{self, Clock, Dof, Loads, Nodes, RigidBody, Space, StepCoef, Sums};
+use crate::motion::{Motions, VelocityHistory};
 
 /// Node state of a structure in space `S`.
 #[derive(Clone, Debug)]
@@ -35,10 +36,14 @@ pub(crate) struct Nodal<S: Space> {
     pub inertia: Vec<f64>,
     /// Fixed DOFs: translation bits, then rotation bits.
     pub fixed: Vec<u8>,
+    /// What the velocity update holds: the fixed DOFs, every DOF of a frozen node.
+    pub held: Vec<u8>,
     /// Prescribed DOFs, same bits.
     pub pres: Vec<u8>,
     /// Prescribed velocities, same order.
     pub vpres: Vec<[f64; 6]>,
+    /// Prescribed DOFs whose velocity follows a history (rewritten into `vpres` each step).
+    pub motions: Motions,
     /// Rigid bodies.
     pub rigid: Vec<RigidBody<S>>,
     /// Rigid body of each node ([`integrator::NONE`]: none).
@@ -74,9 +79,11 @@ impl<S: Space> Nodal<S> {
             m_int: zw,
             mass,
             inertia,
+            held: fixed.clone(),
             fixed,
             pres: vec![0; nn],
             vpres: vec![[0.0; 6]; nn],
+            motions: Motions::default(),
             rigid,
             rigid_of,
             gravity: S::V::ZERO,
@@ -87,6 +94,14 @@ impl<S: Space> Nodal<S> {
     /// Fix the DOFs of `mask` at a node.
     pub fn fix(&mut self, node: usize, mask: u8) {
         self.fixed[node] |= mask;
+        self.held[node] |= mask;
+        self.constrain_now(node);
+    }
+
+    /// Freeze a node (every DOF held at rest from the next velocity update) or thaw it
+    /// (back to its own fixed DOFs). Nodes of rigid bodies move with their body.
+    pub fn freeze(&mut self, node: usize, frozen: bool) {
+        self.held[node] = if frozen { (1 << Self::DOFS) - 1 } else { self.fixed[node] };
         self.constrain_now(node);
     }
 
@@ -101,6 +116,20 @@ impl<S: Space> Nodal<S> {
         Ok(())
     }
 
+    /// Prescribe the velocity of DOF d of a node along a history (read at each step's
+    /// mid-step time; before the first step, its value at the current time).
+    pub fn prescribe_history(&mut self, node: usize, d: usize, h: &VelocityHistory) -> Result<(), FeError> {
+        self.prescribe_velocity(node, d, h.at(self.clock.time))?;
+        self.motions.add(node, d, h);
+        Ok(())
+    }
+
+    /// Remove all prescribed velocities of a node.
+    pub fn release_prescribed(&mut self, node: usize) {
+        self.pres[node] = 0;
+        self.motions.release(node);
+    }
+
     /// Before the first step, make the stored velocity obey the constraints; later the
     /// new values take effect in the next velocity update (the stored v(n-1/2) is
     /// still needed by the stress update).
@@ -109,24 +138,23 @@ impl<S: Space> Nodal<S> {
             return;
         }
         let nv = S::V::N;
-        let (fixed, pres, vpres) = (self.fixed[n], self.pres[n], &self.vpres[n]);
+        let (fixed, pres, vpres) = (self.held[n], self.pres[n], &self.vpres[n]);
         let low = (1u8 << nv) - 1;
         integrator::constrain(&mut self.v[n], fixed & low, pres & low, &vpres[..nv]);
         integrator::constrain(&mut self.w[n], fixed >> nv, pres >> nv, &vpres[nv..]);
+        self.count_initial_kinetic();
     }
 
     /// Set the (initial) velocity of a node.
     pub fn set_velocity(&mut self, node: usize, v: S::V) {
         self.v[node] = v;
         self.constrain_now(node);
-        self.count_initial_kinetic();
     }
 
     /// Set the (initial) angular velocity of a node.
     pub fn set_angular_velocity(&mut self, node: usize, w: S::W) {
         self.w[node] = w;
         self.constrain_now(node);
-        self.count_initial_kinetic();
     }
 
     /// Initial velocity and angular velocity of rigid body b and its nodes.
@@ -188,6 +216,7 @@ impl<S: Space> Nodal<S> {
     /// Velocity and position updates of the rigid bodies and the other nodes, with
     /// `ext(f_ext, i)` the external force on node i; returns the energy sums.
     pub fn advance(&mut self, c: &StepCoef, ext: impl Fn(&[S::V], usize) -> S::V) -> Sums {
+        self.motions.apply(self.clock.time + 0.5 * c.dt, &mut self.vpres);
         let mut sums = Sums::default();
         let mut nd = Nodes::<S> { x: &mut self.x, x_prev: &mut self.x_prev, v: &mut self.v, w: &mut self.w };
         let f_ext = &self.f_ext;
@@ -199,7 +228,7 @@ impl<S: Space> Nodal<S> {
             gravity: self.gravity,
         };
         integrator::advance_bodies(c, &mut self.rigid, &mut nd, &ld, &mut sums);
-        let cons = (&self.fixed[..], &self.pres[..], &self.vpres[..]);
+        let cons = (&self.held[..], &self.pres[..], &self.vpres[..]);
         integrator::advance_nodes(c, &mut nd, &ld, &self.mass, &self.inertia, cons, &self.rigid_of, &mut sums);
         sums
     }
@@ -306,9 +335,25 @@ macro_rules! nodal_methods {
         pub fn prescribe_velocity(&mut self, node: usize, d: usize, value: f64) -> Result<(), $crate::FeError> {
             self.nodal.prescribe_velocity(node, d, value)
         }
-        /// Remove all prescribed velocities of a node.
+        /// Prescribe the velocity of DOF d of a node (numbered as in
+        /// [`Self::prescribe_velocity`]) along a history: each step sets v(n+1/2) to its
+        /// value at t(n) + dt/2 ([`crate::motion`]).
+        pub fn prescribe_history(
+            &mut self,
+            node: usize,
+            d: usize,
+            h: &$crate::VelocityHistory,
+        ) -> Result<(), $crate::FeError> {
+            self.nodal.prescribe_history(node, d, h)
+        }
+        /// Freeze node i (every DOF held at rest from the next step, its own fixed DOFs
+        /// kept for when it thaws) or thaw it: the far field outside a translating window.
+        pub fn freeze(&mut self, node: usize, frozen: bool) {
+            self.nodal.freeze(node, frozen)
+        }
+        /// Remove all prescribed velocities of a node (constant or along a history).
         pub fn release_prescribed(&mut self, node: usize) {
-            self.nodal.pres[node] = 0;
+            self.nodal.release_prescribed(node)
         }
         /// Set the (initial) velocity of a node.
         pub fn set_velocity(&mut self, node: usize, v: $V) {
@@ -414,3 +459,42 @@ macro_rules! nodal_methods {
     };
 }
 pub(crate) use nodal_methods;
+
+#[cfg(test)]
+mod tests {
+    use crate::mesh::PlateMesh;
+    use crate::{Model, dof};
+    use ditch_math::DVec3;
+
+    /// A frozen node stays where it is under load, its own supports kept; thawed, it moves
+    /// again; the energy balance holds through both (freezing is a constraint like any).
+    #[test]
+    fn a_frozen_node_holds_and_thaws() {
+        let mesh = PlateMesh { nx: 4, ny: 4, lx: 0.2, ly: 0.2, ..Default::default() };
+        let mut m: Model = mesh.builder(0.002, 3, "al2024_t3_elastic").unwrap().build().unwrap();
+        mesh.edge_nodes().into_iter().for_each(|n| m.fix(n, dof::ALL));
+        let (c, e) = (mesh.node(2, 2), mesh.node(1, 2));
+        m.fix(c, dof::X);
+        let run = |m: &mut Model, n: usize| {
+            for _ in 0..n {
+                m.clear_forces();
+                m.add_force(c, DVec3::new(10.0, 0.0, -50.0));
+                let dt = 0.5 * m.stable_dt();
+                m.step(dt).unwrap();
+            }
+        };
+        run(&mut m, 10);
+        m.freeze(c, true);
+        run(&mut m, 1);
+        let x = m.position(c);
+        run(&mut m, 50);
+        assert_eq!(m.position(c), x, "frozen");
+        assert!(m.displacement(e).z.abs() > 0.0, "its neighbours move");
+        m.freeze(c, false);
+        run(&mut m, 20);
+        let u = m.position(c) - x;
+        assert!(u.z < 0.0 && u.x == 0.0, "thawed, it moves, still held in x: {u:?}");
+        let en = m.energies();
+        assert!(en.balance().abs() < 1e-3 * en.external_work.abs(), "{en:?}");
+    }
+}

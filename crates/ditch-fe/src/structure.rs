@@ -27,6 +27,8 @@ pub trait Dynamics {
     fn node_mass(&self, i: usize) -> f64;
     /// Displacement of node i from its initial position.
     fn node_displacement(&self, i: usize) -> Self::V;
+    /// Freeze node i (held at rest from the next step) or thaw it.
+    fn freeze(&mut self, i: usize, frozen: bool);
     /// Zero the external forces.
     fn clear_forces(&mut self);
     /// Add an external force to node i.
@@ -76,6 +78,11 @@ pub trait Output {
     /// Mean pressure -tr(sigma)/3 of solid element `cell` (a cell of [`Output::fields`]):
     /// what a pressure transducer in an elastic-fluid block reads; 0 for other cells.
     fn cell_pressure(&self, cell: usize) -> f64;
+    /// The largest equivalent plastic strain through the thickness of element `cell`
+    /// (shells, 2D beams); 0 for other cells.
+    fn cell_plastic_strain(&self, cell: usize) -> f64;
+    /// The largest equivalent plastic strain of the structure.
+    fn max_plastic_strain(&self) -> f64;
 }
 
 /// A whole structure for a driver: stepping, contact faces and output, as one trait
@@ -100,6 +107,9 @@ impl Dynamics for Model {
     }
     fn node_displacement(&self, i: usize) -> DVec3 {
         self.displacement(i)
+    }
+    fn freeze(&mut self, i: usize, frozen: bool) {
+        Model::freeze(self, i, frozen)
     }
     fn clear_forces(&mut self) {
         Model::clear_forces(self)
@@ -158,6 +168,12 @@ impl Output for Model {
             _ => 0.0,
         }
     }
+    fn cell_plastic_strain(&self, cell: usize) -> f64 {
+        if cell < self.n_shells() { self.shell_max_plastic_strain(cell) } else { 0.0 }
+    }
+    fn max_plastic_strain(&self) -> f64 {
+        (0..self.n_shells()).map(|e| self.shell_max_plastic_strain(e)).fold(0.0, f64::max)
+    }
 }
 
 /// The normal strain along `dir` of a membrane strain `[e_xx, e_yy, g_xy]` (engineering
@@ -189,6 +205,9 @@ impl Dynamics for Frame2d {
     }
     fn node_displacement(&self, i: usize) -> DVec2 {
         self.displacement(i)
+    }
+    fn freeze(&mut self, i: usize, frozen: bool) {
+        Frame2d::freeze(self, i, frozen)
     }
     fn clear_forces(&mut self) {
         Frame2d::clear_forces(self)
@@ -234,6 +253,12 @@ impl Output for Frame2d {
     }
     fn cell_pressure(&self, _cell: usize) -> f64 {
         0.0
+    }
+    fn cell_plastic_strain(&self, cell: usize) -> f64 {
+        if cell < self.n_beams() { self.beam_plastic_strain(cell) } else { 0.0 }
+    }
+    fn max_plastic_strain(&self) -> f64 {
+        (0..self.n_beams()).map(|e| self.beam_plastic_strain(e)).fold(0.0, f64::max)
     }
 }
 

@@ -8,21 +8,15 @@ use ditch_case::{Case, RunOptions, RunOutcome, run_case};
 use crate::Mode;
 use crate::analysis::{impulse, peak_of_mean};
 use crate::cases::ditching::{normal_force, pitch, velocity};
+use crate::cases::energy::supports_frame_error;
 use crate::suite::{Ctx, Output, col, go};
 
 /// The rigid plate this case is measured against (its scene, at this case's resolution).
 const RIGID: &str = "ditching_2d_6deg";
 
-/// The strip's energy balance error in the frame of the supports (they do no work there):
-/// |W' - dE'| / |W'| with W' = W - V.I and dK' = dK - V.dP.
+/// The strip's energy balance error in the frame of its supports, moving at (u, -v).
 fn energy_balance_error(o: &RunOutcome, u: f64, v: f64) -> anyhow::Result<f64> {
-    let last = |c: &str| col(o, &format!("strip_{c}")).map(|v| (v[0], *v.last().unwrap()));
-    let w = last("contact_work")?.1 - u * last("impulse_x")?.1 + v * last("impulse_z")?.1;
-    let (k0, k1) = last("kinetic")?;
-    let ((px0, px1), (pz0, pz1)) = (last("momentum_x")?, last("momentum_z")?);
-    let dk = k1 - k0 - u * (px1 - px0) + v * (pz1 - pz0);
-    let de = dk + last("internal")?.1 + last("hourglass")?.1;
-    Ok((w - de).abs() / w.abs())
+    supports_frame_error(o, "strip", &|_| [u, 0.0, -v])
 }
 
 /// The case and the rigid plate, coarser and shorter in --quick (particles and

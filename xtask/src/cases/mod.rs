@@ -5,6 +5,7 @@ pub mod dam_break;
 pub mod ditching;
 pub mod ditching_3d;
 pub mod ditching_elastic;
+pub mod energy;
 pub mod fe;
 mod fe_harness;
 pub mod fe_speed;
@@ -13,6 +14,7 @@ pub mod hydrostatic;
 pub mod lobovsky;
 pub mod plate_slam;
 pub mod search;
+pub mod shell_hold;
 pub mod strip;
 pub mod tied_column;
 pub mod wedge;
@@ -21,6 +23,7 @@ use std::path::Path;
 
 use anyhow::Context;
 use ditch_case::Case;
+use ditch_case::structure::ModelSpec;
 
 use crate::report::CaseRow;
 
@@ -29,6 +32,17 @@ pub fn periodic_width(case: &Case) -> anyhow::Result<f64> {
     let d = case.domain.as_ref().context("the case needs a domain")?;
     let y = d.periodic.iter().find(|p| p.axis == 1).context("the case needs a periodic y axis")?;
     Ok(y.length())
+}
+
+/// `case` at `f` times its dx, its first structure's `Plate` elements along and across
+/// divided by `f`.
+pub fn refined_plate(case: &Case, f: f64) -> anyhow::Result<Case> {
+    let mut c = case.clone();
+    c.dx *= f;
+    let st = c.structures.first_mut().context("the case needs a structure")?;
+    let ModelSpec::Plate { nx, ny, .. } = &mut st.model else { anyhow::bail!("the case needs a Plate structure") };
+    (*nx, *ny) = ((*nx as f64 / f).round() as usize, (*ny as f64 / f).round() as usize);
+    Ok(c)
 }
 
 /// Plot the speed-against-error series of the rows' resolution studies to `path`

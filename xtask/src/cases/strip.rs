@@ -9,16 +9,8 @@ use ditch_case::{Case, RunOutcome};
 
 use crate::Mode;
 use crate::analysis::{convergence, last, peak_abs};
+use crate::cases::energy::{at_rest, supports_frame_error};
 use crate::suite::{Ctx, Output, col, go};
-
-/// |W_contact - (dK + internal + hourglass)| / |W_contact| of part `p` at the end.
-fn energy_error(o: &RunOutcome, p: &str) -> anyhow::Result<f64> {
-    let c = |name: &str| col(o, &format!("{p}_{name}"));
-    let w = last(&c("contact_work")?);
-    let k = c("kinetic")?;
-    let de = last(&k) - k[0] + last(&c("internal")?) + last(&c("hourglass")?);
-    Ok((w - de).abs() / w.abs())
-}
 
 /// The momentum the water gained against what part `p` lost, each summed from its own
 /// particles and nodes (sum m v), from the start to the last row at or before `t_w`:
@@ -92,7 +84,12 @@ pub fn plate_slam(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let last_of = |c: &str| col(o, &format!("strip_{c}")).map(|v| last(&v));
     let (w, w_fluid) = (last_of("contact_work")?, last_of("fluid_work")?);
     let c = &mut ctx.checks;
-    c.metric("energy_balance_error", energy_error(o, "strip")?, "-", "contact work = FE energy change");
+    c.metric(
+        "energy_balance_error",
+        supports_frame_error(o, "strip", &at_rest)?,
+        "-",
+        "contact work = FE energy change",
+    );
     c.metric("momentum_exchange_error", momentum_error(o, "strip", t_w, &["x", "z"])?, "-", "sum m v of each side");
     c.metric("momentum_window", t_w, "s", "until a wave of the impact reaches a wall");
     c.metric("interface_energy_share", -(w + w_fluid) / w.abs(), "-", "penalty layer, of contact work");
@@ -114,11 +111,9 @@ pub fn plate_slam(ctx: &mut Ctx) -> anyhow::Result<Output> {
 /// plate_slam_3d at `f` times its dx (elements along and across divided by f), and the
 /// 2D case at the same dx, elements and time integration (subcycled or not).
 fn slam_pair(ctx: &Ctx, case: &Case, f: f64) -> anyhow::Result<(Case, Case)> {
-    let mut c3 = case.clone();
-    c3.dx *= f;
-    let st = c3.structures.first_mut().context("the case needs a structure")?;
-    let ModelSpec::Plate { nx, ny, .. } = &mut st.model else { bail!("the case needs a Plate structure") };
-    (*nx, *ny) = ((*nx as f64 / f).round() as usize, (*ny as f64 / f).round() as usize);
+    let c3 = crate::cases::refined_plate(case, f)?;
+    let st = c3.structures.first().context("the case needs a structure")?;
+    let ModelSpec::Plate { nx, .. } = &st.model else { bail!("the case needs a Plate structure") };
     let (nx, subcycle) = (*nx, st.subcycle);
     let mut c2 = refined(&ctx.case_named("elastic_plate_slam_2d")?, c3.dx, nx);
     c2.structures.iter_mut().for_each(|s| s.subcycle = subcycle);
@@ -155,7 +150,7 @@ pub fn plate_slam_3d(ctx: &mut Ctx) -> anyhow::Result<Output> {
         );
         c.metric(
             &format!("energy_balance_error{at}"),
-            energy_error(&o3, "strip")?,
+            supports_frame_error(&o3, "strip", &at_rest)?,
             "-",
             "contact work = FE energy change",
         );
@@ -178,7 +173,12 @@ pub fn drop(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let o = go(&case, Some(t_end), vec![])?;
     let c = &mut ctx.checks;
     c.metric("simulated_time", last(&col(&o, "t")?), "s", "runs to the end");
-    c.metric("energy_balance_error", energy_error(&o, "strip")?, "-", "contact work = FE energy change");
+    c.metric(
+        "energy_balance_error",
+        supports_frame_error(&o, "strip", &at_rest)?,
+        "-",
+        "contact work = FE energy change",
+    );
     c.metric("peak_deflection", peak_deflection(&o)? * 1e3, "mm", "mid - edge");
     c.metric("plastic_dissipation", last(&col(&o, "strip_plastic")?), "J/m", "J2, Al 2024-T3");
     Ok(ctx.row_of(&case, &o)?.into())
@@ -190,7 +190,7 @@ mod tests {
     use crate::suite::outcome;
 
     /// Momentum the water gains as the strip loses it passes; a water that gains 1 % more
-    /// fails, and so does an energy balance off by 5 %.
+    /// fails.
     #[test]
     fn the_balances_fail_when_the_two_sides_disagree() {
         let cols = ["t", "strip_momentum_x", "strip_momentum_z", "momentum_x", "momentum_z"];
@@ -199,9 +199,5 @@ mod tests {
         };
         assert!(momentum_error(&run(1.0), "strip", 5.0, &["x", "z"]).unwrap() < 1e-12);
         assert!(momentum_error(&run(1.01), "strip", 5.0, &["x", "z"]).unwrap() > 0.009);
-        let cols = ["t", "strip_contact_work", "strip_kinetic", "strip_internal", "strip_hourglass"];
-        let e = |off: f64| outcome(&cols, vec![vec![0.0, 0.0, 10.0, 0.0, 0.0], vec![1.0, -4.0, 5.0, 1.0 + off, 0.0]]);
-        assert!(energy_error(&e(0.0), "strip").unwrap() < 1e-12);
-        assert!(energy_error(&e(0.2), "strip").unwrap() > 0.02);
     }
 }
