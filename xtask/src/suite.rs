@@ -55,6 +55,7 @@ pub const CASES: &[(&str, Runner)] = &[
     ("plate_slam_3d", cases::strip::plate_slam_3d),
     ("thin_shell_hold", cases::shell_hold::run),
     ("tied_column", cases::tied_column::run),
+    ("far_field_window", cases::tied_column::far_field),
     ("ditching_2d_6deg", cases::ditching::run),
     ("ditching_2d_10deg", cases::ditching::run),
     ("ditching_2d_elastic", cases::ditching_elastic::run),

@@ -81,8 +81,19 @@ struct Tied<V> {
     distance: f64,
     node_mass: Vec<f64>,
     started: bool,
-    // the nodes frozen outside a translating window
+    // the nodes frozen outside a translating window, and the margin inside it frozen too
     frozen: Vec<bool>,
+    margin: f64,
+}
+
+/// The largest extent of a face of `s` along `axis` [m].
+fn face_extent<V: Vector>(s: &MasterSurface<V>, axis: usize) -> f64 {
+    let nv = <V::Face as ditch_math::Face<V>>::NV;
+    let span = |f: &[u32; 3]| {
+        let x = f[..nv].iter().map(|&a| s.nodes[a as usize][axis]);
+        x.clone().fold(f64::NEG_INFINITY, f64::max) - x.fold(f64::INFINITY, f64::min)
+    };
+    s.faces.iter().map(span).fold(0.0, f64::max)
 }
 
 /// A recorded point of a part: its nearest node (displacement) and the nearest element
@@ -208,7 +219,7 @@ impl<V: Vector> FePart<V> {
         }
         let node_mass = (0..self.structure.n_nodes()).map(|i| self.structure.node_mass(i)).collect();
         let contact = TiedContact::new(params, c_ref);
-        self.tied = Some(Tied { contact, distance, node_mass, started: false, frozen: Vec::new() });
+        self.tied = Some(Tied { contact, distance, node_mass, started: false, frozen: Vec::new(), margin: 0.0 });
     }
 
     /// The tied contact's forces on the particles into `force` and on the faces into the
@@ -456,13 +467,19 @@ impl<V: Vector> Part<V> for FePart<V> {
     /// A tied part (the far field of a translating domain) freezes its nodes outside the
     /// window, as Groenenboom & Siemann (2015, section 4.2) do: no water loads them there,
     /// so they would spring out of their hydrostatic state before the window reaches them.
-    /// They thaw as it arrives.
+    /// They thaw as it arrives. So do the nodes within one face of the window's faces:
+    /// the ties see no periodic images, so the water across a face is missing from the
+    /// faces there, and the nodes, underloaded, would ring.
     fn window(&mut self, axis: usize, lo: f64, hi: f64) {
         let Some(t) = self.tied.as_mut() else { return };
-        t.frozen.resize(self.structure.n_nodes(), false);
+        if t.frozen.is_empty() {
+            t.frozen.resize(self.structure.n_nodes(), false);
+            t.margin = face_extent(&self.surface, axis);
+        }
+        let m = t.margin;
         for (i, frozen) in t.frozen.iter_mut().enumerate() {
             let x = self.structure.node_position(i)[axis];
-            let outside = x < lo || x > hi;
+            let outside = x < lo + m || x > hi - m;
             if outside != *frozen {
                 *frozen = outside;
                 self.structure.freeze(i, outside);

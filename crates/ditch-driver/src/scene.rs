@@ -168,6 +168,9 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             let (floor, step, t, by) = (self.dt_floor, self.step, self.t, choice.by.name());
             return Err(SceneError::TimeStep { dt, floor, step, t, by });
         }
+        if let Some((axis, lo, hi)) = self.conditions.iter().find_map(|c| c.window()) {
+            self.parts.iter_mut().for_each(|p| p.window(axis, lo, hi));
+        }
         if !self.parts.is_empty() {
             self.step_parts(dt)?;
         }
@@ -177,9 +180,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         for c in &mut self.conditions {
             c.apply(&mut f.parts, dt, follow);
         }
-        if let Some((axis, lo, hi)) = self.conditions.iter().find_map(|c| c.window()) {
-            self.parts.iter_mut().for_each(|p| p.window(axis, lo, hi));
-        }
+
         // last: it may re-sort the particles, which the contact bookkeeping above indexes
         f.regularize(self.step + 1);
         self.t += dt;

@@ -1,5 +1,6 @@
 //! tied_column: particles tied to an elastic-fluid hex block below them, one column of
 //! water: the pressure across the interface at rest, and a pulse sent down through it.
+//! far_field_window: the same interface under a translating periodic window.
 
 use anyhow::{Context, bail};
 use ditch_case::build::build;
@@ -9,7 +10,7 @@ use ditch_case::{Case, RunOptions, RunOutcome, run_scene};
 use ditch_kernels::{CubicSpline, EquationOfState, Kernel, Wendland};
 use ditch_math::DVec3;
 
-use crate::analysis::{interp, line_at, mean_over};
+use crate::analysis::{interp, last, line_at, mean_over};
 use crate::limits::Checks;
 use crate::suite::{Ctx, Output, col, go};
 
@@ -26,6 +27,30 @@ fn column_levels(case: &Case) -> anyhow::Result<(f64, f64)> {
 fn column_area(case: &Case) -> anyhow::Result<f64> {
     let d = case.domain.as_ref().context("tied_column needs a periodic domain")?;
     Ok(d.periodic.iter().map(|p| p.hi - p.lo).product())
+}
+
+/// far_field_window: water at rest under a window that moves one length over a tied
+/// block, its particles wrapped and tied again, the block frozen outside the window.
+pub fn far_field(ctx: &mut Ctx) -> anyhow::Result<Output> {
+    let case = ctx.case()?;
+    let (_, level) = column_levels(&case)?;
+    let p = |z: f64| case.water.rho0 * case.gravity * (level - z);
+    let o = go(&case, None, vec![])?;
+    let t = col(&o, "t")?;
+    let gauge = case.gauges.first().context("far_field_window needs a gauge in the window")?;
+    let p_window = mean_over(&t, &col(&o, &format!("{}_p", gauge.name))?, 0.5 * case.t_end, case.t_end);
+    let under = case.structures[0].probes.first().context("far_field_window needs a probe in the block")?;
+    let p_block = col(&o, &format!("{}_pressure", under.name))?;
+    let block_error = p_block.iter().map(|q| (q - p(under.point[2])).abs()).fold(0.0, f64::max) / p(under.point[2]);
+    let tied = col(&o, "pool_tied")?;
+    let c = &mut ctx.checks;
+    let r = "rho0 g (H - z)";
+    c.metric("window_pressure_error", (p_window / p(gauge.point[2]) - 1.0).abs(), "-", r);
+    c.metric("block_pressure_error", block_error, "-", &format!("{r}, largest over the run"));
+    c.metric("tie_count_change", (last(&tied) / tied[1] - 1.0).abs(), "-", "every wrapped particle tied again");
+    c.metric("wraps_per_particle", last(&col(&o, "wrapped")?) / o.particles as f64, "-", "the window's travel");
+    c.metric("frozen_nodes", last(&col(&o, "pool_frozen")?), "-", "outside the window");
+    Ok(ctx.row_of(&case, &o)?.into())
 }
 
 /// tied_column.
