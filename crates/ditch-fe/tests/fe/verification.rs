@@ -41,11 +41,10 @@ fn global_stress(m: &Model, e: usize, k: usize) -> DMat3 {
     r * sl * r.transpose()
 }
 
-#[test]
-fn membrane_patch_test_explicit() {
-    let (b, interior) = patch();
-    let mut m = b.build().unwrap();
-    // linear velocity field v = L x, L symmetric (pure strain rate)
+/// Drive every node of `m` with the linear velocity field v = L x, L symmetric (a pure
+/// strain rate: 1, -0.3 and 0.5 per second in xx, yy, xy), rotations held, for two steps
+/// of the returned dt.
+fn strain_at_rate(m: &mut Model) -> f64 {
     let l = DMat3::from_cols(DVec3::new(1.0, 0.5, 0.0), DVec3::new(0.5, -0.3, 0.0), DVec3::ZERO);
     let dt = 1e-11;
     for n in 0..m.n_nodes() {
@@ -57,6 +56,14 @@ fn membrane_patch_test_explicit() {
     }
     m.step(dt).unwrap();
     m.step(dt).unwrap();
+    dt
+}
+
+#[test]
+fn membrane_patch_test_explicit() {
+    let (b, interior) = patch();
+    let mut m = b.build().unwrap();
+    let dt = strain_at_rate(&mut m);
     let mat = plate_material();
     let c11 = mat.young / (1.0 - 0.09);
     let (exx, eyy, exy) = (dt * 1.0, dt * -0.3, dt * 0.5);
@@ -544,17 +551,7 @@ fn triangle_shell_membrane_patch_and_rotation() {
     }
     let mut m = bt.build().unwrap();
     assert!((m.total_mass() - 2700.0 * 0.001 * 0.24 * 0.12).abs() < 1e-12);
-    let l = DMat3::from_cols(DVec3::new(1.0, 0.5, 0.0), DVec3::new(0.5, -0.3, 0.0), DVec3::ZERO);
-    let dt = 1e-11;
-    for n in 0..m.n_nodes() {
-        let v = l * m.position(n);
-        for d in 0..3 {
-            m.prescribe_velocity(n, d, v[d]).unwrap();
-            m.prescribe_velocity(n, d + 3, 0.0).unwrap();
-        }
-    }
-    m.step(dt).unwrap();
-    m.step(dt).unwrap();
+    let dt = strain_at_rate(&mut m);
     let mat = plate_material();
     let c11 = mat.young / (1.0 - 0.09);
     let sxx = c11 * dt * (1.0 - 0.3 * 0.3);
