@@ -357,8 +357,8 @@ pub(crate) fn step<M: Explicit>(m: &mut M, dt: f64) -> Result<(), FeError> {
             time: ck.time,
         });
     }
-    ck.started = true;
     let c = StepCoef::new(dt, ck.dt_prev, ck.damping);
+    m.nodal().start();
     let s = m.advance(&c);
     let ck = &mut m.nodal().clock;
     ck.energy.kinetic = s.ke;

@@ -142,7 +142,6 @@ impl<S: Space> Nodal<S> {
         let low = (1u8 << nv) - 1;
         integrator::constrain(&mut self.v[n], fixed & low, pres & low, &vpres[..nv]);
         integrator::constrain(&mut self.w[n], fixed >> nv, pres >> nv, &vpres[nv..]);
-        self.count_initial_kinetic();
     }
 
     /// Set the (initial) velocity of a node.
@@ -167,7 +166,6 @@ impl<S: Space> Nodal<S> {
             self.v[n] = v + S::spin(w, self.x[n] - r.centre);
             self.w[n] = w;
         }
-        self.count_initial_kinetic();
     }
 
     /// Prescribe the velocity of DOF d of rigid body b.
@@ -177,11 +175,27 @@ impl<S: Space> Nodal<S> {
         self.rigid[b].vpres[d] = value;
     }
 
-    /// Before the first step, the initial velocities set so far are the initial kinetic energy.
-    fn count_initial_kinetic(&mut self) {
+    /// The kinetic energy of the velocities as they stand (before the first step: the
+    /// initial velocities, constraints applied).
+    fn kinetic_now(&self) -> f64 {
+        integrator::kinetic(&self.mass, &self.inertia, &self.v, &self.w, &self.rigid_of, &self.rigid)
+    }
+
+    /// The energies; before the first step the initial kinetic energy is that of the
+    /// velocities set so far (counted once, when the first step starts).
+    pub fn energies(&self) -> crate::model::Energies {
+        let mut e = self.clock.energy;
         if !self.clock.started {
-            self.clock.energy.initial_kinetic =
-                integrator::kinetic(&self.mass, &self.inertia, &self.v, &self.w, &self.rigid_of, &self.rigid);
+            e.initial_kinetic = self.kinetic_now();
+        }
+        e
+    }
+
+    /// At the first step: fix the initial kinetic energy and start the clock.
+    pub fn start(&mut self) {
+        if !self.clock.started {
+            self.clock.energy.initial_kinetic = self.kinetic_now();
+            self.clock.started = true;
         }
     }
 
@@ -306,7 +320,7 @@ macro_rules! nodal_methods {
         }
         /// Energies.
         pub fn energies(&self) -> $crate::model::Energies {
-            self.nodal.clock.energy
+            self.nodal.energies()
         }
         /// Zero the external nodal forces and moments (call before adding the step's loads).
         pub fn clear_forces(&mut self) {
