@@ -193,8 +193,7 @@ impl<V: Vector> TiedContact<V> {
             if i == NONE {
                 return true;
             }
-            let nodes = surface.faces[t.face as usize];
-            let xf = (0..<V::Face as Face<V>>::NV).fold(V::ZERO, |a, v| a + surface.nodes[nodes[v] as usize] * t.w[v]);
+            let xf = at_tie(&surface.nodes, surface.faces[t.face as usize], &t.w);
             (slaves.pos[i as usize] - xf).norm2() <= reach * reach
         });
         before - self.ties.len()
@@ -322,11 +321,7 @@ impl<V: Vector> TiedContact<V> {
             }
             let face = surf.face(tie.face as usize);
             let nodes = surf.faces[tie.face as usize];
-            let (mut xf, mut vf) = (V::ZERO, V::ZERO);
-            for a in 0..<V::Face as Face<V>>::NV {
-                xf += surf.nodes[nodes[a] as usize] * tie.w[a];
-                vf += surf.node_vel[nodes[a] as usize] * tie.w[a];
-            }
+            let (xf, vf) = (at_tie(&surf.nodes, nodes, &tie.w), at_tie(&surf.node_vel, nodes, &tie.w));
             let n = face.normal();
             pull.force = if free {
                 let g = (x - xf).dot(n) - tie.offset;
@@ -386,6 +381,12 @@ impl<V: Vector> TiedContact<V> {
             }
         }
     }
+}
+
+/// The value at a tie point of a nodal field (positions, velocities) of a face with
+/// nodes `nodes`: sum over its nodes of w_a values_a.
+fn at_tie<V: Vector>(values: &[V], nodes: [u32; 3], w: &[f64; 3]) -> V {
+    (0..<V::Face as Face<V>>::NV).fold(V::ZERO, |acc, a| acc + values[nodes[a] as usize] * w[a])
 }
 
 /// Rate of the unit normal n of a face with nodes `nodes` moving at their velocities.

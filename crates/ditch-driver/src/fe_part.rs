@@ -412,11 +412,12 @@ impl<V: Vector> Part<V> for FePart<V> {
     /// `{name}_F{axis}`, `_impulse_{axis}` and `_momentum_{axis}`, `_crossings` (particles
     /// found behind a shell face they were in contact with, so far), the largest
     /// equivalent plastic strain `_plastic_strain_max`, for a tied part the particles tied
-    /// (`_tied`) and its nodes frozen outside a translating window (`_frozen`), the energies (`_contact_work`,
-    /// `_kinetic`, `_internal`, `_plastic`, `_hourglass`, `_external_work`), and per probe
-    /// `{probe}_u{axis}`, the gauge strains (2D `_strain_outer`, `_strain_inner`; 3D
-    /// `_strain_x_outer`, `_strain_x_inner`, `_strain_y_outer`, `_strain_y_inner` in the
-    /// probe's frame), `_pressure` and `_plastic_strain` (the largest through the thickness).
+    /// (`_tied`) and its nodes frozen outside a translating window (`_frozen`), the
+    /// energies (`_contact_work`, `_kinetic`, `_internal`, `_plastic`, `_hourglass`,
+    /// `_external_work`), and per probe `{probe}_u{axis}`, the gauge strains (2D
+    /// `_strain_outer`, `_strain_inner`; 3D `_strain_x_outer`, `_strain_x_inner`,
+    /// `_strain_y_outer`, `_strain_y_inner` in the probe's frame), `_pressure` and
+    /// `_plastic_strain` (the largest through the thickness).
     fn record(&self, row: &mut Row) {
         let (u, n) = (Units::of::<V>(), &self.name);
         u.put_vector(row, format_args!("{n}_F"), u.force, self.force);

@@ -13,8 +13,9 @@
 //!   elastic-fluid material; 3D co-rotational resultant beams ([`beam3d`]) with
 //!   section forces (load cells); spring-dampers, 6-DOF point links and rigid bodies
 //!   ([`discrete`]); point masses, fixed and prescribed-velocity DOFs (constant or
-//!   along a [`VelocityHistory`]), pressure loads, gravity, mass-proportional damping (dynamic relaxation), optional mass scaling
-//!   (off by default, the added mass reported), energies.
+//!   along a [`VelocityHistory`]), frozen nodes, pressure loads, gravity,
+//!   mass-proportional damping (dynamic relaxation), optional mass scaling (off by
+//!   default, the added mass reported), energies.
 //! * [`Frame2d`] (2D, the x-z plane, nodes with x, z, rotation): co-rotational
 //!   Timoshenko beams with through-thickness fibres, as beams or as plate strips per
 //!   unit width; this is the 2D structure of the 2D ditching cases ([`frame2d`]

@@ -38,11 +38,6 @@ impl VelocityHistory {
         Ok(Self { t: points.iter().map(|p| p.0).collect(), v: points.iter().map(|p| p.1).collect() })
     }
 
-    /// A constant velocity.
-    pub fn constant(v: f64) -> Self {
-        Self { t: vec![0.0], v: vec![v] }
-    }
-
     /// The velocity at time `t`.
     pub fn at(&self, t: f64) -> f64 {
         let k = self.t.partition_point(|&tk| tk <= t);
@@ -103,7 +98,7 @@ mod tests {
         assert!((h.at(0.0015) + 2.5).abs() < 1e-12);
         assert_eq!(h.at(0.003), 5.0);
         assert_eq!(h.at(1.0), 5.0);
-        assert_eq!(VelocityHistory::constant(3.0).at(7.0), 3.0);
+        assert_eq!(VelocityHistory::new(&[(0.0, 3.0)]).unwrap().at(7.0), 3.0);
     }
 
     #[test]
@@ -156,7 +151,7 @@ mod tests {
     #[test]
     fn a_dof_driven_twice_keeps_the_last_history() {
         let mut m = Motions::default();
-        let (a, b) = (VelocityHistory::constant(1.0), VelocityHistory::constant(2.0));
+        let (a, b) = (VelocityHistory::new(&[(0.0, 1.0)]).unwrap(), VelocityHistory::new(&[(0.0, 2.0)]).unwrap());
         m.add(3, 2, &a);
         m.add(4, 2, &a);
         m.add(3, 2, &b);
