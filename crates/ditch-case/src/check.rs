@@ -8,7 +8,10 @@ use ditch_driver::Interface;
 
 use crate::case::{Block, Body, Case, DomainSpec, Follow, GaugeSpec, Shape, Tank, tank_walls};
 use crate::error::CaseError;
-use crate::structure::{ModelSpec, StructureSpec, Support};
+use ditch_math::DVec3;
+
+use crate::assembly::{BeamSectionSpec, Component, Joint, LoadCell};
+use crate::structure::{ModelSpec, Placement, StructureSpec, Support};
 
 /// The checks of one case text; `path` and `text` locate the fields in messages.
 pub(crate) struct Checker<'a> {
@@ -299,9 +302,14 @@ impl<'a> Checker<'a> {
     fn placement(&self, st: &StructureSpec) -> Checked {
         let (sec, Some(p)) = ("structures", &st.place) else { return Ok(()) };
         if self.case.dim != 3 || matches!(st.model, ModelSpec::Rigid { .. } | ModelSpec::Strip { .. }) {
-            let why = "places 3D meshes (Plate, Solid, Gmsh); a rigid shape is placed by its own coordinates";
+            let why = "places 3D meshes (Plate, Solid, Gmsh, Beams, Assembly); a rigid shape is placed by its own coordinates";
             return Err(self.err_in(sec, "place", st.name.clone(), why));
         }
+        self.place(sec, p)
+    }
+
+    /// A rigid placement's vectors and rotation.
+    fn place(&self, sec: &str, p: &Placement) -> Checked {
         for (field, v) in [("axis", &p.axis), ("about", &p.about), ("translate", &p.translate)] {
             if let Some(v) = v {
                 self.vec_in(sec, field, v)?;
@@ -337,10 +345,22 @@ impl<'a> Checker<'a> {
 
     /// The model's dimension and sizes, then its thicknesses and material names.
     fn model(&self, st: &StructureSpec) -> Checked {
+        let (mut materials, mut thickness) = (Vec::new(), Vec::new());
+        self.mesh(&st.model, &mut materials, &mut thickness)?;
+        if let Some(t) = thickness.iter().find(|t| !positive(**t)) {
+            return Err(self.err_in("structures", "thickness", t.to_string(), "must be positive"));
+        }
+        self.materials(st, &materials)
+    }
+
+    /// One mesh's dimension and sizes; its materials and thicknesses join the lists.
+    fn mesh<'m>(&self, model: &'m ModelSpec, materials: &mut Vec<&'m str>, thickness: &mut Vec<f64>) -> Checked {
         let (sec, dim) = ("structures", self.case.dim);
-        let mut materials: Vec<&str> = Vec::new();
-        let mut thickness = Vec::new();
-        match &st.model {
+        let only_3d = |what: &str| {
+            let why = format!("a {what} is a 3D model");
+            if dim != 3 { Err(self.err_in(sec, "model", what.into(), &why)) } else { Ok(()) }
+        };
+        match model {
             ModelSpec::Rigid { mass, .. } => {
                 if !positive(*mass) {
                     return Err(self.err_in(sec, "mass", mass.to_string(), "a rigid part needs a positive mass"));
@@ -376,24 +396,122 @@ impl<'a> Checker<'a> {
                 materials.push(&section.material);
             }
             ModelSpec::Solid { material, .. } => {
-                if dim != 3 {
-                    return Err(self.err_in(sec, "model", "Solid".into(), "a hex Solid is a 3D model"));
-                }
+                only_3d("Solid")?;
                 materials.push(material);
             }
             ModelSpec::Gmsh { shells, solids, .. } => {
-                if dim != 3 {
-                    return Err(self.err_in(sec, "model", "Gmsh".into(), "a Gmsh mesh is a 3D model"));
-                }
+                only_3d("Gmsh")?;
                 thickness.extend(shells.iter().map(|(_, s)| s.thickness));
                 materials.extend(shells.iter().map(|(_, s)| s.material.as_str()));
                 materials.extend(solids.iter().map(|(_, m)| m.as_str()));
             }
+            ModelSpec::Beams { lines, elements, section, orientation } => {
+                only_3d("Beams")?;
+                self.beams(lines, *elements, section, orientation)?;
+                materials.push(section.material());
+            }
+            ModelSpec::Assembly { components, welds, links, load_cells } => {
+                only_3d("Assembly")?;
+                for c in components {
+                    if matches!(c.model, ModelSpec::Assembly { .. } | ModelSpec::Rigid { .. }) {
+                        let why = "a component is a Plate, Solid, Gmsh or Beams (a rigid one says `rigid`)";
+                        return Err(self.err_in("components", "model", c.name.clone(), why));
+                    }
+                    self.mesh(&c.model, materials, thickness)?;
+                    if let Some(p) = &c.place {
+                        self.place("components", p)?;
+                    }
+                    if let Some(m) = c.rigid.as_ref().and_then(|r| r.mass).filter(|m| !positive(*m)) {
+                        return Err(self.err_in(
+                            "rigid",
+                            "mass",
+                            m.to_string(),
+                            "a rigid component's mass must be positive",
+                        ));
+                    }
+                }
+                self.assembly(components, welds, links, load_cells)?;
+            }
         }
-        if let Some(t) = thickness.iter().find(|t| !positive(**t)) {
-            return Err(self.err_in(sec, "thickness", t.to_string(), "must be positive"));
+        Ok(())
+    }
+
+    /// A `Beams` model: lines of two distinct points, elements, a positive section and
+    /// an orientation along no line.
+    fn beams(&self, lines: &[(Vec<f64>, Vec<f64>)], elements: usize, s: &BeamSectionSpec, o: &[f64]) -> Checked {
+        let sec = "structures";
+        if elements == 0 || lines.is_empty() {
+            let what = format!("{} lines, {elements} elements", lines.len());
+            return Err(self.err_in(sec, "elements", what, "needs a line and an element per line"));
         }
-        self.materials(st, &materials)
+        self.vec_in(sec, "orientation", o)?;
+        let o = DVec3::from_slice(o);
+        for (p, q) in lines {
+            self.vec_in(sec, "lines", p)?;
+            self.vec_in(sec, "lines", q)?;
+            let d = DVec3::from_slice(q) - DVec3::from_slice(p);
+            if d.cross(o).length() <= 1e-9 * d.length() * o.length() || d.length() < crate::assembly::COINCIDENT {
+                let why = "a line of two distinct points, not along the orientation";
+                return Err(self.err_in(sec, "lines", format!("{p:?} -> {q:?} (orientation {o})"), why));
+            }
+        }
+        let b = s.section();
+        let props = [b.area, b.i2, b.i3, b.j, b.shear_factor];
+        if props.iter().any(|x| !positive(*x)) {
+            return Err(self.err_in(
+                sec,
+                "section",
+                format!("{s:?}"),
+                "needs a positive area, I2, I3, J, shear factor",
+            ));
+        }
+        Ok(())
+    }
+
+    /// An assembly's names: components unique, welds, links and load cells naming them,
+    /// load cells on `Beams`, link vectors of three components.
+    fn assembly(&self, cs: &[Component], welds: &[(String, String)], links: &[Joint], cells: &[LoadCell]) -> Checked {
+        let sec = "components";
+        let known = |n: &str| cs.iter().any(|c| c.name == n);
+        for (k, c) in cs.iter().enumerate() {
+            if cs[..k].iter().any(|d| d.name == c.name) {
+                return Err(self.err_in(sec, "name", format!("{:?}", c.name), "two components of that name"));
+            }
+        }
+        let named = |field: &str, n: &str| {
+            let why = "no component of that name";
+            if known(n) { Ok(()) } else { Err(self.err_in(sec, field, format!("{n:?}"), why)) }
+        };
+        for (a, b) in welds {
+            named("welds", a)?;
+            named("welds", b)?;
+            if a == b {
+                return Err(self.err_in(sec, "welds", format!("({a:?}, {b:?})"), "welds two different components"));
+            }
+        }
+        for j in links {
+            named("between", &j.between.0)?;
+            named("between", &j.between.1)?;
+            self.vec_in("links", "min", &j.min)?;
+            self.vec_in("links", "max", &j.max)?;
+            let vs =
+                [Some(&j.stiffness), Some(&j.rotational_stiffness), j.damping.as_ref(), j.rotational_damping.as_ref()];
+            for v in vs.into_iter().flatten() {
+                self.vec_in("links", "stiffness", v)?;
+                if v.iter().any(|x| *x < 0.0) {
+                    return Err(self.err_in("links", "stiffness", format!("{v:?}"), "must not be negative"));
+                }
+            }
+        }
+        for c in cells {
+            named("component", &c.component)?;
+            self.vec_in("load_cells", "point", &c.point)?;
+            if !cs.iter().any(|x| x.name == c.component && matches!(x.model, ModelSpec::Beams { .. })) {
+                let why = "a load cell is a beam of a `Beams` component";
+                return Err(self.err_in("load_cells", "component", format!("{:?}", c.component), why));
+            }
+        }
+        Ok(())
     }
 
     fn materials(&self, st: &StructureSpec, used: &[&str]) -> Checked {

@@ -12,6 +12,7 @@ use ditch_fe::{
 use ditch_fe::{RigidBodySpec, VelocityHistory};
 use ditch_math::{DVec2, DVec3, Vector};
 
+use crate::assembly::{Assembly, Component, add_assembly};
 use crate::case::Shape;
 use crate::error::BuildError;
 use crate::geometry::{ALL_SIDES, box_faces, outline, subdivided};
@@ -227,7 +228,13 @@ impl StructureGeometry for DVec3 {
         for m in &spec.materials {
             b.add_material(m.clone());
         }
-        let rigid = mesh_3d(spec, dir, face, &mut b)?;
+        let (rigid, cells) = match &spec.model {
+            ModelSpec::Assembly { components, welds, links, load_cells } => {
+                let parts = Assembly { components, welds, links, cells: load_cells };
+                (None, add_assembly(name, parts, dir, &mut b, |n, m, d, b| mesh_3d(n, m, d, face, b).map(drop))?)
+            }
+            m => (mesh_3d(name, m, dir, face, &mut b)?, Vec::new()),
+        };
         // in the part's own coordinates: what the supports, masses and probes name
         let nodes: Vec<DVec3> = (0..b.n_nodes()).map(|i| b.node(i)).collect();
         for pm in &spec.masses {
@@ -253,6 +260,7 @@ impl StructureGeometry for DVec3 {
         }
         support(spec, &nodes, &mut m, |f| Ok(mask_3d(f)), &[(0, dof::X), (1, dof::Y), (2, dof::Z)])?;
         let mut part = finish(spec, FePart::new(name, Box::new(m)));
+        part.load_cells = cells;
         probes_3d(spec, &mut part);
         Ok(part)
     }
@@ -273,13 +281,13 @@ fn probes_3d(spec: &StructureSpec, part: &mut FePart<DVec3>) {
 /// The 3D model's mesh into `b`; returns the rigid body of a `Rigid` part and whether
 /// it is guided.
 fn mesh_3d(
-    spec: &StructureSpec,
+    name: &str,
+    model: &ModelSpec,
     dir: &Path,
     face: f64,
     b: &mut ModelBuilder,
 ) -> Result<Option<(usize, bool)>, BuildError> {
-    let name = &spec.name;
-    match &spec.model {
+    match model {
         ModelSpec::Plate { nx, ny, lx, ly, origin, section } => {
             let mesh = PlateMesh { nx: *nx, ny: *ny, lx: *lx, ly: *ly, origin: *origin };
             let s = b.add_shell_section(section.clone());
@@ -294,6 +302,12 @@ fn mesh_3d(
             return Ok(Some((rigid_3d(name, shape, *mass, face, b)?, *guided)));
         }
         ModelSpec::Strip { .. } => return Err(BuildError::part(name, "Strip models are 2D")),
+        ModelSpec::Beams { .. } => {
+            let one = [Component { name: name.into(), model: model.clone(), place: None, rigid: None }];
+            let parts = Assembly { components: &one, welds: &[], links: &[], cells: &[] };
+            add_assembly(name, parts, dir, b, |_, _, _, _| Ok(()))?;
+        }
+        ModelSpec::Assembly { .. } => return Err(BuildError::part(name, "an assembly's components are no assemblies")),
     }
     Ok(None)
 }

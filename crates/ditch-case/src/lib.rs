@@ -1,8 +1,8 @@
 //! The ditch application: what a user writes (a RON case file) and what a run leaves
 //! (frames, histories, plots), on top of the solver crates.
 //!
-//! - [`case`] and [`structure`]: the case schema, parsed with serde (unknown fields
-//!   rejected); [`Case::load`] checks it before anything is built ([`CaseError`] names
+//! - [`case`], [`structure`] and [`assembly`]: the case schema, parsed with serde
+//!   (unknown fields rejected); [`Case::load`] checks it before anything is built ([`CaseError`] names
 //!   the field, the value and the line).
 //! - [`build`]: the scene of a case ([`ditch_driver::Scene`]): water from blocks and
 //!   fills, tanks, symmetry planes, bodies, FE parts ([`fe_parts`]), the domain's
@@ -17,6 +17,7 @@
 //! usable alone); the CLI (`ditch`) and the validation suite (`xtask`) are thin layers
 //! over this crate.
 
+pub mod assembly;
 pub mod build;
 pub mod case;
 mod check;

@@ -8,6 +8,7 @@ use ditch_fe::mesh::BoxMesh;
 use ditch_fe::{Material, ShellSection};
 use serde::Deserialize;
 
+use crate::assembly::{BeamSectionSpec, Component, Joint, LoadCell};
 use crate::case::Shape;
 
 /// An FE part.
@@ -133,6 +134,36 @@ pub enum ModelSpec {
         /// far-field block under the case's gravity starts in equilibrium (default unstressed).
         #[serde(default)]
         hydrostatic: Option<f64>,
+    },
+    /// 3D: beams along straight lines (3D co-rotational beams with resultant section
+    /// forces: frames, load cells, guides), each line divided into `elements`; lines
+    /// whose ends meet share the node there.
+    Beams {
+        /// Lines `([x, y, z], [x, y, z])` [m].
+        lines: Vec<(Vec<f64>, Vec<f64>)>,
+        /// Elements per line.
+        elements: usize,
+        /// Section.
+        section: BeamSectionSpec,
+        /// A direction in the section's local e1-e2 plane, not along any line: the
+        /// section's `b` lies along it.
+        orientation: Vec<f64>,
+    },
+    /// 3D: several components in one model (an assembly: a panel on its frame, load
+    /// cells, a trolley), joined by shared nodes or point links ([`crate::assembly`]).
+    /// The part's supports, masses, probes and placement act on the whole.
+    Assembly {
+        /// The components, each with its own mesh and placement.
+        components: Vec<Component>,
+        /// Pairs `(a, b)`: each node of b at a node of a becomes that node (welded).
+        #[serde(default)]
+        welds: Vec<(String, String)>,
+        /// Point links between components.
+        #[serde(default)]
+        links: Vec<Joint>,
+        /// Beams whose section forces are recorded.
+        #[serde(default)]
+        load_cells: Vec<LoadCell>,
     },
     /// 3D: a Gmsh 4.1 ASCII mesh (path relative to the case file); quads and triangles
     /// of the named physical groups become shells, hexes become solids.

@@ -84,3 +84,73 @@ fn a_support_off_the_mesh_is_a_build_error_naming_the_part() {
         other => panic!("expected a build error, got {other:?}"),
     }
 }
+
+/// A 0.4 m steel plate with 20 kg at its centre, on four steel posts (beams, their top
+/// elements load cells) linked to its corners and welded to a base frame clamped at its
+/// ends, under gravity with no water. The plate is placed by a rotation and a lift, the
+/// base frame by its own lines.
+const STAND: &str = r#"(
+    dim: 3, dx: 0.05, t_end: 0.25,
+    water: (rho0: 1000.0, c0: 40.0, gamma: 7.0, p0: 0.0, p_min: -1e4),
+    blocks: [(min: [2.0, 2.0, -1.0], max: [2.1, 2.1, -0.95])],
+    structures: [(name: "stand",
+        model: Assembly(
+            components: [
+                (name: "plate", model: Plate(nx: 4, ny: 4, lx: 0.4, ly: 0.4, origin: (-0.2, -0.2, 0.0),
+                    section: (thickness: 0.01, integration_points: 3, material: "steel")),
+                 place: Some((axis: Some([0.0, 0.0, 1.0]), angle_deg: 90.0, translate: Some([0.0, 0.0, 0.2])))),
+                (name: "posts", model: Beams(lines: [([-0.2, -0.2, 0.1], [-0.2, -0.2, 0.2]), ([0.2, -0.2, 0.1], [0.2, -0.2, 0.2]),
+                    ([0.2, 0.2, 0.1], [0.2, 0.2, 0.2]), ([-0.2, 0.2, 0.1], [-0.2, 0.2, 0.2])],
+                    elements: 2, section: Tube(0.02, 0.01, "steel"), orientation: [1.0, 0.0, 0.0])),
+                (name: "base", model: Beams(lines: [([-0.3, -0.2, 0.1], [0.3, -0.2, 0.1]), ([-0.3, 0.2, 0.1], [0.3, 0.2, 0.1])],
+                    elements: 6, section: BoxTube(0.05, 0.05, 0.004, "steel"), orientation: [0.0, 0.0, 1.0])),
+            ],
+            welds: [("base", "posts")],
+            links: [(between: ("posts", "plate"), min: [-0.21, -0.21, 0.19], max: [0.21, 0.21, 0.21],
+                     stiffness: [1e8, 1e8, 1e8], rotational_stiffness: [1e5, 1e5, 1e5])],
+            load_cells: [(name: "lc1", component: "posts", point: [-0.2, -0.2, 0.18]),
+                         (name: "lc2", component: "posts", point: [0.2, -0.2, 0.18]),
+                         (name: "lc3", component: "posts", point: [0.2, 0.2, 0.18]),
+                         (name: "lc4", component: "posts", point: [-0.2, 0.2, 0.18])],
+        ),
+        masses: [(point: [0.0, 0.0, 0.2], mass: 20.0)],
+        supports: [(min: [-0.31, -0.21, 0.09], max: [-0.29, 0.21, 0.11], fix: Clamped),
+                   (min: [0.29, -0.21, 0.09], max: [0.31, 0.21, 0.11], fix: Clamped)],
+        probes: [(name: "centre", point: [0.0, 0.0, 0.2])])],
+    output: (frame_interval: 0.25, history_interval: 0.0002),
+)"#;
+
+/// The four load cells carry what stands on them: averaged over the ringing that the
+/// sudden weight starts (65 Hz, 13 periods from 0.05 s on), their axial forces add up to the weight of the plate, the
+/// mass and the posts' upper halves; the plate sags; all four read alike. (A puddle
+/// of four particles far away is the case's water.)
+#[test]
+fn load_cells_carry_the_weight_of_an_assembly() {
+    let case = Case::parse(Path::new("stand.ron"), STAND).unwrap();
+    let o = run_case(&case, RunOptions::default()).unwrap();
+    assert!(o.error.is_none(), "{:?}", o.error);
+    let mean = |c: &str| {
+        let v = o.column(c).unwrap();
+        let late = &v[v.len() / 5..];
+        late.iter().sum::<f64>() / late.len() as f64
+    };
+    let cells: Vec<f64> = (1..=4).map(|k| mean(&format!("lc{k}_N"))).collect();
+    let tube = std::f64::consts::PI * 0.01f64.powi(2);
+    let carried = (0.4 * 0.4 * 0.01 * 7850.0 + 20.0 + 4.0 * 0.075 * tube * 7850.0) * 9.81;
+    let total: f64 = cells.iter().sum();
+    assert!((total / -carried - 1.0).abs() < 0.03, "cells {cells:?} sum {total} against {carried} N");
+    assert!(cells.iter().all(|c| (c / cells[0] - 1.0).abs() < 0.02), "{cells:?}");
+    assert!(mean("centre_uz") < 0.0);
+}
+
+/// An assembly that names a component it lacks, or a load cell off a beam component,
+/// is refused with the field and the line.
+#[test]
+fn assembly_names_are_checked() {
+    let bad = STAND.replace(r#"welds: [("base", "posts")]"#, r#"welds: [("base", "post")]"#);
+    let e = Case::parse(Path::new("stand.ron"), &bad).unwrap_err().to_string();
+    assert!(e.contains("welds") && e.contains("\"post\"") && e.contains(":17"), "{e}");
+    let bad = STAND.replace(r#"(name: "lc4", component: "posts""#, r#"(name: "lc4", component: "plate""#);
+    let e = Case::parse(Path::new("stand.ron"), &bad).unwrap_err().to_string();
+    assert!(e.contains("component") && e.contains("Beams"), "{e}");
+}

@@ -38,6 +38,8 @@ pub struct FePart<V: Vector> {
     pub safety: f64,
     /// Recorded points.
     pub probes: Vec<FeProbe>,
+    /// Load cells: (name, beam id) of 3D beams whose section forces are recorded.
+    pub load_cells: Vec<(String, usize)>,
     /// How the part meets the water (set before [`crate::Scene::add_part`]).
     pub interface: Interface,
     /// Subcycling (sliding contact only): within each scene step the structure takes as
@@ -95,6 +97,11 @@ fn face_extent<V: Vector>(s: &MasterSurface<V>, axis: usize) -> f64 {
     };
     s.faces.iter().map(span).fold(0.0, f64::max)
 }
+
+/// The section forces of a load cell, in the beam's local frame (e1 along it): their
+/// column suffixes and units.
+pub const SECTION_FORCES: [(&str, &str); 6] =
+    [("N", "N"), ("V2", "N"), ("V3", "N"), ("T", "N m"), ("M2", "N m"), ("M3", "N m")];
 
 /// A recorded point of a part: its nearest node (displacement) and the nearest element
 /// (gauge strains at the outer and inner surfaces, solid pressure), chosen in the
@@ -161,6 +168,7 @@ impl<V: Vector> FePart<V> {
             work: 0.0,
             safety: 0.9,
             probes: Vec::new(),
+            load_cells: Vec::new(),
             interface: Interface::Contact,
             subcycle: false,
             loaded,
@@ -462,6 +470,12 @@ impl<V: Vector> Part<V> for FePart<V> {
             }
             row.put(format_args!("{p}_pressure"), "Pa", self.structure.cell_pressure(pr.element));
             row.put(format_args!("{p}_plastic_strain"), "-", self.structure.cell_plastic_strain(pr.element));
+        }
+        for (c, beam) in &self.load_cells {
+            let f = self.structure.section_forces(*beam).unwrap_or([f64::NAN; 6]);
+            for (k, (name, unit)) in SECTION_FORCES.iter().enumerate() {
+                row.put(format_args!("{c}_{name}"), unit, f[k]);
+            }
         }
     }
 

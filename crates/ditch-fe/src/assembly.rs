@@ -274,7 +274,11 @@ macro_rules! builder_methods {
         /// Move every node by `f` (a mesh placed by a rigid transform before it is
         /// built; rigid bodies keep the centres they were given).
         pub fn map_nodes(&mut self, f: impl Fn($V) -> $V) {
-            self.parts.nodes.iter_mut().for_each(|x| *x = f(*x));
+            self.map_nodes_from(0, f);
+        }
+        /// Move the nodes from id `first` on by `f` (the last mesh added, placed on its own).
+        pub fn map_nodes_from(&mut self, first: usize, f: impl Fn($V) -> $V) {
+            self.parts.nodes.iter_mut().skip(first).for_each(|x| *x = f(*x));
         }
         /// Define a material (its name shadows presets and earlier materials of that name).
         pub fn add_material(&mut self, m: $crate::Material) {

@@ -58,6 +58,42 @@ impl BeamSection3d {
             material: material.into(),
         }
     }
+
+    /// Circular tube of outer diameter `d` and wall `t` (a solid bar for `t = d / 2`):
+    /// `A = pi (d^4 - d_i^4) / (4 (d^2 + d_i^2))`, `I = pi (d^4 - d_i^4) / 64`, `J = 2 I`
+    /// (exact for the circle); shear factor for nu = 0.3 from Cowper (1966, "The shear
+    /// coefficient in Timoshenko's beam theory", J. Appl. Mech. 33, 335-340, Table 1):
+    /// 0.53 for a thin wall, 0.89 for a solid bar.
+    pub fn tube(d: f64, t: f64, material: &str) -> Self {
+        let di = (d - 2.0 * t).max(0.0);
+        let i = std::f64::consts::PI * (d.powi(4) - di.powi(4)) / 64.0;
+        Self {
+            area: std::f64::consts::FRAC_PI_4 * (d * d - di * di),
+            i2: i,
+            i3: i,
+            j: 2.0 * i,
+            shear_factor: if di > 0.0 { 0.53 } else { 0.89 },
+            material: material.into(),
+        }
+    }
+
+    /// Rectangular hollow section `b` (along e2) x `h` (along e3), uniform wall `t`
+    /// (`2 t < min(b, h)`): area and second moments exact; torsion by Bredt's thin-wall
+    /// formula `J = 4 A_m^2 t / s_m` on the wall's mid-line (A_m its enclosed area, s_m
+    /// its length); shear factor 0.44 (Cowper 1966, Table 1, thin-walled square box,
+    /// nu = 0.3).
+    pub fn box_tube(b: f64, h: f64, t: f64, material: &str) -> Self {
+        let (bi, hi) = (b - 2.0 * t, h - 2.0 * t);
+        let (bm, hm) = (b - t, h - t);
+        Self {
+            area: b * h - bi * hi,
+            i2: (b * h.powi(3) - bi * hi.powi(3)) / 12.0,
+            i3: (h * b.powi(3) - hi * bi.powi(3)) / 12.0,
+            j: 4.0 * (bm * hm).powi(2) * t / (2.0 * (bm + hm)),
+            shear_factor: 0.44,
+            material: material.into(),
+        }
+    }
 }
 
 /// Constants of a 3D beam section.
@@ -146,4 +182,24 @@ pub(crate) fn beam3d(
     let mb = e1 * t + e2c * m2 + e3c * m3;
     let ms = (e2c * v3 - e3c * v2) * (0.5 * l);
     Some(Beam3Out { f: [-f2, f2], m: [ms - mb, ms + mb], de, dt: l / sc.c })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A tube whose wall is its radius is the solid bar; a thin box tube's area is its
+    /// wall's length times its thickness, its torsion constant Bredt's (a - t)^3 t, 3/4
+    /// of its polar moment (2/3 a^3 t about each axis for a thin wall).
+    #[test]
+    fn sections_of_tubes() {
+        let (d, pi) = (0.04, std::f64::consts::PI);
+        let bar = BeamSection3d::tube(d, d / 2.0, "steel");
+        assert!((bar.area - pi * d * d / 4.0).abs() < 1e-15 && (bar.i2 - pi * d.powi(4) / 64.0).abs() < 1e-18);
+        let (a, t) = (0.1, 0.002);
+        let bx = BeamSection3d::box_tube(a, a, t, "steel");
+        assert!((bx.area - 4.0 * t * (a - t)).abs() < 1e-15);
+        assert!((bx.j - (a - t).powi(3) * t).abs() < 1e-15 * bx.j.max(1.0));
+        assert!((bx.j / (bx.i2 + bx.i3) - 0.75).abs() < 0.05, "{} {}", bx.j, bx.i2 + bx.i3);
+    }
 }

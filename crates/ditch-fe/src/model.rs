@@ -151,6 +151,10 @@ impl ModelBuilder {
     pub fn add_beam(&mut self, nodes: [usize; 2], section: usize, orientation: DVec3) -> usize {
         push(&mut self.beams, (nodes, section, orientation))
     }
+    /// The two nodes of beam `b` (an index [`ModelBuilder::add_beam`] returned).
+    pub fn beam_nodes(&self, b: usize) -> [usize; 2] {
+        self.beams[b].0
+    }
     /// Add a contact facet to rigid body `body`: a quad of its nodes (a triangle
     /// repeats its last node), counter-clockwise seen from outside, so that its normal
     /// `(x3 - x1) x (x4 - x2)` points out of the body (as hex faces). It is no element:
@@ -165,6 +169,60 @@ impl ModelBuilder {
     /// runs or after measuring its effect.
     pub fn set_mass_scaling(&mut self, target_dt: Option<f64>) {
         self.mass_scaling = target_dt;
+    }
+
+    /// Merge nodes, as a weld of two meshes that meet: each pair `(from, into)` makes
+    /// node `from` the node `into` (chains resolve: `a -> b`, `b -> c` sends both to c).
+    /// Every element, link, spring, point mass and rigid body on a merged node moves to
+    /// the node it joins, the merged nodes leave the list and the rest keep their order;
+    /// returns the new id of every old node. A pair naming a missing node, or a cycle,
+    /// is an error.
+    pub fn merge_nodes(&mut self, pairs: &[(usize, usize)]) -> Result<Vec<usize>, FeError> {
+        let n = self.parts.nodes.len();
+        let mut into: Vec<usize> = (0..n).collect();
+        for &(a, b) in pairs {
+            if a >= n || b >= n {
+                let why = format!("merge {a} -> {b}: the model has {n} nodes");
+                return Err(FeError::BadNode { node: a.max(b), why });
+            }
+            if a != b {
+                into[a] = b;
+            }
+        }
+        let root = |mut i: usize| {
+            for _ in 0..=n {
+                if into[i] == i {
+                    return Ok(i);
+                }
+                i = into[i];
+            }
+            Err(FeError::BadNode { node: i, why: "merged nodes form a cycle".into() })
+        };
+        let roots: Vec<usize> = (0..n).map(root).collect::<Result<_, _>>()?;
+        let mut id = vec![usize::MAX; n];
+        for (kept, i) in (0..n).filter(|&i| roots[i] == i).enumerate() {
+            id[i] = kept;
+        }
+        let map: Vec<usize> = (0..n).map(|i| id[roots[i]]).collect();
+        let m = |k: &mut usize| *k = map[*k];
+        self.shells.iter_mut().for_each(|e| e.0.iter_mut().for_each(m));
+        self.hexes.iter_mut().for_each(|e| e.0.iter_mut().for_each(m));
+        self.springs.iter_mut().for_each(|e| e.nodes.iter_mut().for_each(m));
+        self.links.iter_mut().for_each(|e| e.nodes.iter_mut().for_each(m));
+        self.beams.iter_mut().for_each(|e| e.0.iter_mut().for_each(m));
+        self.rigid_faces.iter_mut().for_each(|e| e.1.iter_mut().for_each(m));
+        self.parts.point_masses.iter_mut().for_each(|p| m(&mut p.0));
+        for r in &mut self.parts.rigids {
+            r.nodes.iter_mut().for_each(m);
+            r.nodes.sort_unstable();
+            r.nodes.dedup();
+        }
+        let mut k = 0;
+        self.parts.nodes.retain(|_| {
+            k += 1;
+            roots[k - 1] == k - 1
+        });
+        Ok(map)
     }
 
     /// Check everything and build the model: unknown materials, bad sections,
@@ -824,5 +882,67 @@ impl Explicit for Model {
     fn advance(&mut self, c: &StepCoef) -> Sums {
         let f_load = &self.f_load;
         self.nodal.advance(c, |f_ext, i| f_ext[i] + f_load[i])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dof;
+    use crate::mesh::PlateMesh;
+
+    /// Two 2 x 2 plates welded along the edge they share bend as the one 4 x 2 plate
+    /// they make: same node count, same tip deflection under the same load.
+    #[test]
+    fn welded_plates_bend_as_one() {
+        let run = |b: ModelBuilder, tip: DVec3| {
+            let mut m = b.build().unwrap();
+            let clamped: Vec<usize> = (0..m.n_nodes()).filter(|&i| m.position(i).x < 1e-9).collect();
+            clamped.iter().for_each(|&i| m.fix(i, dof::ALL));
+            let t = (0..m.n_nodes()).find(|&i| (m.position(i) - tip).length() < 1e-9).unwrap();
+            let dt = 0.5 * m.stable_dt();
+            for _ in 0..200 {
+                m.clear_forces();
+                m.add_force(t, DVec3::new(0.0, 0.0, -50.0));
+                m.step(dt).unwrap();
+            }
+            (m.n_nodes(), m.displacement(t).z)
+        };
+        let section = |b: &mut ModelBuilder| {
+            let s = ShellSection {
+                thickness: 0.01,
+                integration_points: 3,
+                material: "steel".into(),
+                hourglass: Hourglass::default(),
+            };
+            b.add_shell_section(s)
+        };
+        let mut b = ModelBuilder::new();
+        let s = section(&mut b);
+        let half = |x0: f64| PlateMesh { nx: 2, ny: 2, lx: 1.0, ly: 1.0, origin: [x0, 0.0, 0.0] };
+        let a0 = half(0.0).add_to(&mut b, s).unwrap();
+        let b0 = half(1.0).add_to(&mut b, s).unwrap();
+        let pairs: Vec<(usize, usize)> =
+            (0..=2).map(|j| (b0 + half(1.0).node(0, j), a0 + half(0.0).node(2, j))).collect();
+        let map = b.merge_nodes(&pairs).unwrap();
+        assert_eq!(map.len(), 18);
+        assert_eq!(map[pairs[1].0], map[pairs[1].1]);
+        let whole = PlateMesh { nx: 4, ny: 2, lx: 2.0, ly: 1.0, origin: [0.0; 3] };
+        let mut c = ModelBuilder::new();
+        let s = section(&mut c);
+        whole.add_to(&mut c, s).unwrap();
+        let tip = DVec3::new(2.0, 1.0, 0.0);
+        let (welded, one) = (run(b, tip), run(c, tip));
+        assert_eq!(welded.0, one.0);
+        assert!(one.1 < 0.0 && (welded.1 - one.1).abs() < 1e-9 * one.1.abs(), "{welded:?} {one:?}");
+    }
+
+    /// A merge onto a missing node and a cycle of merges are errors, not a quiet model.
+    #[test]
+    fn bad_merges_are_refused() {
+        let mut b =
+            PlateMesh { nx: 1, ny: 1, lx: 1.0, ly: 1.0, ..Default::default() }.builder(0.01, 3, "steel").unwrap();
+        assert!(matches!(b.merge_nodes(&[(0, 9)]), Err(FeError::BadNode { node: 9, .. })));
+        assert!(b.merge_nodes(&[(0, 1), (1, 0)]).is_err());
     }
 }

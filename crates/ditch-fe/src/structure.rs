@@ -83,6 +83,10 @@ pub trait Output {
     fn cell_plastic_strain(&self, cell: usize) -> f64;
     /// The largest equivalent plastic strain of the structure.
     fn max_plastic_strain(&self) -> f64;
+    /// Section forces of 3D beam `beam` (its index among the beams) in its local frame,
+    /// `[N, V2, V3, T, M2, M3]` (N, N m): what a load cell modelled as a beam reads;
+    /// `None` for a structure without that beam (2D frames have no 3D beams).
+    fn section_forces(&self, beam: usize) -> Option<[f64; 6]>;
 }
 
 /// A whole structure for a driver: stepping, contact faces and output, as one trait
@@ -174,6 +178,9 @@ impl Output for Model {
     fn max_plastic_strain(&self) -> f64 {
         (0..self.n_shells()).map(|e| self.shell_max_plastic_strain(e)).fold(0.0, f64::max)
     }
+    fn section_forces(&self, beam: usize) -> Option<[f64; 6]> {
+        (beam < self.n_beams()).then(|| self.beam_forces(beam))
+    }
 }
 
 /// The normal strain along `dir` of a membrane strain `[e_xx, e_yy, g_xy]` (engineering
@@ -259,6 +266,9 @@ impl Output for Frame2d {
     }
     fn max_plastic_strain(&self) -> f64 {
         (0..self.n_beams()).map(|e| self.beam_plastic_strain(e)).fold(0.0, f64::max)
+    }
+    fn section_forces(&self, _beam: usize) -> Option<[f64; 6]> {
+        None
     }
 }
 
