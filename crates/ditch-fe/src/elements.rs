@@ -215,7 +215,7 @@ impl Springs {
             let vr = if l > 0.0 { (v[b] - v[a]).dot(x[b] - x[a]) / l } else { 0.0 };
             p.internal += en - self.e[e] + c * vr * vr * dt;
             self.e[e] = en;
-            p.limit(discrete::discrete_dt(k, c, nodal.mass[a], nodal.mass[b]), first + e);
+            p.limit_discrete(discrete::discrete_dt(k, c, nodal.mass[a], nodal.mass[b]), first + e);
         }
     }
 }
@@ -261,7 +261,7 @@ pub(crate) fn links_pass(links: &mut [Link], nodal: &mut Nodes3, dt: f64, first:
             let (ja, jb) = (nodal.inertia[a], nodal.inertia[b]);
             d = d.min(discrete::discrete_dt(l.kr.max_element(), l.cr.max_element(), ja, jb));
         }
-        p.limit(d, first + i);
+        p.limit_discrete(d, first + i);
     }
 }
 

@@ -286,8 +286,7 @@ impl Clock {
         self.energy.internal += p.internal;
         self.energy.plastic += p.plastic;
         self.energy.hourglass += p.hourglass;
-        self.dt_stable = p.dt;
-        self.dt_element = p.element;
+        (self.dt_stable, self.dt_element) = p.stable();
     }
 }
 
@@ -300,15 +299,18 @@ pub(crate) struct Pass {
     pub plastic: f64,
     /// Hourglass work.
     pub hourglass: f64,
-    /// Smallest stable step so far.
+    /// Smallest stable step of the continuum elements so far, and its element.
     dt: f64,
-    /// Element controlling it.
     element: usize,
+    /// Smallest stable step of the discrete elements (springs, links), and its element.
+    discrete: f64,
+    discrete_element: usize,
 }
 
 impl Default for Pass {
     fn default() -> Self {
-        Self { internal: 0.0, plastic: 0.0, hourglass: 0.0, dt: f64::INFINITY, element: 0 }
+        let inf = f64::INFINITY;
+        Self { internal: 0.0, plastic: 0.0, hourglass: 0.0, dt: inf, element: 0, discrete: inf, discrete_element: 0 }
     }
 }
 
@@ -320,6 +322,30 @@ impl Pass {
             self.dt = dt;
             self.element = element;
         }
+    }
+
+    /// Discrete element `element` alone is stable up to `dt`.
+    #[inline]
+    pub fn limit_discrete(&mut self, dt: f64, element: usize) {
+        if dt < self.discrete {
+            self.discrete = dt;
+            self.discrete_element = element;
+        }
+    }
+
+    /// The stable step and the element that sets it. A node shared by a discrete and a
+    /// continuum element carries both stiffnesses, so it rings at up to
+    /// sqrt(omega_e^2 + omega_d^2) (Gershgorin's bound on the sum of the two at the node),
+    /// above either element's own estimate: a stiff link on a thin shell's light edge
+    /// node is unstable at the smaller of the two steps. The step is therefore
+    /// 1 / sqrt(1 / dt_e^2 + 1 / dt_d^2) of the smallest continuum and discrete steps,
+    /// conservative for every node and at most 1/sqrt(2) below the smaller.
+    pub fn stable(&self) -> (f64, usize) {
+        if !self.discrete.is_finite() {
+            return (self.dt, self.element);
+        }
+        let dt = (self.dt.powi(-2) + self.discrete.powi(-2)).sqrt().recip();
+        (dt, if self.discrete < self.dt { self.discrete_element } else { self.element })
     }
 }
 

@@ -888,8 +888,8 @@ impl Explicit for Model {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dof;
     use crate::mesh::PlateMesh;
+    use crate::{LinkSpec, dof};
 
     /// Two 2 x 2 plates welded along the edge they share bend as the one 4 x 2 plate
     /// they make: same node count, same tip deflection under the same load.
@@ -935,6 +935,49 @@ mod tests {
         let (welded, one) = (run(b, tip), run(c, tip));
         assert_eq!(welded.0, one.0);
         assert!(one.1 < 0.0 && (welded.1 - one.1).abs() < 1e-9 * one.1.abs(), "{welded:?} {one:?}");
+    }
+
+    /// A clamped plate's free edge held by links as stiff as its shells (the link's own
+    /// step equal to the shells'): at 0.9 of the stable step the edge nodes carry both
+    /// stiffnesses, and the run stays bounded only if the step accounts for the two
+    /// together (at 0.9 of the smaller alone it grows without bound).
+    #[test]
+    fn a_stiff_link_on_a_shell_node_sets_a_safe_step() {
+        let mesh = PlateMesh { nx: 4, ny: 4, lx: 0.1, ly: 0.1, ..Default::default() };
+        let plate = || mesh.builder(0.0008, 3, "al2024_t3_elastic").unwrap();
+        let shells_only = plate().build().unwrap();
+        let edge: Vec<usize> = (0..=4).map(|j| mesh.node(4, j)).collect();
+        let omega = 2.0 / shells_only.stable_dt();
+        let k = omega * omega * shells_only.mass(edge[2]);
+        let mut b = plate();
+        for &n in &edge {
+            let anchor = b.add_node(b.node(n));
+            b.add_point_mass(anchor, 1e6, 1e6);
+            let (stiffness, none) = ([k; 3], [0.0; 3]);
+            let link = LinkSpec {
+                nodes: [n, anchor],
+                stiffness,
+                rotational_stiffness: none,
+                damping: none,
+                rotational_damping: none,
+            };
+            b.add_link(link);
+        }
+        let mut m = b.build().unwrap();
+        assert!(m.stable_dt() < 0.75 * shells_only.stable_dt(), "{} {}", m.stable_dt(), shells_only.stable_dt());
+        for i in 0..m.n_nodes() {
+            if m.position(i).x < 1e-9 || m.mass(i) > 1.0 {
+                m.fix(i, dof::ALL);
+            }
+        }
+        m.set_velocity(mesh.node(3, 2), DVec3::new(0.0, 0.0, 1.0));
+        let e0 = m.energies().initial_kinetic;
+        for _ in 0..4000 {
+            let dt = 0.9 * m.stable_dt();
+            m.step(dt).unwrap();
+        }
+        let e = m.energies();
+        assert!(e.kinetic + e.internal < 2.0 * e0, "{e:?} from {e0}");
     }
 
     /// A merge onto a missing node and a cycle of merges are errors, not a quiet model.
