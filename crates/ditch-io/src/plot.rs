@@ -2,7 +2,8 @@
 //!
 //! [`plot_series`] draws one or more simulated series as lines and an optional
 //! reference as black circles, with a title, axis labels (put the units in
-//! them: `"t [s]"`) and a legend. Drawing uses plotters' bitmap backend only.
+//! them: `"t [s]"`) and a legend; [`plot_sheet`] draws several such [`Panel`]s on
+//! one sheet. Drawing uses plotters' bitmap backend only.
 //!
 //! Text needs a TrueType font, which is read at run time, not embedded: the
 //! file named by the `DITCH_FONT` environment variable if set, else the first
@@ -182,6 +183,39 @@ fn tick_format(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
     }
 }
 
+/// One chart of a plot or a sheet: its title, axis labels, series and reference.
+#[derive(Clone, Copy, Debug)]
+pub struct Panel<'a> {
+    /// Title.
+    pub title: &'a str,
+    /// Abscissa label, with its unit.
+    pub x_label: &'a str,
+    /// Ordinate label, with its unit.
+    pub y_label: &'a str,
+    /// Simulated series (lines).
+    pub series: &'a [Series<'a>],
+    /// Reference (markers).
+    pub reference: Option<&'a Series<'a>>,
+}
+
+/// A sheet of `panels` in rows of `cols` (the cases of a study side by side, so that
+/// their trends are seen at a glance), each panel the size of a single plot scaled to
+/// 0.8, under a `title`. Returns whether the text was drawn, as [`plot_series`].
+pub fn plot_sheet(path: &Path, title: &str, panels: &[Panel], cols: usize) -> Result<PlotText> {
+    let text = if font().is_some() { PlotText::Drawn } else { PlotText::Omitted };
+    let cols = cols.clamp(1, panels.len().max(1));
+    let rows = panels.len().div_ceil(cols).max(1);
+    let size = ((cols as f64 * 0.8 * SIZE.0 as f64) as u32, (rows as f64 * 0.8 * SIZE.1 as f64) as u32 + 50);
+    write_png(path, size, |root, err| {
+        let body = if text == PlotText::Drawn { root.titled(title, (FAMILY, 30)).map_err(|e| err(&e))? } else { root };
+        for (p, area) in panels.iter().zip(body.split_evenly((rows, cols))) {
+            draw_panel(path, &area, p, text)?;
+        }
+        Ok(())
+    })?;
+    Ok(text)
+}
+
 fn plot_with(
     path: &Path,
     title: &str,
@@ -191,15 +225,48 @@ fn plot_with(
     reference: Option<&Series>,
     text: PlotText,
 ) -> Result<()> {
+    let panel = Panel { title, x_label, y_label, series, reference };
+    write_png(path, SIZE, |root, _| draw_panel(path, &root, &panel, text))
+}
+
+type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// Draw into a white picture of `size` with `draw`, then write it to `path` through a
+/// temporary file (no half-written picture is left behind).
+fn write_png(
+    path: &Path,
+    size: (u32, u32),
+    draw: impl FnOnce(Area<'_>, &dyn Fn(&dyn std::fmt::Display) -> Error) -> Result<()>,
+) -> Result<()> {
+    // The backend picks the encoder from the extension: keep `.png` last.
+    let stem = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{stem}.tmp.png"));
+    let err = |e: &dyn std::fmt::Display| Error::Plot { path: path.to_path_buf(), message: e.to_string() };
+    let result = (|| {
+        let root = BitMapBackend::new(&tmp, size).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(&e))?;
+        draw(root.clone(), &err)?;
+        root.present().map_err(|e| err(&e))
+    })()
+    .and_then(|()| std::fs::rename(&tmp, path).map_err(crate::error::io(path)));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// One panel's chart on `area`.
+fn draw_panel(path: &Path, area: &Area<'_>, p: &Panel, text: PlotText) -> Result<()> {
+    let err = |e: &dyn std::fmt::Display| Error::Plot { path: path.to_path_buf(), message: e.to_string() };
+    let (series, reference) = (p.series, p.reference);
     for (k, s) in series.iter().enumerate() {
         check(path, s, &format!("series {k}"))?;
     }
     if let Some(r) = reference {
         check(path, r, "reference")?;
     }
-    let all = series.iter().chain(reference);
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for s in all {
+    for s in series.iter().chain(reference) {
         for (&x, &y) in s.x.iter().zip(s.y) {
             x0 = x0.min(x);
             x1 = x1.max(x);
@@ -209,93 +276,78 @@ fn plot_with(
     }
     let (x0, x1) = padded(x0, x1);
     let (y0, y1) = padded(y0, y1);
-
-    // The backend picks the encoder from the extension: keep `.png` last.
-    let stem = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{stem}.tmp.png"));
-    let err = |e: &dyn std::fmt::Display| Error::Plot { path: path.to_path_buf(), message: e.to_string() };
-    let draw = || -> Result<()> {
-        let root = BitMapBackend::new(&tmp, SIZE).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| err(&e))?;
-        let with_text = text == PlotText::Drawn;
-        let mut builder = ChartBuilder::on(&root);
-        builder.margin(20);
-        if with_text {
-            builder.caption(title, (FAMILY, 26)).x_label_area_size(55).y_label_area_size(95);
-        }
-        let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(|e| err(&e))?;
-        {
-            let xf = tick_format(x0, x1);
-            let yf = tick_format(y0, y1);
-            let mut mesh = chart.configure_mesh();
-            mesh.light_line_style(RGBColor(235, 235, 235)).bold_line_style(RGBColor(200, 200, 200));
-            if with_text {
-                mesh.x_desc(x_label)
-                    .y_desc(y_label)
-                    .axis_desc_style((FAMILY, 20))
-                    .label_style((FAMILY, 16))
-                    .x_label_formatter(&xf)
-                    .y_label_formatter(&yf)
-                    .x_labels(10)
-                    .y_labels(8);
-                mesh.draw().map_err(|e| err(&e))?;
-            }
-        }
-        if !with_text {
-            // plotters' mesh needs text for its ticks: draw a plain grid and frame.
-            let grid = RGBColor(220, 220, 220);
-            for i in 1..10 {
-                let x = x0 + (x1 - x0) * i as f64 / 10.0;
-                let y = y0 + (y1 - y0) * i as f64 / 10.0;
-                chart
-                    .draw_series([
-                        PathElement::new(vec![(x, y0), (x, y1)], grid),
-                        PathElement::new(vec![(x0, y), (x1, y)], grid),
-                    ])
-                    .map_err(|e| err(&e))?;
-            }
-            chart.draw_series([Rectangle::new([(x0, y0), (x1, y1)], BLACK)]).map_err(|e| err(&e))?;
-        }
-        let mut legend = false;
-        for (k, s) in series.iter().enumerate() {
-            let colour = COLOURS[k % COLOURS.len()];
-            let drawn = chart
-                .draw_series(LineSeries::new(s.x.iter().copied().zip(s.y.iter().copied()), colour.stroke_width(2)))
-                .map_err(|e| err(&e))?;
-            if !s.label.is_empty() {
-                legend = true;
-                drawn
-                    .label(s.label)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
-            }
-        }
-        if let Some(r) = reference {
-            let drawn = chart
-                .draw_series(r.x.iter().zip(r.y).map(|(&x, &y)| Circle::new((x, y), 4, BLACK.stroke_width(2))))
-                .map_err(|e| err(&e))?;
-            if !r.label.is_empty() {
-                legend = true;
-                drawn.label(r.label).legend(|(x, y)| Circle::new((x + 12, y), 4, BLACK.stroke_width(2)));
-            }
-        }
-        if legend && with_text {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .label_font((FAMILY, 16))
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| err(&e))?;
-        }
-        root.present().map_err(|e| err(&e))?;
-        Ok(())
-    };
-    let result = draw().and_then(|()| std::fs::rename(&tmp, path).map_err(crate::error::io(path)));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    let with_text = text == PlotText::Drawn;
+    let mut builder = ChartBuilder::on(area);
+    builder.margin(20);
+    if with_text {
+        builder.caption(p.title, (FAMILY, 26)).x_label_area_size(55).y_label_area_size(95);
     }
-    result
+    let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(|e| err(&e))?;
+    {
+        let xf = tick_format(x0, x1);
+        let yf = tick_format(y0, y1);
+        let mut mesh = chart.configure_mesh();
+        mesh.light_line_style(RGBColor(235, 235, 235)).bold_line_style(RGBColor(200, 200, 200));
+        if with_text {
+            mesh.x_desc(p.x_label)
+                .y_desc(p.y_label)
+                .axis_desc_style((FAMILY, 20))
+                .label_style((FAMILY, 16))
+                .x_label_formatter(&xf)
+                .y_label_formatter(&yf)
+                .x_labels(10)
+                .y_labels(8);
+            mesh.draw().map_err(|e| err(&e))?;
+        }
+    }
+    if !with_text {
+        // plotters' mesh needs text for its ticks: draw a plain grid and frame.
+        let grid = RGBColor(220, 220, 220);
+        for i in 1..10 {
+            let x = x0 + (x1 - x0) * i as f64 / 10.0;
+            let y = y0 + (y1 - y0) * i as f64 / 10.0;
+            chart
+                .draw_series([
+                    PathElement::new(vec![(x, y0), (x, y1)], grid),
+                    PathElement::new(vec![(x0, y), (x1, y)], grid),
+                ])
+                .map_err(|e| err(&e))?;
+        }
+        chart.draw_series([Rectangle::new([(x0, y0), (x1, y1)], BLACK)]).map_err(|e| err(&e))?;
+    }
+    let mut legend = false;
+    for (k, s) in series.iter().enumerate() {
+        let colour = COLOURS[k % COLOURS.len()];
+        let drawn = chart
+            .draw_series(LineSeries::new(s.x.iter().copied().zip(s.y.iter().copied()), colour.stroke_width(2)))
+            .map_err(|e| err(&e))?;
+        if !s.label.is_empty() {
+            legend = true;
+            drawn
+                .label(s.label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], colour.stroke_width(2)));
+        }
+    }
+    if let Some(r) = reference {
+        let drawn = chart
+            .draw_series(r.x.iter().zip(r.y).map(|(&x, &y)| Circle::new((x, y), 4, BLACK.stroke_width(2))))
+            .map_err(|e| err(&e))?;
+        if !r.label.is_empty() {
+            legend = true;
+            drawn.label(r.label).legend(|(x, y)| Circle::new((x + 12, y), 4, BLACK.stroke_width(2)));
+        }
+    }
+    if legend && with_text {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font((FAMILY, 16))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| err(&e))?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -348,6 +400,26 @@ mod tests {
         if std::env::var_os("DITCH_IO_KEEP_PLOT").is_none() {
             std::fs::remove_dir_all(&dir).unwrap();
         }
+    }
+
+    /// Four panels in rows of two make a sheet of two rows; a bad series in any panel
+    /// is refused and leaves no file.
+    #[test]
+    fn a_sheet_holds_its_panels() {
+        let dir = tmp("sheet");
+        let t: Vec<f64> = (0..50).map(|i| i as f64 * 1e-3).collect();
+        let f: Vec<f64> = t.iter().map(|t| t * t).collect();
+        let s = [Series::new("case", &t, &f)];
+        let panel = |title| Panel { title, x_label: "t [s]", y_label: "F [N]", series: &s, reference: None };
+        let panels = [panel("1122"), panel("1132"), panel("2122"), panel("3122")];
+        let path = dir.join("sheet.png");
+        plot_sheet(&path, "Guided ditching: normal force", &panels, 2).unwrap();
+        assert_eq!(png_size(&path), (1600, 1090));
+        let bad = [Series::new("nan", &[0.0], &[f64::NAN])];
+        let worse = Panel { series: &bad, ..panel("bad") };
+        assert!(plot_sheet(&dir.join("bad.png"), "x", &[panel("ok"), worse], 2).is_err());
+        assert!(!dir.join("bad.png").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
