@@ -14,9 +14,10 @@ use crate::suite::{Ctx, Output, col, go};
 /// The rigid plate this case is measured against (its scene, at this case's resolution).
 const RIGID: &str = "ditching_2d_6deg";
 
-/// The strip's energy balance error in the frame of its supports, moving at (u, -v).
-fn energy_balance_error(o: &RunOutcome, u: f64, v: f64) -> anyhow::Result<f64> {
-    supports_frame_error(o, "strip", &|_| [u, 0.0, -v])
+/// The strip's energy balance error in the frame of its supports, moving at (u, -v),
+/// under gravity `g`.
+fn energy_balance_error(o: &RunOutcome, u: f64, v: f64, g: f64) -> anyhow::Result<f64> {
+    supports_frame_error(o, "strip", &|_| [u, 0.0, -v], g)
 }
 
 /// The case and the rigid plate, coarser and shorter in --quick (particles and
@@ -74,7 +75,7 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
         let k = &mut ctx.checks;
         k.metric(&format!("peak_ratio_{label}"), peak(&tt, &f) / p_rigid, "-", "to the rigid plate");
         k.metric(&format!("impulse_ratio_{label}"), impulse(&tt, &f) / i_rigid, "-", "to the rigid plate");
-        let e = energy_balance_error(&o, u, v)?;
+        let e = energy_balance_error(&o, u, v, case.gravity)?;
         k.metric(&format!("energy_balance_error_{label}"), e, "-", "contact work in the supports' frame");
         // the same strip subcycled: its own stable steps within the fluid's
         c.structures[0].subcycle = true;
@@ -87,7 +88,7 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
                 i_rigid / i - 1.0
             }
         };
-        subcycled(ctx, &label, (&o, &os), fluid_step, (u, v), theta)?;
+        subcycled(ctx, &label, (&o, &os), fluid_step, (u, v, case.gravity), theta)?;
         strip_readings(ctx, &label, &o, theta, u, v)?;
         main.get_or_insert(o);
     }
@@ -105,13 +106,14 @@ fn rigid_at_steps(rigid: &Case, r: &RunOutcome, steps: u64, theta: f64) -> anyho
     Ok(impulse(&col(&o, "t")?, &normal_force(&o, "plate", theta)?))
 }
 
-/// The subcycled run `os` against the plain one `o`, less the fluid's step effect.
+/// The subcycled run `os` against the plain one `o`, less the fluid's step effect; the
+/// supports move at (u, -v) under gravity g.
 fn subcycled(
     ctx: &mut Ctx,
     label: &str,
     (o, os): (&RunOutcome, &RunOutcome),
     fluid_step: f64,
-    (u, v): (f64, f64),
+    (u, v, g): (f64, f64, f64),
     theta: f64,
 ) -> anyhow::Result<()> {
     let window = ctx.checks.param("load_cell_window")?;
@@ -126,7 +128,7 @@ fn subcycled(
     let e = (diff - fluid_step).abs();
     k.metric(&format!("subcycling_impulse_error_{label}"), e, "-", "difference less the fluid's step effect");
     k.metric(&format!("subcycled_peak_difference_{label}"), peak(&ts, &fs) / peak(&tt, &f) - 1.0, "-", strip_step);
-    let eb = energy_balance_error(os, u, v)?;
+    let eb = energy_balance_error(os, u, v, g)?;
     k.metric(&format!("subcycled_energy_balance_error_{label}"), eb, "-", "contact work in the supports' frame");
     k.metric(&format!("subcycled_speedup_{label}"), o.wall_s / os.wall_s, "x", "time loop");
     k.metric(&format!("subcycled_steps_{label}"), os.steps as f64, "-", &format!("against {}", o.steps));

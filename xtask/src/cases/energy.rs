@@ -20,13 +20,14 @@ pub fn at_rest(_: f64) -> [f64; 3] {
 }
 
 /// |W' - dE'| / |W'| of part `p` over the run, in the frame moving at V(t): with I the
-/// contact impulse, P the momentum, M the part's mass, W' = W - int V.dI - int dV.(P - M V)
-/// (the last the work of the inertial force -M dV/dt) and
+/// contact impulse, P the momentum, M the part's mass, g = -`gravity` e_z,
+/// W' = W - int V.dI - int dV.(P - M V) + int g.(P - M V) dt (the inertial force's work
+/// -M dV/dt and gravity's, on the motion relative to the frame) and
 /// dE' = d(K - V.P + M V^2 / 2) + internal + hourglass. M is P / V at the start (the
 /// part moving with its supports); a frame at rest at the start may not change speed.
 /// Over each interval of the history rows, V at its middle and P - M V the mean of its
 /// ends.
-pub fn supports_frame_error(o: &RunOutcome, p: &str, frame: Frame<'_>) -> anyhow::Result<f64> {
+pub fn supports_frame_error(o: &RunOutcome, p: &str, frame: Frame<'_>, gravity: f64) -> anyhow::Result<f64> {
     let c = |name: &str| col(o, &format!("{p}_{name}"));
     let t = col(o, "t")?;
     // impulse and momentum vectors per row (an axis a 2D run lacks stays 0)
@@ -52,6 +53,7 @@ pub fn supports_frame_error(o: &RunOutcome, p: &str, frame: Frame<'_>) -> anyhow
         }
         let (r0, r1) = (relative(k - 1), relative(k));
         w -= dot(v, diff(imp[k], imp[k - 1])) + 0.5 * (dot(dv, r0) + dot(dv, r1));
+        w -= 0.5 * gravity * (t[k] - t[k - 1]) * (r0[2] + r1[2]);
     }
     let kin = c("kinetic")?;
     let rel_kinetic = |k: usize| {
@@ -73,8 +75,8 @@ mod tests {
     fn the_balance_at_rest_fails_when_the_energies_disagree() {
         let cols = ["t", "strip_contact_work", "strip_kinetic", "strip_internal", "strip_hourglass"];
         let e = |off: f64| outcome(&cols, vec![vec![0.0, 0.0, 10.0, 0.0, 0.0], vec![1.0, -4.0, 5.0, 1.0 + off, 0.0]]);
-        assert!(supports_frame_error(&e(0.0), "strip", &at_rest).unwrap() < 1e-12);
-        assert!(supports_frame_error(&e(0.2), "strip", &at_rest).unwrap() > 0.02);
+        assert!(supports_frame_error(&e(0.0), "strip", &at_rest, 0.0).unwrap() < 1e-12);
+        assert!(supports_frame_error(&e(0.2), "strip", &at_rest, 0.0).unwrap() > 0.02);
     }
 
     /// A free unit mass coasting at 1 m/s while the supports speed up from 1 to 3 m/s:
@@ -86,10 +88,26 @@ mod tests {
         let cols = ["t", "p_contact_work", "p_kinetic", "p_internal", "p_hourglass", "p_impulse_z", "p_momentum_z"];
         let frame = |t: f64| [0.0, 0.0, 1.0 + 2.0 * (t - 1.0).clamp(0.0, 1.0)];
         let o = |u: f64| outcome(&cols, (0..=16).map(|k| vec![0.25 * k as f64, 0.0, 0.5, u, 0.0, 0.0, 1.0]).collect());
-        assert!(supports_frame_error(&o(0.0), "p", &frame).unwrap() < 1e-12);
-        assert!(supports_frame_error(&o(0.1), "p", &frame).unwrap() > 0.04);
-        assert!(supports_frame_error(&o(0.0), "p", &at_rest).unwrap().is_nan(), "no work, no balance");
+        assert!(supports_frame_error(&o(0.0), "p", &frame, 0.0).unwrap() < 1e-12);
+        assert!(supports_frame_error(&o(0.1), "p", &frame, 0.0).unwrap() > 0.04);
+        assert!(supports_frame_error(&o(0.0), "p", &at_rest, 0.0).unwrap().is_nan(), "no work, no balance");
         let late = |t: f64| [0.0, 0.0, 2.0 * (t - 1.0).clamp(0.0, 1.0)];
-        assert!(supports_frame_error(&o(0.0), "p", &late).is_err(), "no mass from a frame at rest");
+        assert!(supports_frame_error(&o(0.0), "p", &late, 0.0).is_err(), "no mass from a frame at rest");
+    }
+
+    /// A unit mass falling freely from rest, pushed down by a contact too, in the frame
+    /// at rest: gravity's work int g P dt and the contact's (2 J) make its kinetic energy;
+    /// the balance fails without gravity's share.
+    #[test]
+    fn gravity_works_on_the_motion_relative_to_the_frame() {
+        let (g, f) = (9.81, 1.0);
+        let cols = ["t", "p_contact_work", "p_kinetic", "p_internal", "p_hourglass", "p_impulse_z", "p_momentum_z"];
+        let row = |t: f64| {
+            let v = -(g + f) * t;
+            vec![t, 0.5 * f * (g + f) * t * t, 0.5 * v * v, 0.0, 0.0, -f * t, v]
+        };
+        let o = outcome(&cols, (0..=64).map(|k| row(k as f64 / 32.0)).collect());
+        assert!(supports_frame_error(&o, "p", &at_rest, g).unwrap() < 1e-12);
+        assert!(supports_frame_error(&o, "p", &at_rest, 0.0).unwrap() > 1.0);
     }
 }

@@ -39,7 +39,7 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
         k.metric(&format!("crossings{at}"), last(&col(&o, "plate_crossings")?), "-", "particles behind the shell");
         k.metric(
             &format!("energy_balance_error{at}"),
-            supports_frame_error(&o, "plate", &frame)?,
+            supports_frame_error(&o, "plate", &frame, case.gravity)?,
             "-",
             "contact work in the moving supports' frame",
         );

@@ -86,7 +86,7 @@ pub fn plate_slam(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let c = &mut ctx.checks;
     c.metric(
         "energy_balance_error",
-        supports_frame_error(o, "strip", &at_rest)?,
+        supports_frame_error(o, "strip", &at_rest, case.gravity)?,
         "-",
         "contact work = FE energy change",
     );
@@ -150,7 +150,7 @@ pub fn plate_slam_3d(ctx: &mut Ctx) -> anyhow::Result<Output> {
         );
         c.metric(
             &format!("energy_balance_error{at}"),
-            supports_frame_error(&o3, "strip", &at_rest)?,
+            supports_frame_error(&o3, "strip", &at_rest, case.gravity)?,
             "-",
             "contact work = FE energy change",
         );
@@ -175,7 +175,7 @@ pub fn drop(ctx: &mut Ctx) -> anyhow::Result<Output> {
     c.metric("simulated_time", last(&col(&o, "t")?), "s", "runs to the end");
     c.metric(
         "energy_balance_error",
-        supports_frame_error(&o, "strip", &at_rest)?,
+        supports_frame_error(&o, "strip", &at_rest, case.gravity)?,
         "-",
         "contact work = FE energy change",
     );
