@@ -101,9 +101,41 @@ pub fn convergence(y: [f64; 3]) -> (f64, f64) {
     (d2 / d1, (d1 / d2).log2())
 }
 
+/// The observed order p of `y` at spacings `h` (any ratios, coarse to fine), from
+/// (y1 - y2) / (y2 - y3) = (h1^p - h2^p) / (h2^p - h3^p) (Roache 1998, "Verification and
+/// Validation in Computational Science and Engineering", eq. 5.4.2 generalised to
+/// unequal ratios), solved by bisection on p in [0.05, 8]; NaN when the changes differ
+/// in sign (no monotone convergence) or no p in that range fits.
+pub fn observed_order(h: [f64; 3], y: [f64; 3]) -> f64 {
+    let r = (y[0] - y[1]) / (y[1] - y[2]);
+    if !(r > 0.0 && r.is_finite()) {
+        return f64::NAN;
+    }
+    let g = |p: f64| (h[0].powf(p) - h[1].powf(p)) / (h[1].powf(p) - h[2].powf(p)) - r;
+    let (mut lo, mut hi) = (0.05, 8.0);
+    if g(lo) * g(hi) > 0.0 {
+        return f64::NAN;
+    }
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if g(lo) * g(mid) <= 0.0 { hi = mid } else { lo = mid }
+    }
+    0.5 * (lo + hi)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// y = 1 + h^1.7 at spacings 0.025, 0.0167, 0.0125 gives back 1.7; alternating
+    /// changes give NaN.
+    #[test]
+    fn observed_order_at_unequal_ratios() {
+        let h = [0.025, 0.025 / 1.5, 0.0125];
+        let y = h.map(|h: f64| 1.0 + h.powf(1.7));
+        assert!((observed_order(h, y) - 1.7).abs() < 1e-9, "{}", observed_order(h, y));
+        assert!(observed_order(h, [1.0, 2.0, 1.5]).is_nan());
+    }
 
     #[test]
     fn windows_means_and_integrals_of_a_ramp() {

@@ -61,6 +61,7 @@ pub const CASES: &[(&str, Runner)] = &[
     ("ditching_2d_elastic", cases::ditching_elastic::run),
     ("ditching_3d_strip", cases::ditching_3d::run),
     ("ditching_3d_strip_elastic", cases::ditching_3d::elastic),
+    ("guided_ditching_1122", cases::guided::run),
     ("fe_clamped_plate", cases::fe::plate),
     ("fe_simply_supported_plate", cases::fe::plate),
     ("fe_plate_frequency", cases::fe::frequency),

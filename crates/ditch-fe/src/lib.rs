@@ -12,7 +12,7 @@
 //!   hourglass control; 8-node one-point hexahedra ([`hex`]) with elastic or
 //!   elastic-fluid material; 3D co-rotational resultant beams ([`beam3d`]) with
 //!   section forces (load cells); spring-dampers, 6-DOF point links and rigid bodies
-//!   ([`discrete`]); point masses, fixed and prescribed-velocity DOFs (constant or
+//!   ([`discrete`]); meshes welded where they meet ([`ModelBuilder::merge_nodes`]); point masses, fixed and prescribed-velocity DOFs (constant or
 //!   along a [`VelocityHistory`]), frozen nodes, pressure loads, gravity,
 //!   mass-proportional damping (dynamic relaxation), optional mass scaling (off by
 //!   default, the added mass reported), energies.

@@ -91,9 +91,16 @@ pub trait Output {
 
 /// A whole structure for a driver: stepping, contact faces and output, as one trait
 /// object (`Box<dyn Structure<V = DVec3>>`).
-pub trait Structure: Dynamics + ContactFaces + Output {}
+pub trait Structure: Dynamics + ContactFaces + Output {
+    /// The concrete structure, for what only it can do (a [`Model`]'s modal analysis).
+    fn as_any(&self) -> &dyn std::any::Any;
+}
 
-impl<T: Dynamics + ContactFaces + Output> Structure for T {}
+impl<T: Dynamics + ContactFaces + Output + 'static> Structure for T {
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
 
 impl Dynamics for Model {
     type V = DVec3;

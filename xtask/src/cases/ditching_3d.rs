@@ -109,7 +109,7 @@ pub fn elastic(ctx: &mut Ctx) -> anyhow::Result<Output> {
 }
 
 /// The pitch of a placed shell plate: its placement's angle [rad].
-fn pitch_of_shell(case: &Case) -> anyhow::Result<f64> {
+pub fn pitch_of_shell(case: &Case) -> anyhow::Result<f64> {
     let p = case.structures.first().and_then(|s| s.place.as_ref()).context("the plate needs a placement")?;
     Ok(p.angle_deg.to_radians().abs())
 }

@@ -10,6 +10,7 @@ pub mod fe;
 mod fe_harness;
 pub mod fe_speed;
 pub mod floating_box;
+pub mod guided;
 pub mod hydrostatic;
 pub mod lobovsky;
 pub mod plate_slam;

@@ -1,0 +1,400 @@
+//! The guided ditching model (issue 14): a panel on a trolley assembly (L-frame, load
+//! cells, deck, posts held by the guide) in a translating periodic 3D domain, half the
+//! model across its symmetry plane. Measured: the load cells against the water's normal
+//! force, the energy balance in the guide's frame, the normal force per unit width
+//! against the 2D strip's, yield, strains and pressures on the centreline.
+
+use std::path::Path;
+
+use anyhow::{Context, bail};
+use ditch_case::fe_parts::StructureGeometry;
+use ditch_case::structure::ModelSpec;
+use ditch_case::{Case, RunOutcome};
+use ditch_fe::Model;
+use ditch_fe::implicit::natural_frequencies;
+use ditch_io::plot::{Panel, Series, plot_sheet};
+use ditch_math::DVec3;
+
+use crate::Mode;
+use crate::analysis::{impulse, last, observed_order, peak_abs, peak_of_mean};
+use crate::cases::ditching::{normal_force, velocity};
+use crate::cases::ditching_3d::pitch_of_shell;
+use crate::cases::energy::supports_frame_error;
+use crate::limits::Checks;
+use crate::suite::{Ctx, Output, col, go};
+
+/// The centreline probes and gauges, rear to front.
+const GAUGES: [&str; 3] = ["rear", "centre", "front"];
+/// The 2D case of the same plate, pitch and speeds.
+const STRIP: &str = "ditching_2d_6deg";
+/// The structure's name in the case.
+const PART: &str = "trolley";
+
+/// The panel's span across the symmetry plane [m]: its `Plate` component's ly (half the
+/// whole panel's width).
+fn half_width(case: &Case) -> anyhow::Result<f64> {
+    let st = case.structures.first().context("the case needs a structure")?;
+    let ModelSpec::Assembly { components, .. } = &st.model else { anyhow::bail!("the structure is an Assembly") };
+    components
+        .iter()
+        .find_map(|c| match &c.model {
+            ModelSpec::Plate { ly, .. } => Some(*ly),
+            _ => None,
+        })
+        .context("the assembly needs a Plate panel")
+}
+
+/// The sum of the case's load cells' axial forces, compression positive [N]: what the
+/// cells carry of the water's load along the panel's normal.
+fn load_cells(case: &Case, o: &RunOutcome) -> anyhow::Result<Vec<f64>> {
+    let st = case.structures.first().context("the case needs a structure")?;
+    let ModelSpec::Assembly { load_cells, .. } = &st.model else { anyhow::bail!("the structure is an Assembly") };
+    let axial: Vec<Vec<f64>> = load_cells.iter().map(|c| col(o, &format!("{}_N", c.name))).collect::<Result<_, _>>()?;
+    Ok((0..o.rows.len()).map(|k| -axial.iter().map(|a| a[k]).sum::<f64>()).collect())
+}
+
+/// The structure of `case` as built: the whole model's mass [kg] and centre of gravity
+/// [m] (the half model mirrored across y = 0; scene coordinates at t = 0) and its
+/// lowest `count` natural frequencies above 1 Hz [Hz] with the guide shoes held (the
+/// half model's: the modes symmetric about the centreline; below 1 Hz lie the shells'
+/// drilling rotations, which have no stiffness).
+pub fn trolley(case: &Case, count: usize) -> anyhow::Result<(f64, DVec3, Vec<f64>)> {
+    let st = case.structures.first().context("the case needs a structure")?;
+    let part = <DVec3 as StructureGeometry>::fe_part(st, &case.dir, 0.5 * case.dx, case.gravity)?;
+    let m = part.structure.as_any().downcast_ref::<Model>().context("a 3D structure is a Model")?;
+    let mass: f64 = (0..m.n_nodes()).map(|i| m.mass(i)).sum();
+    let moment = (0..m.n_nodes()).fold(DVec3::ZERO, |a, i| a + m.position(i) * m.mass(i));
+    let cg = DVec3::new(moment.x / mass, 0.0, moment.z / mass);
+    let all = natural_frequencies(m, 6 * m.n_nodes())?;
+    Ok((2.0 * mass, cg, all.into_iter().filter(|f| *f > 1.0).take(count).collect()))
+}
+
+/// What a run of the guided model measures: time, the water's normal force [N] and the
+/// load cells' sum [N] on the half model.
+struct Loads {
+    t: Vec<f64>,
+    normal: Vec<f64>,
+    cells: Vec<f64>,
+}
+
+impl Loads {
+    fn of(case: &Case, o: &RunOutcome) -> anyhow::Result<Self> {
+        let theta = pitch_of_shell(case)?;
+        Ok(Self { t: col(o, "t")?, normal: normal_force(o, PART, theta)?, cells: load_cells(case, o)? })
+    }
+
+    /// The whole panel's peak normal force (a load cell's running mean over `window`)
+    /// and impulse.
+    fn peak_and_impulse(&self, window: f64) -> (f64, f64) {
+        (2.0 * peak_of_mean(&self.t, &self.normal, window), 2.0 * impulse(&self.t, &self.normal))
+    }
+}
+
+/// guided_ditching_1122: the case against its 2D strip, its load cells and energy; in
+/// --full the studies of resolution, width, speed and the panels' flexibility.
+pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
+    let case = ctx.case()?;
+    let (theta, (u, v)) = (pitch_of_shell(&case)?, velocity(&case)?);
+    let fraction = if ctx.mode == Mode::Quick { ctx.checks.param("quick_run_fraction")? } else { 1.0 };
+    let (t_end, window, w) = (fraction * case.t_end, ctx.checks.param("load_cell_window")?, half_width(&case)?);
+    let mut strip = ctx.case_named(STRIP)?;
+    strip.dx = case.dx;
+    let (o3, o2) = (go(&case, Some(t_end), vec![])?, go(&strip, Some(t_end), vec![])?);
+    let l3 = Loads::of(&case, &o3)?;
+    let (t2, f2) = (col(&o2, "t")?, normal_force(&o2, "plate", theta)?);
+    let per_width: Vec<f64> = l3.normal.iter().map(|f| f / w).collect();
+    let (mass, cg, freqs) = trolley(&case, 3)?;
+    let c = &mut ctx.checks;
+    c.metric("model_mass", mass, "kg", "whole model, the half mirrored");
+    c.metric("cg_x", cg.x, "m", "at t = 0, from the trailing edge");
+    c.metric("cg_z", cg.z, "m", "at t = 0, above the water");
+    for (k, f) in freqs.iter().enumerate() {
+        c.metric(&format!("frequency_{}", k + 1), *f, "Hz", "shoes held, symmetric modes");
+    }
+    let (p3, p2) = (peak_of_mean(&l3.t, &per_width, window), peak_of_mean(&t2, &f2, window));
+    c.metric("peak_force_ratio_3d_2d", p3 / p2, "-", "normal force per unit width, 1 ms mean, 2D strip same dx");
+    c.metric("impulse_ratio_3d_2d", impulse(&l3.t, &per_width) / impulse(&t2, &f2), "-", "normal force per unit width");
+    let (peak, imp) = l3.peak_and_impulse(window);
+    c.metric("peak_normal_force", peak, "N", "whole panel, 1 ms mean");
+    c.metric("normal_impulse", imp, "N s", "whole panel");
+    let (ic, ifn) = (impulse(&l3.t, &l3.cells), impulse(&l3.t, &l3.normal));
+    c.metric("load_cell_impulse_difference", (ic - ifn).abs() / ifn, "-", "axial forces against the water's");
+    let (pc, pf) = (peak_of_mean(&l3.t, &l3.cells, window), peak_of_mean(&l3.t, &l3.normal, window));
+    c.metric("load_cell_peak_difference", (pc - pf).abs() / pf, "-", "1 ms means");
+    structure_readings(c, &case, &o3, "", (u, v))?;
+    for g in GAUGES {
+        let p = peak_of_mean(&l3.t, &col(&o3, &format!("p_{g}_p"))?, window);
+        c.metric(&format!("p_{g}_peak"), p, "Pa", "1 ms mean");
+    }
+    // the faces follow the trailing edge's node: the guide's path plus the structure's give
+    let (shift, x_te) = (last(&col(&o3, "domain_shift")?), last(&col(&o3, "trailing_edge_ux")?));
+    c.metric("domain_shift_error", (shift - x_te).abs() / x_te, "-", "faces follow the trailing edge");
+    c.metric("wall_time_2d", o2.wall_s, "s", "the strip, 2 threads");
+    let sheet = ctx.root.join("target/validation").join(format!("{}.png", ctx.name));
+    plot_case(&sheet, ctx.name, &case, &o3)?;
+    if ctx.mode == Mode::Full {
+        studies(ctx, &case, &o3)?;
+    }
+    Ok(ctx.row_of(&case, &o3)?.into())
+}
+
+/// The structure's energy balance in the guide's frame, hourglass share, yield,
+/// crossings and rear gauge strains of a run, named with `tag`.
+fn structure_readings(
+    c: &mut Checks,
+    case: &Case,
+    o: &RunOutcome,
+    tag: &str,
+    (u, v): (f64, f64),
+) -> anyhow::Result<()> {
+    let frame = |_: f64| [u, 0.0, -v];
+    let e = supports_frame_error(o, PART, &frame, case.gravity)?;
+    c.metric(&format!("energy_balance_error{tag}"), e, "-", "contact, gravity, FE energies in the guide's frame");
+    let of = |name: &str| col(o, &format!("{PART}_{name}"));
+    c.metric(&format!("hourglass_ratio{tag}"), last(&of("hourglass")?) / last(&of("internal")?), "-", "of internal");
+    c.metric(&format!("plastic_strain_max{tag}"), peak_abs(&of("plastic_strain_max")?), "-", "the panel");
+    c.metric(&format!("crossings{tag}"), last(&of("crossings")?), "-", "particles behind the panel");
+    for a in ["x", "y"] {
+        let e = peak_abs(&col(o, &format!("rear_strain_{a}_outer"))?);
+        c.metric(&format!("rear_strain_{a}_peak{tag}"), e * 1e6, "ue", "dry face, rear centreline");
+    }
+    Ok(())
+}
+
+/// A run's deflection of the panel at probe `p` along its normal, relative to the guide
+/// [m] (positive up, into the panel).
+fn deflection(case: &Case, o: &RunOutcome, p: &str) -> anyhow::Result<Vec<f64>> {
+    let (theta, (u, v)) = (pitch_of_shell(case)?, velocity(case)?);
+    let (t, ux, uz) = (col(o, "t")?, col(o, &format!("{p}_ux"))?, col(o, &format!("{p}_uz"))?);
+    Ok((0..t.len()).map(|k| (uz[k] + v * t[k]) * theta.cos() - (ux[k] - u * t[k]) * theta.sin()).collect())
+}
+
+/// One chart's histories: title, ordinate label and the named lines.
+struct Chart {
+    title: &'static str,
+    unit: &'static str,
+    lines: Vec<(String, Vec<f64>)>,
+}
+
+/// The histories of one run as charts: the load cells against the water's force, the
+/// rear gauges' strains, the centreline pressures and the panel's deflection relative
+/// to the guide.
+fn panels_of(case: &Case, o: &RunOutcome) -> anyhow::Result<Vec<Chart>> {
+    let l = Loads::of(case, o)?;
+    let whole = |v: &[f64]| v.iter().map(|x| 2e-3 * x).collect::<Vec<f64>>();
+    let micro = |n: &str| col(o, n).map(|v| v.iter().map(|x| x * 1e6).collect::<Vec<f64>>());
+    let kpa = |n: &str| col(o, n).map(|v| v.iter().map(|x| x * 1e-3).collect::<Vec<f64>>());
+    let mm = |p: &str| deflection(case, o, p).map(|v| v.iter().map(|x| x * 1e3).collect::<Vec<f64>>());
+    Ok(vec![
+        Chart {
+            title: "load cells, whole panel",
+            unit: "F [kN]",
+            lines: vec![("cells".into(), whole(&l.cells)), ("water".into(), whole(&l.normal))],
+        },
+        Chart {
+            title: "rear centreline strain",
+            unit: "strain [ue]",
+            lines: vec![("x".into(), micro("rear_strain_x_outer")?), ("y".into(), micro("rear_strain_y_outer")?)],
+        },
+        Chart {
+            title: "centreline pressure",
+            unit: "p [kPa]",
+            lines: GAUGES
+                .iter()
+                .map(|g| Ok((g.to_string(), kpa(&format!("p_{g}_p"))?)))
+                .collect::<anyhow::Result<_>>()?,
+        },
+        Chart {
+            title: "deflection relative to the guide",
+            unit: "w [mm]",
+            lines: GAUGES.iter().map(|p| Ok((p.to_string(), mm(p)?))).collect::<anyhow::Result<_>>()?,
+        },
+    ])
+}
+
+/// The sheet of one run's histories (four panels).
+fn plot_case(path: &Path, name: &str, case: &Case, o: &RunOutcome) -> anyhow::Result<()> {
+    let t: Vec<f64> = col(o, "t")?.iter().map(|t| t * 1e3).collect();
+    let panels = panels_of(case, o)?;
+    let series: Vec<Vec<Series>> =
+        panels.iter().map(|c| c.lines.iter().map(|(l, y)| Series::new(l, &t, y)).collect()).collect();
+    let sheet: Vec<Panel> = panels
+        .iter()
+        .zip(&series)
+        .map(|(c, s)| Panel { title: c.title, x_label: "t [ms]", y_label: c.unit, series: s, reference: None })
+        .collect();
+    std::fs::create_dir_all(path.parent().unwrap_or(Path::new(".")))?;
+    plot_sheet(path, &format!("{name}: guided ditching"), &sheet, 2)?;
+    Ok(())
+}
+
+/// `case` at `dx`: its `Plate` panels and the `Beams` linked to them (the frame, whose
+/// nodes are the panel's edge nodes) divided into elements of about dx.
+fn refined(case: &Case, dx: f64) -> anyhow::Result<Case> {
+    let mut c = case.clone();
+    c.dx = dx;
+    let st = c.structures.first_mut().context("the case needs a structure")?;
+    let ModelSpec::Assembly { components, links, .. } = &mut st.model else { bail!("the structure is an Assembly") };
+    let plate = |n: &str| components.iter().any(|c| c.name == n && matches!(c.model, ModelSpec::Plate { .. }));
+    let linked: Vec<String> = links.iter().filter(|j| plate(&j.between.0)).map(|j| j.between.1.clone()).collect();
+    let n = |l: f64| (l / dx).round().max(1.0) as usize;
+    for comp in components.iter_mut() {
+        match &mut comp.model {
+            ModelSpec::Plate { nx, ny, lx, ly, .. } => (*nx, *ny) = (n(*lx), n(*ly)),
+            ModelSpec::Beams { lines, elements, .. } if linked.contains(&comp.name) => {
+                let (p, q) = lines.first().context("a Beams component has lines")?;
+                *elements = n(DVec3::from_slice(p).distance(DVec3::from_slice(q)));
+            }
+            _ => {}
+        }
+    }
+    Ok(c)
+}
+
+/// `case` with its SPH box `w` wide across the symmetry plane (its far mirror moved).
+fn widened(case: &Case, w: f64) -> Case {
+    let mut c = case.clone();
+    c.blocks[0].max[1] = w;
+    c.symmetry.iter_mut().filter(|p| p.axis == 1 && p.side < 0.0).for_each(|p| p.position = w);
+    c
+}
+
+/// `case` with every velocity (initial and the guide's) times `k` and the run shorter by
+/// `k` (V / U fixed: the same geometry at the end).
+fn at_speed(case: &Case, k: f64) -> anyhow::Result<Case> {
+    let mut c = case.clone();
+    c.t_end /= k;
+    let st = c.structures.first_mut().context("the case needs a structure")?;
+    let scale = |v: &mut Option<Vec<f64>>| v.iter_mut().flatten().for_each(|x| *x *= k);
+    scale(&mut st.velocity);
+    st.supports.iter_mut().for_each(|s| scale(&mut s.velocity));
+    Ok(c)
+}
+
+/// Millimetres of a spacing, for metric names.
+fn mm(dx: f64) -> String {
+    format!("{:.1}mm", dx * 1e3)
+}
+
+/// --full: 1122 over three resolutions (observed order), over widths, over speeds (U^2
+/// scaling), and the other three panels at the finer resolutions (flexibility order).
+fn studies(ctx: &mut Ctx, case: &Case, o: &RunOutcome) -> anyhow::Result<()> {
+    let window = ctx.checks.param("load_cell_window")?;
+    let (u, v) = velocity(case)?;
+    let finer = ctx.checks.params("full_dx")?.to_vec();
+    let mut levels = vec![(case.dx, Loads::of(case, o)?.peak_and_impulse(window), o.wall_s)];
+    let mut runs = Vec::new();
+    for &dx in &finer {
+        let c = refined(case, dx)?;
+        let r = go(&c, None, vec![])?;
+        levels.push((dx, Loads::of(&c, &r)?.peak_and_impulse(window), r.wall_s));
+        structure_readings(&mut ctx.checks, &c, &r, &format!("_dx{}", mm(dx)), (u, v))?;
+        runs.push((c, r));
+    }
+    let c = &mut ctx.checks;
+    for (dx, (peak, imp), wall) in &levels {
+        c.metric(&format!("peak_normal_force_dx{}", mm(*dx)), *peak, "N", "whole panel, 1 ms mean");
+        c.metric(&format!("normal_impulse_dx{}", mm(*dx)), *imp, "N s", "whole panel");
+        c.metric(&format!("wall_time_dx{}", mm(*dx)), *wall, "s", "2 threads");
+    }
+    if let [a, b, f] = levels[..] {
+        let h = [a.0, b.0, f.0];
+        c.metric("peak_observed_order", observed_order(h, [a.1.0, b.1.0, f.1.0]), "-", "three resolutions");
+        c.metric("impulse_observed_order", observed_order(h, [a.1.1, b.1.1, f.1.1]), "-", "three resolutions");
+    }
+    widths(ctx, case, window)?;
+    speeds(ctx, case, o, window, u)?;
+    flexibility(ctx, runs, window, (u, v))
+}
+
+/// The width study at the case's dx: peak and impulse at each width, and their change
+/// over the last widening.
+fn widths(ctx: &mut Ctx, case: &Case, window: f64) -> anyhow::Result<()> {
+    let mut by_w = Vec::new();
+    for &w in ctx.checks.params("widths")?.to_vec().iter() {
+        let c = widened(case, w);
+        let r = go(&c, None, vec![])?;
+        by_w.push((w, Loads::of(&c, &r)?.peak_and_impulse(window), r.particles));
+    }
+    let c = &mut ctx.checks;
+    for (w, (peak, imp), n) in &by_w {
+        c.metric(&format!("peak_normal_force_width{w}"), *peak, "N", "half width of the SPH box [m]");
+        c.metric(&format!("normal_impulse_width{w}"), *imp, "N s", "half width of the SPH box [m]");
+        c.metric(&format!("particles_width{w}"), *n as f64, "-", "");
+    }
+    if let [.., (_, a, _), (_, b, _)] = by_w[..] {
+        c.metric("width_peak_change", (b.0 / a.0 - 1.0).abs(), "-", "last widening");
+        c.metric("width_impulse_change", (b.1 / a.1 - 1.0).abs(), "-", "last widening");
+    }
+    Ok(())
+}
+
+/// Speed scaling at the case's dx: F / U^2 against U t at each speed, its peak and its
+/// integral (impulse / U) against those of the case's run `o`.
+fn speeds(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64, u: f64) -> anyhow::Result<()> {
+    let base = {
+        let (p, i) = Loads::of(case, o)?.peak_and_impulse(window);
+        (p / (u * u), i / u)
+    };
+    let (mut peak_err, mut imp_err) = (0.0f64, 0.0f64);
+    for &us in ctx.checks.params("speeds")?.to_vec().iter() {
+        let c = at_speed(case, us / u)?;
+        let (p, i) = Loads::of(&c, &go(&c, None, vec![])?)?.peak_and_impulse(window * u / us);
+        let (p, i) = (p / (us * us), i / us);
+        ctx.checks.metric(&format!("peak_over_u2_u{us}"), p, "N s^2/m^2", "whole panel");
+        (peak_err, imp_err) = (peak_err.max((p / base.0 - 1.0).abs()), imp_err.max((i / base.1 - 1.0).abs()));
+    }
+    ctx.checks.metric("speed_scaling_peak_error", peak_err, "-", "F / U^2 peak against the case's speed");
+    ctx.checks.metric("speed_scaling_impulse_error", imp_err, "-", "int F / U^2 d(U t) against the case's");
+    Ok(())
+}
+
+/// The four panels at each finer resolution: peak and impulse ordered by flexibility
+/// (3122 >= 2122 >= 1122), 3122's yield, and the four on one sheet.
+fn flexibility(ctx: &mut Ctx, runs: Vec<(Case, RunOutcome)>, window: f64, uv: (f64, f64)) -> anyhow::Result<()> {
+    for (c1122, o1122) in runs {
+        let tag = format!("_dx{}", mm(c1122.dx));
+        let mut loads = vec![("1122".to_string(), Loads::of(&c1122, &o1122)?.peak_and_impulse(window))];
+        let mut sheet = vec![("1122".to_string(), c1122.clone(), o1122)];
+        for name in ["1132", "2122", "3122"] {
+            let c = refined(&ctx.case_named(&format!("guided_ditching_{name}"))?, c1122.dx)?;
+            let r = go(&c, None, vec![])?;
+            structure_readings(&mut ctx.checks, &c, &r, &format!("_{name}{tag}"), uv)?;
+            loads.push((name.to_string(), Loads::of(&c, &r)?.peak_and_impulse(window)));
+            sheet.push((name.to_string(), c, r));
+        }
+        let of = |n: &str| loads.iter().find(|l| l.0 == n).map(|l| l.1).context("ran");
+        let (r, m, t) = (of("1122")?, of("2122")?, of("3122")?);
+        let c = &mut ctx.checks;
+        c.metric(
+            &format!("flexibility_peak_order{tag}"),
+            (m.0 / r.0).min(t.0 / m.0),
+            "-",
+            "min of 2122/1122, 3122/2122",
+        );
+        c.metric(&format!("flexibility_impulse_order{tag}"), (m.1 / r.1).min(t.1 / m.1), "-", "same, impulse");
+        let path = ctx.root.join("target/validation").join(format!("guided_ditching{tag}.png"));
+        plot_four(&path, &sheet)?;
+    }
+    Ok(())
+}
+
+/// The four cases' histories on one sheet, one panel per quantity.
+fn plot_four(path: &Path, runs: &[(String, Case, RunOutcome)]) -> anyhow::Result<()> {
+    let per_case: Vec<(Vec<f64>, Vec<Chart>)> = runs
+        .iter()
+        .map(|(_, c, o)| Ok((col(o, "t")?.iter().map(|t| t * 1e3).collect(), panels_of(c, o)?)))
+        .collect::<anyhow::Result<_>>()?;
+    // the first series of each panel (cells, x strain, rear pressure, rear deflection)
+    let series: Vec<Vec<Series>> = (0..4)
+        .map(|k| runs.iter().zip(&per_case).map(|((n, ..), (t, p))| Series::new(n, t, &p[k].lines[0].1)).collect())
+        .collect();
+    let titles = &per_case[0].1;
+    let sheet: Vec<Panel> = titles
+        .iter()
+        .zip(&series)
+        .map(|(c, s)| Panel { title: c.title, x_label: "t [ms]", y_label: c.unit, series: s, reference: None })
+        .collect();
+    plot_sheet(path, "Guided ditching: 1122, 1132, 2122, 3122", &sheet, 2)?;
+    Ok(())
+}
