@@ -99,13 +99,20 @@ fn free_folder(base: &Path) -> PathBuf {
 fn check(path: &Path) -> Result<(), String> {
     let case = Case::load(path).map_err(|e| e.to_string())?;
     let e = estimate(&case).map_err(|e| e.to_string())?;
-    println!("{}: valid {}D case", path.display(), case.dim);
-    println!("  particles      {}", e.particles);
-    println!("  dt (estimate)  {:.3e} s, set by {} (the water at up to {:.1} m/s)", e.dt, e.limit, e.speed);
-    println!("  steps          {:.0} to t_end = {} s", e.steps, case.t_end);
-    println!("  memory         {:.0} MB (estimate)", e.memory / 1e6);
-    println!("  run time       {:.0} s (estimate at {} MIPPS)", e.run_s, e.mipps);
-    Ok(())
+    let mut report = format!("{}: valid {}D case\n", path.display(), case.dim);
+    let lines = [
+        format!("particles      {}", e.particles),
+        format!("dt (estimate)  {:.3e} s, set by {} (the water at up to {:.1} m/s)", e.dt, e.limit, e.speed),
+        format!("steps          {:.0} to t_end = {} s", e.steps, case.t_end),
+        format!("memory         {:.0} MB (estimate)", e.memory / 1e6),
+        format!("run time       {:.0} s (estimate at {} MIPPS)", e.run_s, e.mipps),
+    ];
+    lines.iter().for_each(|l| report += &format!("  {l}\n"));
+    // a reader that stops early (`ditch check case | head -3`) is no error
+    match std::io::Write::write_all(&mut std::io::stdout(), report.as_bytes()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(e.to_string()),
+        _ => Ok(()),
+    }
 }
 
 fn fill(path: &Path, out: &Path) -> Result<(), String> {

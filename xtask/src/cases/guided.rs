@@ -27,8 +27,9 @@ use crate::suite::{Ctx, Output, col, go};
 const GAUGES: [&str; 3] = ["rear", "centre", "front"];
 /// The 2D case of the same plate, pitch and speeds.
 const STRIP: &str = "ditching_2d_6deg";
-/// The structure's name in the case.
+/// The structure's name in the case, and its guide component's.
 const PART: &str = "trolley";
+const GUIDE: &str = "guide";
 
 /// The panel's span across the symmetry plane [m]: its `Plate` component's ly (half the
 /// whole panel's width).
@@ -53,17 +54,37 @@ fn load_cells(case: &Case, o: &RunOutcome) -> anyhow::Result<Vec<f64>> {
     Ok((0..o.rows.len()).map(|k| -axial.iter().map(|a| a[k]).sum::<f64>()).collect())
 }
 
-/// The structure of `case` as built: the whole model's mass [kg] and centre of gravity
-/// [m] (the half model mirrored across y = 0; scene coordinates at t = 0) and its
-/// lowest `count` natural frequencies above 1 Hz [Hz] with the guide shoes held (the
-/// half model's: the modes symmetric about the centreline; below 1 Hz lie the shells'
-/// drilling rotations, which have no stiffness).
+/// The mass [kg] and first moment [kg m] (placed, at t = 0) of the assembly's `guide`
+/// component (uniform beams of a preset material: rho A L at the lines' middles), zero
+/// when there is none.
+fn guide_mass(case: &Case) -> anyhow::Result<(f64, DVec3)> {
+    let st = case.structures.first().context("the case needs a structure")?;
+    let ModelSpec::Assembly { components, .. } = &st.model else { bail!("the structure is an Assembly") };
+    let Some(ModelSpec::Beams { lines, section, .. }) = components.iter().find(|c| c.name == GUIDE).map(|c| &c.model)
+    else {
+        return Ok((0.0, DVec3::ZERO));
+    };
+    let rho_a = section.section().area * ditch_fe::Material::preset(section.material())?.density;
+    let place = |x: DVec3| st.place.as_ref().map_or(x, |p| p.apply(x));
+    Ok(lines.iter().fold((0.0, DVec3::ZERO), |(m, s), (p, q)| {
+        let (p, q) = (DVec3::from_slice(p), DVec3::from_slice(q));
+        let ml = rho_a * p.distance(q);
+        (m + ml, s + place(0.5 * (p + q)) * ml)
+    }))
+}
+
+/// The trolley of `case` as built: the whole model's mass [kg] and centre of gravity
+/// [m] without the guide (the half model mirrored across y = 0; scene coordinates at
+/// t = 0), and the lowest `count` natural frequencies above 1 Hz [Hz] of the trolley on
+/// its guide, the guide's ends held (the half model's: the modes symmetric about the
+/// centreline; below 1 Hz lie the shells' drilling rotations, which have no stiffness).
 pub fn trolley(case: &Case, count: usize) -> anyhow::Result<(f64, DVec3, Vec<f64>)> {
     let st = case.structures.first().context("the case needs a structure")?;
     let part = <DVec3 as StructureGeometry>::fe_part(st, &case.dir, 0.5 * case.dx, case.gravity)?;
     let m = part.structure.as_any().downcast_ref::<Model>().context("a 3D structure is a Model")?;
-    let mass: f64 = (0..m.n_nodes()).map(|i| m.mass(i)).sum();
-    let moment = (0..m.n_nodes()).fold(DVec3::ZERO, |a, i| a + m.position(i) * m.mass(i));
+    let (guide, guide_moment) = guide_mass(case)?;
+    let mass = (0..m.n_nodes()).map(|i| m.mass(i)).sum::<f64>() - guide;
+    let moment = (0..m.n_nodes()).fold(DVec3::ZERO, |a, i| a + m.position(i) * m.mass(i)) - guide_moment;
     let cg = DVec3::new(moment.x / mass, 0.0, moment.z / mass);
     let all = natural_frequencies(m, 6 * m.n_nodes())?;
     Ok((2.0 * mass, cg, all.into_iter().filter(|f| *f > 1.0).take(count).collect()))
@@ -105,11 +126,11 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let per_width: Vec<f64> = l3.normal.iter().map(|f| f / w).collect();
     let (mass, cg, freqs) = trolley(&case, 3)?;
     let c = &mut ctx.checks;
-    c.metric("model_mass", mass, "kg", "whole model, the half mirrored");
+    c.metric("trolley_mass", mass, "kg", "whole model without the guide, the half mirrored");
     c.metric("cg_x", cg.x, "m", "at t = 0, from the trailing edge");
     c.metric("cg_z", cg.z, "m", "at t = 0, above the water");
     for (k, f) in freqs.iter().enumerate() {
-        c.metric(&format!("frequency_{}", k + 1), *f, "Hz", "shoes held, symmetric modes");
+        c.metric(&format!("frequency_{}", k + 1), *f, "Hz", "on the guide, symmetric modes");
     }
     let (p3, p2) = (peak_of_mean(&l3.t, &per_width, window), peak_of_mean(&t2, &f2, window));
     c.metric("peak_force_ratio_3d_2d", p3 / p2, "-", "normal force per unit width, 1 ms mean, 2D strip same dx");
@@ -125,6 +146,10 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
     for g in GAUGES {
         let p = peak_of_mean(&l3.t, &col(&o3, &format!("p_{g}_p"))?, window);
         c.metric(&format!("p_{g}_peak"), p, "Pa", "1 ms mean");
+    }
+    for shoe in ["shoe_rear", "shoe_front"] {
+        let give = peak_abs(&deflection(&case, &o3, shoe)?);
+        c.metric(&format!("{shoe}_give_peak"), give * 1e3, "mm", "the guide's give at the shoe, normal to the panel");
     }
     // the faces follow the trailing edge's node: the guide's path plus the structure's give
     let (shift, x_te) = (last(&col(&o3, "domain_shift")?), last(&col(&o3, "trailing_edge_ux")?));
@@ -161,8 +186,8 @@ fn structure_readings(
     Ok(())
 }
 
-/// A run's deflection of the panel at probe `p` along its normal, relative to the guide
-/// [m] (positive up, into the panel).
+/// A run's displacement at probe `p` along the panel's normal relative to the guide's
+/// path [m] (positive up, into the panel).
 fn deflection(case: &Case, o: &RunOutcome, p: &str) -> anyhow::Result<Vec<f64>> {
     let (theta, (u, v)) = (pitch_of_shell(case)?, velocity(case)?);
     let (t, ux, uz) = (col(o, "t")?, col(o, &format!("{p}_ux"))?, col(o, &format!("{p}_uz"))?);
@@ -207,7 +232,11 @@ fn panels_of(case: &Case, o: &RunOutcome) -> anyhow::Result<Vec<Chart>> {
         Chart {
             title: "deflection relative to the guide",
             unit: "w [mm]",
-            lines: GAUGES.iter().map(|p| Ok((p.to_string(), mm(p)?))).collect::<anyhow::Result<_>>()?,
+            lines: GAUGES
+                .iter()
+                .chain(&["shoe_front"])
+                .map(|p| Ok((p.to_string(), mm(p)?)))
+                .collect::<anyhow::Result<_>>()?,
         },
     ])
 }
