@@ -58,7 +58,7 @@ fn histories(o: &RunOutcome, theta: f64) -> anyhow::Result<Histories> {
 
 /// The same scene in a fixed domain long enough for the whole run: no periodic axis, no
 /// damping zone, the water extended ahead by the distance the plate travels.
-fn fixed_domain(case: &Case, u: f64) -> anyhow::Result<Case> {
+pub fn fixed_domain(case: &Case, u: f64) -> anyhow::Result<Case> {
     let mut c = case.clone();
     let d = c.domain.take().context("a ditching case has a domain")?;
     let lo = d.periodic[0].lo;

@@ -7,8 +7,9 @@
 use std::path::Path;
 
 use anyhow::{Context, bail};
+use ditch_case::assembly::{Component, LoadCell};
 use ditch_case::fe_parts::StructureGeometry;
-use ditch_case::structure::ModelSpec;
+use ditch_case::structure::{ModelSpec, StructureSpec};
 use ditch_case::{Case, RunOutcome};
 use ditch_fe::Model;
 use ditch_fe::implicit::natural_frequencies;
@@ -17,7 +18,7 @@ use ditch_math::DVec3;
 
 use crate::Mode;
 use crate::analysis::{impulse, last, observed_order, peak_abs, peak_of_mean};
-use crate::cases::ditching::{normal_force, velocity};
+use crate::cases::ditching::{fixed_domain, normal_force, velocity};
 use crate::cases::ditching_3d::pitch_of_shell;
 use crate::cases::energy::supports_frame_error;
 use crate::limits::Checks;
@@ -31,12 +32,20 @@ const STRIP: &str = "ditching_2d_6deg";
 const PART: &str = "trolley";
 const GUIDE: &str = "guide";
 
+/// The case's structure, its assembly's components and its load cells.
+fn assembly(case: &Case) -> anyhow::Result<(&StructureSpec, &[Component], &[LoadCell])> {
+    let st = case.structures.first().context("the case needs a structure")?;
+    match &st.model {
+        ModelSpec::Assembly { components, load_cells, .. } => Ok((st, components, load_cells)),
+        _ => bail!("the structure is an Assembly"),
+    }
+}
+
 /// The panel's span across the symmetry plane [m]: its `Plate` component's ly (half the
 /// whole panel's width).
 fn half_width(case: &Case) -> anyhow::Result<f64> {
-    let st = case.structures.first().context("the case needs a structure")?;
-    let ModelSpec::Assembly { components, .. } = &st.model else { anyhow::bail!("the structure is an Assembly") };
-    components
+    assembly(case)?
+        .1
         .iter()
         .find_map(|c| match &c.model {
             ModelSpec::Plate { ly, .. } => Some(*ly),
@@ -48,8 +57,7 @@ fn half_width(case: &Case) -> anyhow::Result<f64> {
 /// The sum of the case's load cells' axial forces, compression positive [N]: what the
 /// cells carry of the water's load along the panel's normal.
 fn load_cells(case: &Case, o: &RunOutcome) -> anyhow::Result<Vec<f64>> {
-    let st = case.structures.first().context("the case needs a structure")?;
-    let ModelSpec::Assembly { load_cells, .. } = &st.model else { anyhow::bail!("the structure is an Assembly") };
+    let load_cells = assembly(case)?.2;
     let axial: Vec<Vec<f64>> = load_cells.iter().map(|c| col(o, &format!("{}_N", c.name))).collect::<Result<_, _>>()?;
     Ok((0..o.rows.len()).map(|k| -axial.iter().map(|a| a[k]).sum::<f64>()).collect())
 }
@@ -58,8 +66,7 @@ fn load_cells(case: &Case, o: &RunOutcome) -> anyhow::Result<Vec<f64>> {
 /// component (uniform beams of a preset material: rho A L at the lines' middles), zero
 /// when there is none.
 fn guide_mass(case: &Case) -> anyhow::Result<(f64, DVec3)> {
-    let st = case.structures.first().context("the case needs a structure")?;
-    let ModelSpec::Assembly { components, .. } = &st.model else { bail!("the structure is an Assembly") };
+    let (st, components, _) = assembly(case)?;
     let Some(ModelSpec::Beams { lines, section, .. }) = components.iter().find(|c| c.name == GUIDE).map(|c| &c.model)
     else {
         return Ok((0.0, DVec3::ZERO));
@@ -73,21 +80,31 @@ fn guide_mass(case: &Case) -> anyhow::Result<(f64, DVec3)> {
     }))
 }
 
+/// `f` of the structure of `case` as built.
+fn built<T>(case: &Case, f: impl FnOnce(&Model) -> anyhow::Result<T>) -> anyhow::Result<T> {
+    let st = assembly(case)?.0;
+    let part = <DVec3 as StructureGeometry>::fe_part(st, &case.dir, 0.5 * case.dx, case.gravity)?;
+    f(part.structure.as_any().downcast_ref::<Model>().context("a 3D structure is a Model")?)
+}
+
 /// The trolley of `case` as built: the whole model's mass [kg] and centre of gravity
 /// [m] without the guide (the half model mirrored across y = 0; scene coordinates at
-/// t = 0), and the lowest `count` natural frequencies above 1 Hz [Hz] of the trolley on
-/// its guide, the guide's ends held (the half model's: the modes symmetric about the
-/// centreline; below 1 Hz lie the shells' drilling rotations, which have no stiffness).
-pub fn trolley(case: &Case, count: usize) -> anyhow::Result<(f64, DVec3, Vec<f64>)> {
-    let st = case.structures.first().context("the case needs a structure")?;
-    let part = <DVec3 as StructureGeometry>::fe_part(st, &case.dir, 0.5 * case.dx, case.gravity)?;
-    let m = part.structure.as_any().downcast_ref::<Model>().context("a 3D structure is a Model")?;
+/// t = 0).
+fn trolley(case: &Case) -> anyhow::Result<(f64, DVec3)> {
     let (guide, guide_moment) = guide_mass(case)?;
-    let mass = (0..m.n_nodes()).map(|i| m.mass(i)).sum::<f64>() - guide;
-    let moment = (0..m.n_nodes()).fold(DVec3::ZERO, |a, i| a + m.position(i) * m.mass(i)) - guide_moment;
-    let cg = DVec3::new(moment.x / mass, 0.0, moment.z / mass);
-    let all = natural_frequencies(m, 6 * m.n_nodes())?;
-    Ok((2.0 * mass, cg, all.into_iter().filter(|f| *f > 1.0).take(count).collect()))
+    built(case, |m| {
+        let mass = (0..m.n_nodes()).map(|i| m.mass(i)).sum::<f64>() - guide;
+        let moment = (0..m.n_nodes()).fold(DVec3::ZERO, |a, i| a + m.position(i) * m.mass(i)) - guide_moment;
+        Ok((2.0 * mass, DVec3::new(moment.x / mass, 0.0, moment.z / mass)))
+    })
+}
+
+/// The lowest `count` natural frequencies above 1 Hz [Hz] of the trolley on its guide,
+/// the guide's ends held (the half model's: the modes symmetric about the centreline;
+/// below 1 Hz lie the shells' drilling rotations, which have no stiffness). A dense
+/// eigenproblem: for the coarse meshes.
+fn frequencies(case: &Case, count: usize) -> anyhow::Result<Vec<f64>> {
+    built(case, |m| Ok(natural_frequencies(m, 6 * m.n_nodes())?.into_iter().filter(|f| *f > 1.0).take(count).collect()))
 }
 
 /// What a run of the guided model measures: time, the water's normal force [N] and the
@@ -115,45 +132,18 @@ impl Loads {
 /// --full the studies of resolution, width, speed and the panels' flexibility.
 pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let case = ctx.case()?;
-    let (theta, (u, v)) = (pitch_of_shell(&case)?, velocity(&case)?);
     let fraction = if ctx.mode == Mode::Quick { ctx.checks.param("quick_run_fraction")? } else { 1.0 };
-    let (t_end, window, w) = (fraction * case.t_end, ctx.checks.param("load_cell_window")?, half_width(&case)?);
+    let window = ctx.checks.param("load_cell_window")?;
     let mut strip = ctx.case_named(STRIP)?;
     strip.dx = case.dx;
-    let (o3, o2) = (go(&case, Some(t_end), vec![])?, go(&strip, Some(t_end), vec![])?);
-    let l3 = Loads::of(&case, &o3)?;
-    let (t2, f2) = (col(&o2, "t")?, normal_force(&o2, "plate", theta)?);
-    let per_width: Vec<f64> = l3.normal.iter().map(|f| f / w).collect();
-    let (mass, cg, freqs) = trolley(&case, 3)?;
+    let t_end = Some(fraction * case.t_end);
+    let (o3, o2) = (go(&case, t_end, vec![])?, go(&strip, t_end, vec![])?);
     let c = &mut ctx.checks;
-    c.metric("trolley_mass", mass, "kg", "whole model without the guide, the half mirrored");
-    c.metric("cg_x", cg.x, "m", "at t = 0, from the trailing edge");
-    c.metric("cg_z", cg.z, "m", "at t = 0, above the water");
-    for (k, f) in freqs.iter().enumerate() {
-        c.metric(&format!("frequency_{}", k + 1), *f, "Hz", "on the guide, symmetric modes");
-    }
-    let (p3, p2) = (peak_of_mean(&l3.t, &per_width, window), peak_of_mean(&t2, &f2, window));
-    c.metric("peak_force_ratio_3d_2d", p3 / p2, "-", "normal force per unit width, 1 ms mean, 2D strip same dx");
-    c.metric("impulse_ratio_3d_2d", impulse(&l3.t, &per_width) / impulse(&t2, &f2), "-", "normal force per unit width");
-    let (peak, imp) = l3.peak_and_impulse(window);
-    c.metric("peak_normal_force", peak, "N", "whole panel, 1 ms mean");
-    c.metric("normal_impulse", imp, "N s", "whole panel");
-    let (ic, ifn) = (impulse(&l3.t, &l3.cells), impulse(&l3.t, &l3.normal));
-    c.metric("load_cell_impulse_difference", (ic - ifn).abs() / ifn, "-", "axial forces against the water's");
-    let (pc, pf) = (peak_of_mean(&l3.t, &l3.cells, window), peak_of_mean(&l3.t, &l3.normal, window));
-    c.metric("load_cell_peak_difference", (pc - pf).abs() / pf, "-", "1 ms means");
-    structure_readings(c, &case, &o3, "", (u, v))?;
-    for g in GAUGES {
-        let p = peak_of_mean(&l3.t, &col(&o3, &format!("p_{g}_p"))?, window);
-        c.metric(&format!("p_{g}_peak"), p, "Pa", "1 ms mean");
-    }
-    for shoe in ["shoe_rear", "shoe_front"] {
-        let give = peak_abs(&deflection(&case, &o3, shoe)?);
-        c.metric(&format!("{shoe}_give_peak"), give * 1e3, "mm", "the guide's give at the shoe, normal to the panel");
-    }
-    // the faces follow the trailing edge's node: the guide's path plus the structure's give
-    let (shift, x_te) = (last(&col(&o3, "domain_shift")?), last(&col(&o3, "trailing_edge_ux")?));
-    c.metric("domain_shift_error", (shift - x_te).abs() / x_te, "-", "faces follow the trailing edge");
+    trolley_figures(c, &case)?;
+    against_strip(c, &case, (&o3, &o2), window)?;
+    loads(c, &case, &o3, window)?;
+    structure_readings(c, &case, &o3, "", velocity(&case)?)?;
+    readings(c, &case, &o3, window)?;
     c.metric("wall_time_2d", o2.wall_s, "s", "the strip, 2 threads");
     let sheet = ctx.root.join("target/validation").join(format!("{}.png", ctx.name));
     plot_case(&sheet, ctx.name, &case, &o3)?;
@@ -161,6 +151,59 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
         studies(ctx, &case, &o3)?;
     }
     Ok(ctx.row_of(&case, &o3)?.into())
+}
+
+/// The trolley's mass, centre of gravity and lowest frequencies.
+fn trolley_figures(c: &mut Checks, case: &Case) -> anyhow::Result<()> {
+    let ((mass, cg), freqs) = (trolley(case)?, frequencies(case, 3)?);
+    c.metric("trolley_mass", mass, "kg", "whole model without the guide, the half mirrored");
+    c.metric("cg_x", cg.x, "m", "at t = 0, from the trailing edge");
+    c.metric("cg_z", cg.z, "m", "at t = 0, above the water");
+    for (k, f) in freqs.iter().enumerate() {
+        c.metric(&format!("frequency_{}", k + 1), *f, "Hz", "on the guide, symmetric modes");
+    }
+    Ok(())
+}
+
+/// The normal force per unit width of the 3D run `o3` against the 2D strip's `o2`.
+fn against_strip(c: &mut Checks, case: &Case, (o3, o2): (&RunOutcome, &RunOutcome), window: f64) -> anyhow::Result<()> {
+    let (l3, w) = (Loads::of(case, o3)?, half_width(case)?);
+    let (t2, f2) = (col(o2, "t")?, normal_force(o2, "plate", pitch_of_shell(case)?)?);
+    let per_width: Vec<f64> = l3.normal.iter().map(|f| f / w).collect();
+    let (p3, p2) = (peak_of_mean(&l3.t, &per_width, window), peak_of_mean(&t2, &f2, window));
+    c.metric("peak_force_ratio_3d_2d", p3 / p2, "-", "normal force per unit width, 1 ms mean, 2D strip same dx");
+    c.metric("impulse_ratio_3d_2d", impulse(&l3.t, &per_width) / impulse(&t2, &f2), "-", "normal force per unit width");
+    Ok(())
+}
+
+/// The water's normal force on the whole panel, and the load cells against it.
+fn loads(c: &mut Checks, case: &Case, o: &RunOutcome, window: f64) -> anyhow::Result<()> {
+    let l = Loads::of(case, o)?;
+    let (peak, imp) = l.peak_and_impulse(window);
+    c.metric("peak_normal_force", peak, "N", "whole panel, 1 ms mean");
+    c.metric("normal_impulse", imp, "N s", "whole panel");
+    let (ic, ifn) = (impulse(&l.t, &l.cells), impulse(&l.t, &l.normal));
+    c.metric("load_cell_impulse_difference", (ic - ifn).abs() / ifn, "-", "axial forces against the water's");
+    let (pc, pf) = (peak_of_mean(&l.t, &l.cells, window), peak_of_mean(&l.t, &l.normal, window));
+    c.metric("load_cell_peak_difference", (pc - pf).abs() / pf, "-", "1 ms means");
+    Ok(())
+}
+
+/// The centreline pressures, the guide's give and the domain's shift.
+fn readings(c: &mut Checks, case: &Case, o: &RunOutcome, window: f64) -> anyhow::Result<()> {
+    let t = col(o, "t")?;
+    for g in GAUGES {
+        let p = peak_of_mean(&t, &col(o, &format!("p_{g}_p"))?, window);
+        c.metric(&format!("p_{g}_peak"), p, "Pa", "1 ms mean");
+    }
+    for shoe in ["shoe_rear", "shoe_front"] {
+        let give = peak_abs(&deflection(case, o, shoe)?);
+        c.metric(&format!("{shoe}_give_peak"), give * 1e3, "mm", "the guide's give at the shoe, normal to the panel");
+    }
+    // the faces follow the trailing edge's node: the guide's path plus the structure's give
+    let (shift, x_te) = (last(&col(o, "domain_shift")?), last(&col(o, "trailing_edge_ux")?));
+    c.metric("domain_shift_error", (shift - x_te).abs() / x_te, "-", "faces follow the trailing edge");
+    Ok(())
 }
 
 /// The structure's energy balance in the guide's frame, hourglass share, yield,
@@ -332,6 +375,7 @@ fn studies(ctx: &mut Ctx, case: &Case, o: &RunOutcome) -> anyhow::Result<()> {
         c.metric("impulse_observed_order", observed_order(h, [a.1.1, b.1.1, f.1.1]), "-", "three resolutions");
     }
     widths(ctx, case, window)?;
+    fixed(ctx, case, o, window, u)?;
     speeds(ctx, case, o, window, u)?;
     flexibility(ctx, runs, window, (u, v))
 }
@@ -355,6 +399,22 @@ fn widths(ctx: &mut Ctx, case: &Case, window: f64) -> anyhow::Result<()> {
         c.metric("width_peak_change", (b.0 / a.0 - 1.0).abs(), "-", "last widening");
         c.metric("width_impulse_change", (b.1 / a.1 - 1.0).abs(), "-", "last widening");
     }
+    Ok(())
+}
+
+/// The translating domain against a fixed one long enough for the whole run (no periodic
+/// faces, no damping zone, the water extended ahead by U t_end): peak and impulse
+/// differences and the particles the translating domain saves.
+fn fixed(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64, u: f64) -> anyhow::Result<()> {
+    let long = fixed_domain(case, u)?;
+    let r = go(&long, None, vec![])?;
+    let ((p, i), (pf, i_f)) =
+        (Loads::of(case, o)?.peak_and_impulse(window), Loads::of(&long, &r)?.peak_and_impulse(window));
+    let c = &mut ctx.checks;
+    c.metric("fixed_domain_peak_difference", (p / pf - 1.0).abs(), "-", "translating against a fixed domain");
+    c.metric("fixed_domain_impulse_difference", (i / i_f - 1.0).abs(), "-", "translating against a fixed domain");
+    c.metric("fixed_domain_particle_ratio", r.particles as f64 / o.particles as f64, "-", "fixed over translating");
+    c.metric("fixed_domain_wall_time", r.wall_s, "s", "2 threads");
     Ok(())
 }
 
@@ -426,4 +486,43 @@ fn plot_four(path: &Path, runs: &[(String, Case, RunOutcome)]) -> anyhow::Result
         .collect();
     plot_sheet(path, "Guided ditching: 1122, 1132, 2122, 3122", &sheet, 2)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn case(name: &str) -> Case {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        Case::load(&root.join("cases").join(format!("guided_ditching_{name}.ron"))).unwrap()
+    }
+
+    /// The studies' variants build: a refined panel keeps its frame's nodes on its edge
+    /// nodes (the links find their partners), a faster run scales every velocity and
+    /// shortens, and the trolley of every panel weighs the same.
+    #[test]
+    fn the_studies_variants_build() {
+        let base = case("1122");
+        let fine = refined(&base, 0.0125).unwrap();
+        assert!(built(&fine, |m| Ok(m.n_nodes())).is_ok());
+        let ModelSpec::Assembly { components, .. } = &fine.structures[0].model else { panic!() };
+        assert!(matches!(components[0].model, ModelSpec::Plate { nx: 80, ny: 20, .. }));
+        let fast = at_speed(&base, 46.0 / 40.0).unwrap();
+        assert_eq!(velocity(&fast).unwrap().0, 46.0);
+        assert!((fast.t_end - base.t_end * 40.0 / 46.0).abs() < 1e-15);
+        let guide_v: Vec<f64> =
+            fast.structures[0].supports.iter().filter_map(|s| s.velocity.as_ref()).map(|v| v[0]).collect();
+        assert_eq!(guide_v, [46.0, 46.0]);
+        assert_eq!(widened(&base, 1.0).blocks[0].max[1], 1.0);
+        let mass = |c: &Case| trolley(c).unwrap().0;
+        for name in ["1132", "2122", "3122"] {
+            let other = case(name);
+            let panel = |c: &Case| {
+                let ModelSpec::Assembly { components, .. } = &c.structures[0].model else { panic!() };
+                let ModelSpec::Plate { section, .. } = &components[0].model else { panic!() };
+                section.thickness * 1.0 * 0.25 * 2780.0 * 2.0
+            };
+            assert!((mass(&other) - panel(&other) - (mass(&base) - panel(&base))).abs() < 1e-6, "{name}");
+        }
+    }
 }
