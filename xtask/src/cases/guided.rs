@@ -374,21 +374,24 @@ fn studies(ctx: &mut Ctx, case: &Case, o: &RunOutcome) -> anyhow::Result<()> {
         c.metric("peak_observed_order", observed_order(h, [a.1.0, b.1.0, f.1.0]), "-", "three resolutions");
         c.metric("impulse_observed_order", observed_order(h, [a.1.1, b.1.1, f.1.1]), "-", "three resolutions");
     }
-    widths(ctx, case, window)?;
+    widths(ctx, case, o, window)?;
     fixed(ctx, case, o, window, u)?;
     speeds(ctx, case, o, window, u)?;
     flexibility(ctx, runs, window, (u, v))
 }
 
-/// The width study at the case's dx: peak and impulse at each width, and their change
-/// over the last widening.
-fn widths(ctx: &mut Ctx, case: &Case, window: f64) -> anyhow::Result<()> {
+/// The width study at the case's dx: peak and impulse at the narrower widths of
+/// `widths` and at the case's own (run `o`), and their change over the last widening
+/// (to the case's).
+fn widths(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64) -> anyhow::Result<()> {
+    let own = case.blocks[0].max[1];
     let mut by_w = Vec::new();
     for &w in ctx.checks.params("widths")?.to_vec().iter() {
         let c = widened(case, w);
         let r = go(&c, None, vec![])?;
         by_w.push((w, Loads::of(&c, &r)?.peak_and_impulse(window), r.particles));
     }
+    by_w.push((own, Loads::of(case, o)?.peak_and_impulse(window), o.particles));
     let c = &mut ctx.checks;
     for (w, (peak, imp), n) in &by_w {
         c.metric(&format!("peak_normal_force_width{w}"), *peak, "N", "half width of the SPH box [m]");
@@ -396,8 +399,8 @@ fn widths(ctx: &mut Ctx, case: &Case, window: f64) -> anyhow::Result<()> {
         c.metric(&format!("particles_width{w}"), *n as f64, "-", "");
     }
     if let [.., (_, a, _), (_, b, _)] = by_w[..] {
-        c.metric("width_peak_change", (b.0 / a.0 - 1.0).abs(), "-", "last widening");
-        c.metric("width_impulse_change", (b.1 / a.1 - 1.0).abs(), "-", "last widening");
+        c.metric("width_peak_change", (b.0 / a.0 - 1.0).abs(), "-", "last widening, to the case's width");
+        c.metric("width_impulse_change", (b.1 / a.1 - 1.0).abs(), "-", "last widening, to the case's width");
     }
     Ok(())
 }
