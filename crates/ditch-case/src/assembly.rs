@@ -182,7 +182,7 @@ pub(crate) fn add_assembly(
 }
 
 /// Beams along `lines`, `elements` each, ends that meet sharing a node; returns their ids.
-fn add_beams(
+pub(crate) fn add_beams(
     b: &mut ModelBuilder,
     lines: &[(Vec<f64>, Vec<f64>)],
     elements: usize,

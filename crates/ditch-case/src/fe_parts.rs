@@ -12,7 +12,7 @@ use ditch_fe::{
 use ditch_fe::{RigidBodySpec, VelocityHistory};
 use ditch_math::{DVec2, DVec3, Vector};
 
-use crate::assembly::{Assembly, Component, add_assembly};
+use crate::assembly::{Assembly, add_assembly, add_beams};
 use crate::case::Shape;
 use crate::error::BuildError;
 use crate::geometry::{ALL_SIDES, box_faces, outline, subdivided};
@@ -302,10 +302,8 @@ fn mesh_3d(
             return Ok(Some((rigid_3d(name, shape, *mass, face, b)?, *guided)));
         }
         ModelSpec::Strip { .. } => return Err(BuildError::part(name, "Strip models are 2D")),
-        ModelSpec::Beams { .. } => {
-            let one = [Component { name: name.into(), model: model.clone(), place: None, rigid: None }];
-            let parts = Assembly { components: &one, welds: &[], links: &[], cells: &[] };
-            add_assembly(name, parts, dir, b, |_, _, _, _| Ok(()))?;
+        ModelSpec::Beams { lines, elements, section, orientation } => {
+            add_beams(b, lines, *elements, &section.section(), DVec3::from_slice(orientation));
         }
         ModelSpec::Assembly { .. } => return Err(BuildError::part(name, "an assembly's components are no assemblies")),
     }
