@@ -6,7 +6,7 @@ use std::path::Path;
 
 use ditch_driver::Interface;
 
-use crate::case::{Block, Body, Case, DomainSpec, Follow, GaugeSpec, Shape, Tank, tank_walls};
+use crate::case::{Block, Body, Case, DomainSpec, Fill, Follow, GaugeSpec, Shape, Tank, tank_walls};
 use crate::error::CaseError;
 use ditch_math::DVec3;
 
@@ -101,6 +101,26 @@ impl<'a> Checker<'a> {
         for f in &c.fills {
             if let Some(v) = &f.velocity {
                 self.vec_in("fills", "velocity", v)?;
+            }
+            self.periodic_fill(f)?;
+        }
+        Ok(())
+    }
+
+    /// A fill periodic along an axis spans exactly the domain's period there.
+    fn periodic_fill(&self, f: &Fill) -> Checked {
+        let ditch_filler::DomainSpec::Box { min, max } = &f.spec.domain else { return Ok(()) };
+        let axes = self.case.domain.as_ref().map_or(&[][..], |d| &d.periodic[..]);
+        for &a in &f.spec.periodic {
+            let (lo, hi) = (min.get(a).copied().unwrap_or(f64::NAN), max.get(a).copied().unwrap_or(f64::NAN));
+            let tol = 1e-9 * (hi - lo).abs();
+            if !axes.iter().any(|p| p.axis == a && (p.lo - lo).abs() <= tol && (p.hi - hi).abs() <= tol) {
+                return Err(self.err_in(
+                    "fills",
+                    "periodic",
+                    format!("axis {a} {lo}..{hi}"),
+                    "a fill periodic along an axis must span the domain's periodic axis, lo to hi",
+                ));
             }
         }
         Ok(())

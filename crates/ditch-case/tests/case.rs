@@ -154,3 +154,40 @@ fn assembly_names_are_checked() {
     let e = Case::parse(Path::new("stand.ron"), &bad).unwrap_err().to_string();
     assert!(e.contains("component") && e.contains("Beams"), "{e}");
 }
+
+/// A graded layer of water over a symmetry-plane floor, periodic in x, sizes varying in z.
+fn graded_layer(periodic_fill: &str) -> String {
+    format!(
+        r#"(
+        dim: 2, dx: 0.01, t_end: 0.1,
+        water: (rho0: 1000.0, c0: 20.0, gamma: 7.0, p0: 0.0, p_min: -1e4),
+        fluid: (alpha: 0.02, correction: DeltaSph(delta: 0.1)),
+        fills: [(spec: (
+            domain: Box(min: [0.0, 0.0], max: [0.4, 0.1]),
+            size: Ramp(from: 0.015, to: 0.03, origin: [0.0, 0.1], direction: [0.0, -1.0], length: 0.1),
+            {periodic_fill}
+        ), surface: Some(0.1))],
+        symmetry: [(axis: 1, position: 0.0, side: 1.0)],
+        domain: Some((periodic: [(axis: 0, lo: 0.0, hi: 0.4)])),
+        output: (frame_interval: 1.0, history_interval: 0.01),
+    )"#
+    )
+}
+
+#[test]
+fn a_graded_periodic_fill_lies_still() {
+    let speed = |text: &str| {
+        let case = Case::parse(Path::new("case.ron"), text).unwrap();
+        let o = run_case(&case, RunOptions::default()).unwrap();
+        assert!(o.error.is_none(), "{:?}", o.error);
+        let (k, m) = (o.column("kinetic").unwrap(), o.column("mass").unwrap()[0]);
+        let peak = k.iter().copied().fold(0.0, f64::max);
+        (2.0 * peak / m).sqrt()
+    };
+    // Against the layer's wave speed sqrt(g H) ~ 1 m/s.
+    let (seamless, seamed) = (speed(&graded_layer("periodic: [0],")), speed(&graded_layer("")));
+    println!("RMS speed: periodic fill {seamless:.2e} m/s, walled fill {seamed:.2e} m/s");
+    assert!(seamless < 0.01, "{seamless}");
+    let e = Case::parse(Path::new("case.ron"), &graded_layer("periodic: [1],")).unwrap_err().to_string();
+    assert!(e.contains("periodic") && e.contains("axis 1 0..0.1") && e.contains("must span"), "{e}");
+}

@@ -152,10 +152,13 @@ impl<'a, V: FillDim> Cloud<'a, V> {
         self.search.list()
     }
 
-    /// Accept the positions of the last pass.
+    /// Accept the positions of the last pass, wrapped along the periodic axes (a wrapped
+    /// particle has moved a period: the next refresh rebuilds the list).
     pub(crate) fn commit(&mut self) {
-        let n = self.n;
-        self.pos[..n].copy_from_slice(&self.next[..n]);
+        let (n, domain) = (self.n, self.domain);
+        self.pos[..n].par_iter_mut().zip(self.next[..n].par_iter()).with_min_len(CHUNK).for_each(|(x, &y)| {
+            *x = domain.wrap(y);
+        });
     }
 
     /// Run `f(i) -> (new position, partial)` over the particles in parallel,

@@ -1,5 +1,7 @@
 //! The region to fill: a box or a closed surface of flat faces, its inside
-//! test and volume, and the wall limiter of the particle displacements.
+//! test and volume, the wall limiter of the particle displacements, and the
+//! periodic axes of a box (whose two faces are no walls: what leaves by one
+//! comes in by the other).
 
 use ditch_math::{Aabb, Face};
 use serde::{Deserialize, Serialize};
@@ -123,12 +125,15 @@ pub(crate) struct Domain<V: FillDim> {
     planes: Vec<(V, V)>,
     volume: f64,
     bbox: Aabb<V>,
+    /// Per axis, whether it is periodic (a box's faces across it are no walls).
+    periodic: [bool; 3],
 }
 
 impl<V: FillDim> Domain<V> {
-    /// The region of `spec`; `reach` is the largest distance from a wall that
-    /// ghost generation will query, `near` the largest the limiter will.
-    pub(crate) fn new(spec: &DomainSpec, reach: f64, near: f64) -> Result<Self, FillError> {
+    /// The region of `spec`, periodic along the axes `periodic` (a box only); `reach` is
+    /// the largest distance from a wall that ghost generation will query, `near` the
+    /// largest the limiter will.
+    pub(crate) fn new(spec: &DomainSpec, periodic: &[usize], reach: f64, near: f64) -> Result<Self, FillError> {
         let (shape, faces) = match spec {
             DomainSpec::Box { min, max } => {
                 let (lo, hi) = (vector::<V>("domain.min", min)?, vector::<V>("domain.max", max)?);
@@ -155,9 +160,32 @@ impl<V: FillDim> Domain<V> {
         if volume.is_nan() || volume <= 0.0 {
             return Err(FillError::invalid("domain", volume, "encloses no volume"));
         }
+        let periodic = periodic_axes(spec, periodic, V::DIM)?;
+        // The faces across a periodic axis close the volume above but are no walls.
+        let faces: Vec<V::Face> =
+            faces.into_iter().filter(|f| (0..V::DIM).all(|a| !periodic[a] || f.normal()[a].abs() < 0.5)).collect();
         let planes = faces.iter().map(|f| (f.vertex(0), f.normal())).collect();
         let near = FaceGrid::new(faces.clone(), near.min(reach));
-        Ok(Self { shape, walls: FaceGrid::new(faces, reach), near, planes, volume, bbox })
+        Ok(Self { shape, walls: FaceGrid::new(faces, reach), near, planes, volume, bbox, periodic })
+    }
+
+    /// The period along `axis`, if it is periodic.
+    #[inline]
+    pub(crate) fn period(&self, axis: usize) -> Option<f64> {
+        self.periodic[axis].then(|| self.bbox.max[axis] - self.bbox.min[axis])
+    }
+
+    /// `x` brought into the box along the periodic axes.
+    #[inline]
+    pub(crate) fn wrap(&self, x: V) -> V {
+        let mut y = x;
+        for a in 0..V::DIM {
+            if let Some(l) = self.period(a) {
+                let lo = self.bbox.min[a];
+                y[a] = lo + (y[a] - lo).rem_euclid(l);
+            }
+        }
+        y
     }
 
     /// Enclosed volume (area in 2D).
@@ -181,11 +209,14 @@ impl<V: FillDim> Domain<V> {
         self.planes[k]
     }
 
-    /// True when `x` is strictly inside: analytic for a box, the generalised
+    /// True when `x` is strictly inside (on the low face of a periodic axis too): analytic for a box, the generalised
     /// winding number (|w| > 1/2) for a surface, which costs one term per face.
     pub(crate) fn inside(&self, x: V) -> bool {
         match &self.shape {
-            Shape::Box(b) => (0..V::DIM).all(|a| x[a] > b.min[a] && x[a] < b.max[a]),
+            // Half open along a periodic axis: a wrapped particle may sit on the low face.
+            Shape::Box(b) => {
+                (0..V::DIM).all(|a| (x[a] > b.min[a] || self.periodic[a] && x[a] == b.min[a]) && x[a] < b.max[a])
+            }
             Shape::Surface => {
                 if !self.bbox.contains(x) {
                     return false;
@@ -238,6 +269,28 @@ impl<V: FillDim> Domain<V> {
     }
 }
 
+/// The periodic axes as flags, checked: in range, each once, of a box only.
+fn periodic_axes(spec: &DomainSpec, axes: &[usize], dim: usize) -> Result<[bool; 3], FillError> {
+    let mut on = [false; 3];
+    for (k, &a) in axes.iter().enumerate() {
+        let field = format!("periodic[{k}]");
+        if a >= dim {
+            return Err(FillError::invalid(field, a, format!("an axis of {dim}D is 0..{}", dim - 1)));
+        }
+        if on[a] {
+            return Err(FillError::invalid(field, a, "the axis is given twice"));
+        }
+        if matches!(spec, DomainSpec::Surface(_)) {
+            return Err(FillError::invalid(field, a, "only a Box domain can be periodic"));
+        }
+        on[a] = true;
+    }
+    if (0..dim).all(|a| on[a]) {
+        return Err(FillError::invalid("periodic", format!("{axes:?}"), "at least one axis must have walls"));
+    }
+    Ok(on)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -257,7 +310,7 @@ mod tests {
 
     #[test]
     fn polygon_volume_and_inside() {
-        let d = Domain::<DVec2>::new(&DomainSpec::Surface(polygon(64, 1.0)), 0.1, 0.1).unwrap();
+        let d = Domain::<DVec2>::new(&DomainSpec::Surface(polygon(64, 1.0)), &[], 0.1, 0.1).unwrap();
         let exact = 0.5 * 64.0 * (std::f64::consts::TAU / 64.0).sin();
         assert!((d.volume() - exact).abs() < 1e-12);
         assert!(d.inside(DVec2::new(0.5, 0.5)));
@@ -268,7 +321,7 @@ mod tests {
     fn open_polygon_is_refused_naming_the_node() {
         let mut s = polygon(8, 1.0);
         s.faces.pop();
-        let e = Domain::<DVec2>::new(&DomainSpec::Surface(s), 0.1, 0.1).unwrap_err();
+        let e = Domain::<DVec2>::new(&DomainSpec::Surface(s), &[], 0.1, 0.1).unwrap_err();
         assert!(matches!(e, FillError::OpenSurface { .. }), "{e}");
         assert!(e.to_string().contains("node 0"), "{e}");
     }
@@ -276,7 +329,7 @@ mod tests {
     #[test]
     fn limiter_keeps_the_gap_in_a_corner() {
         let spec = DomainSpec::Box { min: vec![0.0, 0.0], max: vec![1.0, 1.0] };
-        let d = Domain::<DVec2>::new(&spec, 0.2, 0.2).unwrap();
+        let d = Domain::<DVec2>::new(&spec, &[], 0.2, 0.2).unwrap();
         let y = d.limit(DVec2::new(0.1, 0.1), DVec2::new(-0.05, 0.02), 0.05);
         assert!((y - DVec2::new(0.05, 0.05)).length() < 1e-12, "{y:?}");
         // Far from walls nothing changes.
@@ -287,10 +340,10 @@ mod tests {
     #[test]
     fn bad_box_names_the_field() {
         let spec = DomainSpec::Box { min: vec![0.0, 0.0], max: vec![1.0, -1.0] };
-        let e = Domain::<DVec2>::new(&spec, 0.2, 0.2).unwrap_err().to_string();
+        let e = Domain::<DVec2>::new(&spec, &[], 0.2, 0.2).unwrap_err().to_string();
         assert!(e.starts_with("domain.max[1] = -1"), "{e}");
         let spec = DomainSpec::Box { min: vec![0.0, 0.0, 0.0], max: vec![1.0, 1.0] };
-        let e = Domain::<DVec2>::new(&spec, 0.2, 0.2).unwrap_err().to_string();
+        let e = Domain::<DVec2>::new(&spec, &[], 0.2, 0.2).unwrap_err().to_string();
         assert!(e.contains("domain.min has 3 components, expected 2"), "{e}");
     }
 }

@@ -12,6 +12,11 @@
 //! faces of a mesh and a finely faceted curve give one image, not several).
 //! A ghost stores its source and its planes, so between neighbour rebuilds it
 //! follows its source exactly.
+//!
+//! Across a periodic axis of a box the images are translations by the period
+//! instead: of the particle and of each of its mirror images, for the particles
+//! within reach of either face of that axis (the walls of a box are
+//! perpendicular to the periodic axes, so translations and reflections commute).
 
 use ditch_math::Face;
 use rayon::prelude::*;
@@ -26,23 +31,30 @@ pub(crate) const MAX_IMAGES: usize = 32;
 /// Particles per rayon task in the ghost passes.
 const MIN_LEN: usize = 1024;
 
-/// One ghost: its source particle and the planes (wall faces) it is reflected across, in order.
+/// One ghost: its source particle, the planes (wall faces) it is reflected across, in
+/// order, and the periods it is then translated by along each axis.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct GhostMap {
     /// Index of the source particle.
     pub(crate) source: u32,
     planes: [u32; 3],
     n: u8,
+    shift: [i8; 3],
 }
 
 impl GhostMap {
-    /// The image of `x` under this ghost's reflections.
+    /// The image of `x` under this ghost's reflections and translations.
     #[inline]
     pub(crate) fn apply<V: FillDim>(&self, domain: &Domain<V>, x: V) -> V {
         let mut g = x;
         for &p in &self.planes[..self.n as usize] {
             let (a, n) = domain.plane(p as usize);
             g -= n * (2.0 * (g - a).dot(n));
+        }
+        for a in 0..V::DIM {
+            if self.shift[a] != 0 {
+                g[a] += f64::from(self.shift[a]) * domain.period(a).unwrap_or(0.0);
+            }
         }
         g
     }
@@ -153,7 +165,7 @@ fn images<V: FillDim>(domain: &Domain<V>, i: usize, x: V, r: f64, tol: f64, out:
         if (foot - c).norm() > 1e-9 * r {
             return;
         }
-        let map = GhostMap { source: i as u32, planes: [k as u32, 0, 0], n: 1 };
+        let map = GhostMap { source: i as u32, planes: [k as u32, 0, 0], n: 1, shift: [0; 3] };
         add(x - nrm * (2.0 * s), map, &mut pts, out, &mut m);
     });
     // Further reflections of those images across the other walls within reach (edges, corners).
@@ -175,6 +187,27 @@ fn images<V: FillDim>(domain: &Domain<V>, i: usize, x: V, r: f64, tol: f64, out:
         }
         lo = hi;
     }
+    // Translations by one period along each periodic axis within `r` of one of its faces:
+    // of the particle, its mirror images and the images made along earlier axes.
+    let b = domain.bbox();
+    for a in 0..V::DIM {
+        let Some(l) = domain.period(a) else { continue };
+        let s: i8 = if x[a] - b.min[a] < r {
+            1
+        } else if b.max[a] - x[a] < r {
+            -1
+        } else {
+            continue;
+        };
+        let m0 = m;
+        for q in 0..=m0 {
+            let (mut g, mut map) =
+                if q == m0 { (x, GhostMap { source: i as u32, ..GhostMap::default() }) } else { (pts[q], out[q]) };
+            map.shift[a] = s;
+            g[a] += f64::from(s) * l;
+            add(g, map, &mut pts, out, &mut m);
+        }
+    }
     m
 }
 
@@ -187,7 +220,7 @@ mod tests {
     #[test]
     fn corner_particles_get_all_corner_images() {
         let spec = DomainSpec::Box { min: vec![0.0, 0.0], max: vec![1.0, 1.0] };
-        let d = Domain::<DVec2>::new(&spec, 0.5, 0.5).unwrap();
+        let d = Domain::<DVec2>::new(&spec, &[], 0.5, 0.5).unwrap();
         let mut g = Ghosts::default();
         let pos = vec![DVec2::new(0.1, 0.2), DVec2::new(0.5, 0.5), DVec2::new(0.5, 0.9)];
         g.regenerate(&d, &pos, &[0.1; 3], 1.0, |h| 2.5 * h);
@@ -202,7 +235,7 @@ mod tests {
         assert!((p[6] - DVec2::new(0.5, 1.1)).length() < 1e-12);
 
         let spec = DomainSpec::Box { min: vec![0.0; 3], max: vec![1.0; 3] };
-        let d = Domain::<DVec3>::new(&spec, 0.5, 0.5).unwrap();
+        let d = Domain::<DVec3>::new(&spec, &[], 0.5, 0.5).unwrap();
         let pos = vec![DVec3::new(0.1, 0.15, 0.2)];
         g.regenerate(&d, &pos, &[0.15], 1.0, |h| 2.0 * h);
         assert_eq!(g.maps().len(), 7, "two triangles per box side give one image per side");

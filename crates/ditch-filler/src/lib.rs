@@ -27,6 +27,12 @@
 //! off the wall. [`Quality`] reports the colour error, the volume error and the
 //! smallest particle distance.
 //!
+//! Periodic axes (`periodic`, a box only): the box's faces across them are no
+//! walls; the particles near one face see translated images of those near the
+//! other and a particle that leaves by one face comes in by the other, so a
+//! graded fill of a channel or of a translating window (sizes varying across
+//! the periodic axis only) has no seam.
+//!
 //! Everything is generic over [`FillDim`] (glam `DVec2` in the x-z plane,
 //! `DVec3`), runs in parallel with rayon over a Verlet list with a skin, and is
 //! deterministic: the same spec gives bit-identical particles whatever the
@@ -50,7 +56,7 @@
 //!
 //! Not for: the time loop's regularisation of a running flow (that is
 //! `ditch-sph`'s CGS with its Taylor correction of the fields), free surfaces
-//! inside the region, periodic domains.
+//! inside the region.
 //!
 //! ```
 //! use ditch_filler::{fill, DomainSpec, FillSpec, SizeSpec};
@@ -125,6 +131,12 @@ pub struct FillSpec {
     /// Wall treatment.
     #[serde(default)]
     pub walls: WallSpec,
+    /// Periodic axes of a `Box` domain (default none): the box's faces across them are no
+    /// walls, particles near one face see the images of those near the other, and a
+    /// particle that leaves by one face comes in by the other, as in a periodic SPH domain
+    /// (e.g. `[0]` for a channel or a translating window periodic in x).
+    #[serde(default)]
+    pub periodic: Vec<usize>,
     /// Verlet skin over h: the list holds pairs within (2 + skin) h_ij (default 0.3).
     #[serde(default = "default_skin")]
     pub skin: f64,
@@ -154,6 +166,7 @@ impl FillSpec {
             ewvt: EwvtSpec::default(),
             cgs: CgsSpec::default(),
             walls: WallSpec::default(),
+            periodic: Vec::new(),
             skin: default_skin(),
             max_particles: default_max_particles(),
         }
@@ -444,7 +457,7 @@ fn domain_of<V: FillDim>(spec: &FillSpec, h_max: f64, hf: f64, skin: f64) -> Res
     let reach = 1.5 * (1.2 * Wendland::SUPPORT + skin) * h_max;
     // The limiter looks no farther than gap + one step (in spacings, with the same room).
     let near = 1.5 * (spec.walls.gap + spec.ewvt.max_step.max(spec.cgs.max_step)) * h_max / hf;
-    Domain::<V>::new(&spec.domain, reach, near)
+    Domain::<V>::new(&spec.domain, &spec.periodic, reach, near)
 }
 
 /// The number of particles [`fill`] makes for `spec` (the integral of dx^-DIM over the

@@ -184,7 +184,8 @@ mod tests {
 
     #[test]
     fn uniform_box_gives_the_cubic_lattice() {
-        let d = Domain::<DVec2>::new(&DomainSpec::Box { min: vec![0.0, 0.0], max: vec![1.0, 0.5] }, 0.1, 0.1).unwrap();
+        let d =
+            Domain::<DVec2>::new(&DomainSpec::Box { min: vec![0.0, 0.0], max: vec![1.0, 0.5] }, &[], 0.1, 0.1).unwrap();
         let s = Size::<DVec2>::new(&SizeSpec::Constant(0.13), 1.3).unwrap();
         let p = positions(&d, &s, 1.3, None, 1000).unwrap();
         assert_eq!(p.len(), 50);
@@ -193,7 +194,7 @@ mod tests {
 
     #[test]
     fn ramp_count_matches_the_integral() {
-        let d = Domain::<DVec3>::new(&DomainSpec::Box { min: vec![0.0; 3], max: vec![1.0; 3] }, 0.1, 0.1).unwrap();
+        let d = Domain::<DVec3>::new(&DomainSpec::Box { min: vec![0.0; 3], max: vec![1.0; 3] }, &[], 0.1, 0.1).unwrap();
         let spec =
             SizeSpec::Ramp { from: 0.05, to: 0.2, origin: vec![0.0; 3], direction: vec![1.0, 0.0, 0.0], length: 1.0 };
         let s = Size::<DVec3>::new(&spec, 1.0).unwrap();

@@ -151,6 +151,68 @@ fn expanding_start_fills_the_box() {
     assert!(f.quality.expand_iterations > 10 && f.quality.expand_iterations < 2000, "{}", f.quality.expand_iterations);
 }
 
+/// Colour C_i = sum_j V_j W(r_ij, h_ij) by brute force over the minimum images along x
+/// (period `l`), independent of the filler's ghosts; only the particles more than one
+/// support from the walls in z are compared.
+fn periodic_colours(f: &Filled<DVec2>, l: f64, hf: f64, z: (f64, f64)) -> Vec<(f64, f64)> {
+    use ditch_kernels::{Kernel, Wendland};
+    let n = f.pos.len();
+    (0..n)
+        .filter(|&i| f.pos[i].y - z.0 > 2.0 * f.h[i] && z.1 - f.pos[i].y > 2.0 * f.h[i])
+        .map(|i| {
+            let c: f64 = (0..n)
+                .map(|j| {
+                    let mut r = f.pos[i] - f.pos[j];
+                    r.x -= l * (r.x / l).round();
+                    (f.h[j] / hf).powi(2) * Wendland::w::<DVec2>(r.length(), 0.5 * (f.h[i] + f.h[j]))
+                })
+                .sum();
+            (f.pos[i].x, c)
+        })
+        .collect()
+}
+
+#[test]
+fn a_periodic_fill_has_no_seam() {
+    // Graded across the periodic axis only, as the water of a translating window.
+    let (l, depth) = (0.6, 0.3);
+    let size =
+        SizeSpec::Ramp { from: 0.006, to: 0.012, origin: vec![0.0, depth], direction: vec![0.0, -1.0], length: depth };
+    let mut spec = FillSpec::new(unit_box(2, &[l, depth]), size);
+    spec.periodic = vec![0];
+    let (f, s) = timed::<DVec2>(&spec);
+    check("box 2D periodic in x, ramp 2:1 in z", &f, s);
+    assert!(f.pos.iter().all(|p| p.x >= 0.0 && p.x < l));
+    // No particle crowds the other side's across the seam (minimum image).
+    let n = f.pos.len();
+    let mut closest = f64::INFINITY;
+    for i in 0..n {
+        for j in 0..i {
+            let mut r = f.pos[i] - f.pos[j];
+            r.x -= l * (r.x / l).round();
+            let dx = 0.5 * (f.h[i] + f.h[j]) / spec.h_factor;
+            closest = closest.min(r.length() / dx);
+        }
+    }
+    assert!(closest > 0.5, "closest pair {closest} dx");
+    // The colour within one support of the seam is as good as in the middle.
+    let c = periodic_colours(&f, l, spec.h_factor, (0.0, depth));
+    let rms = |near: bool| {
+        let e: Vec<f64> =
+            c.iter().filter(|(x, _)| (x.min(l - x) < 0.04) == near).map(|(_, c)| (c - 1.0).powi(2)).collect();
+        ((e.iter().sum::<f64>() / e.len() as f64).sqrt(), e.len())
+    };
+    let ((seam, ns), (middle, nm)) = (rms(true), rms(false));
+    println!("colour RMS at the seam {seam:.5} ({ns}), elsewhere {middle:.5} ({nm})");
+    assert!(ns > 50 && seam < 0.01 && seam < 1.5 * middle.max(0.002), "seam {seam}, middle {middle}");
+    // Without the periodic axis the same box has walls at x = 0 and l, and no particle
+    // comes within the wall gap of them.
+    spec.periodic.clear();
+    let walled = fill::<DVec2>(&spec).unwrap();
+    let near = |g: &Filled<DVec2>| g.pos.iter().zip(&g.h).filter(|(p, h)| p.x.min(l - p.x) < 0.3 * *h / 1.5).count();
+    assert!(near(&f) > 5 && near(&walled) == 0, "{} {}", near(&f), near(&walled));
+}
+
 #[test]
 fn identical_on_one_and_two_threads() {
     let spec = FillSpec::new(unit_box(2, &[0.5, 0.3]), ramp(0.008, 0.024, 2, 0.5));
@@ -160,12 +222,13 @@ fn identical_on_one_and_two_threads() {
     };
     let (a, b) = (run(1), run(2));
     assert_eq!(a, b, "bit-identical fills");
-    let spec = FillSpec::new(unit_box(3, &[0.3, 0.2, 0.2]), ramp(0.02, 0.05, 3, 0.3));
+    let mut spec = FillSpec::new(unit_box(3, &[0.3, 0.2, 0.2]), ramp(0.02, 0.05, 3, 0.3));
+    spec.periodic = vec![1];
     let run = |t: usize| {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(t).build().unwrap();
         pool.install(|| fill::<DVec3>(&spec).unwrap())
     };
-    assert_eq!(run(1), run(2), "bit-identical fills in 3D");
+    assert_eq!(run(1), run(2), "bit-identical fills in 3D (periodic in y)");
 }
 
 #[test]
@@ -187,6 +250,16 @@ fn errors_name_the_field_and_value() {
     let spec = FillSpec::new(unit_box(3, &[1.0, 1.0, 1.0]), SizeSpec::Constant(0.1));
     let e = fill::<DVec2>(&spec).unwrap_err().to_string();
     assert_eq!(e, "domain.min has 3 components, expected 2 (the fill is 2D)");
+    let mut spec = FillSpec::new(unit_box(2, &[1.0, 1.0]), SizeSpec::Constant(0.1));
+    spec.periodic = vec![2];
+    assert_eq!(fill::<DVec2>(&spec).unwrap_err().to_string(), "periodic[0] = 2: an axis of 2D is 0..1");
+    spec.periodic = vec![0, 0];
+    assert_eq!(fill::<DVec2>(&spec).unwrap_err().to_string(), "periodic[1] = 0: the axis is given twice");
+    spec.periodic = vec![0, 1];
+    assert!(fill::<DVec2>(&spec).unwrap_err().to_string().contains("at least one axis must have walls"));
+    let mut spec = FillSpec::new(DomainSpec::Surface(circle(12, 1.0)), SizeSpec::Constant(0.1));
+    spec.periodic = vec![0];
+    assert_eq!(fill::<DVec2>(&spec).unwrap_err().to_string(), "periodic[0] = 0: only a Box domain can be periodic");
 }
 
 /// Neighbours of particle `i` within `r` by brute force (for the invariants below).
