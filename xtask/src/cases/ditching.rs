@@ -10,6 +10,7 @@ use anyhow::{Context, bail};
 use ditch_case::case::Shape;
 use ditch_case::structure::ModelSpec;
 use ditch_case::{Case, RunOutcome};
+use ditch_filler::{DomainSpec, SizeSpec};
 
 use crate::Mode;
 use crate::analysis::{convergence, impulse, interp, mean_over, rms_rel, smooth};
@@ -58,13 +59,33 @@ fn histories(o: &RunOutcome, theta: f64) -> anyhow::Result<Histories> {
 
 /// The same scene in a fixed domain long enough for the whole run: no periodic axis, no
 /// damping zone, the water extended ahead by the distance the plate travels.
+/// A graded fill loses its periodic axis, and the surface its sizes grow from is stretched
+/// with the water.
 pub fn fixed_domain(case: &Case, u: f64) -> anyhow::Result<Case> {
     let mut c = case.clone();
     let d = c.domain.take().context("a ditching case has a domain")?;
-    let lo = d.periodic[0].lo;
-    c.blocks[0].min[0] = lo;
-    c.blocks[0].max[0] = d.periodic[0].hi + u * c.t_end;
+    let (lo, hi) = (d.periodic[0].lo, d.periodic[0].hi + u * c.t_end);
+    let (min, max) = water_box(&mut c)?;
+    let old = max[0];
+    (min[0], max[0]) = (lo, hi);
+    for f in &mut c.fills {
+        f.spec.periodic.clear();
+        if let SizeSpec::Distance { surface, .. } = &mut f.spec.size {
+            surface.nodes.iter_mut().filter(|n| n[0] >= old).for_each(|n| n[0] += hi - old);
+        }
+    }
     Ok(c)
+}
+
+/// The corners of the case's water: its first block's, or its first fill's (a Box).
+pub fn water_box(case: &mut Case) -> anyhow::Result<(&mut Vec<f64>, &mut Vec<f64>)> {
+    if let Some(b) = case.blocks.first_mut() {
+        return Ok((&mut b.min, &mut b.max));
+    }
+    match case.fills.first_mut().map(|f| &mut f.spec.domain) {
+        Some(DomainSpec::Box { min, max }) => Ok((min, max)),
+        _ => bail!("the water is a block or a Box fill"),
+    }
 }
 
 /// Water entering at the front face as the plate's flow receives it: particles in the

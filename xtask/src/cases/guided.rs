@@ -8,17 +8,19 @@ use std::path::Path;
 
 use anyhow::{Context, bail};
 use ditch_case::assembly::{Component, LoadCell};
+use ditch_case::case::{Block, Fill};
 use ditch_case::fe_parts::StructureGeometry;
 use ditch_case::structure::{ModelSpec, StructureSpec};
 use ditch_case::{Case, RunOutcome};
 use ditch_fe::Model;
 use ditch_fe::implicit::natural_frequencies;
+use ditch_filler::{DomainSpec, FillSpec, SizeSpec};
 use ditch_io::plot::{Panel, Series, plot_sheet};
 use ditch_math::DVec3;
 
 use crate::Mode;
 use crate::analysis::{impulse, last, observed_order, peak_abs, peak_of_mean};
-use crate::cases::ditching::{fixed_domain, normal_force, velocity};
+use crate::cases::ditching::{fixed_domain, normal_force, velocity, water_box};
 use crate::cases::ditching_3d::pitch_of_shell;
 use crate::cases::energy::supports_frame_error;
 use crate::limits::Checks;
@@ -305,6 +307,7 @@ fn plot_case(path: &Path, name: &str, case: &Case, o: &RunOutcome) -> anyhow::Re
 fn refined(case: &Case, dx: f64) -> anyhow::Result<Case> {
     let mut c = case.clone();
     c.dx = dx;
+    c.fills.iter_mut().for_each(|f| scale_sizes(&mut f.spec.size, dx / case.dx));
     let st = c.structures.first_mut().context("the case needs a structure")?;
     let ModelSpec::Assembly { components, links, .. } = &mut st.model else { bail!("the structure is an Assembly") };
     let plate = |n: &str| components.iter().any(|c| c.name == n && matches!(c.model, ModelSpec::Plate { .. }));
@@ -323,12 +326,32 @@ fn refined(case: &Case, dx: f64) -> anyhow::Result<Case> {
     Ok(c)
 }
 
+/// A size field with every length of h times `k` (the grading's shape kept).
+fn scale_sizes(size: &mut SizeSpec, k: f64) {
+    match size {
+        SizeSpec::Constant(h) => *h *= k,
+        SizeSpec::Ramp { from, to, .. } => (*from, *to) = (*from * k, *to * k),
+        SizeSpec::Distance { h_surface, h_max, .. } => (*h_surface, *h_max) = (*h_surface * k, *h_max * k),
+    }
+}
+
 /// `case` with its SPH box `w` wide across the symmetry plane (its far mirror moved).
-fn widened(case: &Case, w: f64) -> Case {
+fn widened(case: &Case, w: f64) -> anyhow::Result<Case> {
     let mut c = case.clone();
-    c.blocks[0].max[1] = w;
+    water_box(&mut c)?.1[1] = w;
     c.symmetry.iter_mut().filter(|p| p.axis == 1 && p.side < 0.0).for_each(|p| p.position = w);
-    c
+    Ok(c)
+}
+
+/// `case` with its graded fill replaced by the uniform lattice of its finest spacing
+/// (`dx`) in the same box, hydrostatic.
+fn uniform(case: &Case) -> anyhow::Result<Case> {
+    let mut c = case.clone();
+    let Some(Fill { spec: FillSpec { domain: DomainSpec::Box { min, max }, .. }, .. }) = c.fills.pop() else {
+        bail!("the water is a Box fill")
+    };
+    c.blocks.push(Block { min, max, velocity: None, hydrostatic: true });
+    Ok(c)
 }
 
 /// `case` with every velocity (initial and the guide's) times `k` and the run shorter by
@@ -375,6 +398,7 @@ fn studies(ctx: &mut Ctx, case: &Case, o: &RunOutcome) -> anyhow::Result<()> {
         c.metric("impulse_observed_order", observed_order(h, [a.1.1, b.1.1, f.1.1]), "-", "three resolutions");
     }
     widths(ctx, case, o, window)?;
+    economy(ctx, case, o, window)?;
     fixed(ctx, case, o, window, u)?;
     speeds(ctx, case, o, window, u)?;
     flexibility(ctx, runs, window, (u, v))
@@ -384,10 +408,10 @@ fn studies(ctx: &mut Ctx, case: &Case, o: &RunOutcome) -> anyhow::Result<()> {
 /// `widths` and at the case's own (run `o`), and their change over the last widening
 /// (to the case's).
 fn widths(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64) -> anyhow::Result<()> {
-    let own = case.blocks[0].max[1];
+    let own = water_box(&mut case.clone())?.1[1];
     let mut by_w = Vec::new();
     for &w in ctx.checks.params("widths")?.to_vec().iter() {
-        let c = widened(case, w);
+        let c = widened(case, w)?;
         let r = go(&c, None, vec![])?;
         by_w.push((w, Loads::of(&c, &r)?.peak_and_impulse(window), r.particles));
     }
@@ -402,6 +426,21 @@ fn widths(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64) -> anyhow::Re
         c.metric("width_peak_change", (b.0 / a.0 - 1.0).abs(), "-", "last widening, to the case's width");
         c.metric("width_impulse_change", (b.1 / a.1 - 1.0).abs(), "-", "last widening, to the case's width");
     }
+    Ok(())
+}
+
+/// The graded particles against the uniform lattice of their finest spacing: how many
+/// fewer, how much faster, and the differences in peak and impulse.
+fn economy(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64) -> anyhow::Result<()> {
+    let flat = uniform(case)?;
+    let r = go(&flat, None, vec![])?;
+    let ((p, i), (pu, iu)) =
+        (Loads::of(case, o)?.peak_and_impulse(window), Loads::of(&flat, &r)?.peak_and_impulse(window));
+    let c = &mut ctx.checks;
+    c.metric("graded_particle_ratio", r.particles as f64 / o.particles as f64, "-", "uniform over graded");
+    c.metric("graded_peak_difference", (p / pu - 1.0).abs(), "-", "graded against uniform");
+    c.metric("graded_impulse_difference", (i / iu - 1.0).abs(), "-", "graded against uniform");
+    c.metric("graded_speedup", r.wall_s / o.wall_s, "-", "wall time, uniform over graded");
     Ok(())
 }
 
@@ -516,7 +555,16 @@ mod tests {
         let guide_v: Vec<f64> =
             fast.structures[0].supports.iter().filter_map(|s| s.velocity.as_ref()).map(|v| v[0]).collect();
         assert_eq!(guide_v, [46.0, 46.0]);
-        assert_eq!(widened(&base, 1.0).blocks[0].max[1], 1.0);
+        assert_eq!(water_box(&mut widened(&base, 0.75).unwrap()).unwrap().1[1], 0.75);
+        // the uniform lattice of the graded fill's finest spacing, in the same box
+        let flat = uniform(&base).unwrap();
+        let n_flat = ditch_case::estimate::estimate(&flat).unwrap().particles;
+        let n_graded = ditch_filler::particle_count::<DVec3>(&base.fills[0].spec).unwrap();
+        assert_eq!(n_flat, 128 * 40 * 16);
+        assert!(n_flat > 5 * n_graded, "{n_flat} {n_graded}");
+        // refined, the graded sizes scale with dx
+        let SizeSpec::Distance { h_surface, .. } = fine.fills[0].spec.size else { panic!() };
+        assert!((h_surface - 1.5 * 0.0125).abs() < 1e-15);
         let mass = |c: &Case| trolley(c).unwrap().0;
         for name in ["1132", "2122", "3122"] {
             let other = case(name);
