@@ -335,11 +335,15 @@ fn scale_sizes(size: &mut SizeSpec, k: f64) {
     }
 }
 
-/// `case` with its SPH box `w` wide across the symmetry plane (its far mirror moved).
-fn widened(case: &Case, w: f64) -> anyhow::Result<Case> {
+/// `case` with the far side of its SPH box along `axis` at `at`, the mirror plane there
+/// moved with it: the half width (y, the side away from the symmetry plane) or the depth
+/// (z, the floor).
+fn resized(case: &Case, axis: usize, at: f64) -> anyhow::Result<Case> {
     let mut c = case.clone();
-    water_box(&mut c)?.1[1] = w;
-    c.symmetry.iter_mut().filter(|p| p.axis == 1 && p.side < 0.0).for_each(|p| p.position = w);
+    let (min, max) = water_box(&mut c)?;
+    let far = if axis == 2 { &mut min[axis] } else { &mut max[axis] };
+    let old = std::mem::replace(far, at);
+    c.symmetry.iter_mut().filter(|p| p.axis == axis && p.position == old).for_each(|p| p.position = at);
     Ok(c)
 }
 
@@ -397,34 +401,39 @@ fn studies(ctx: &mut Ctx, case: &Case, o: &RunOutcome) -> anyhow::Result<()> {
         c.metric("peak_observed_order", observed_order(h, [a.1.0, b.1.0, f.1.0]), "-", "three resolutions");
         c.metric("impulse_observed_order", observed_order(h, [a.1.1, b.1.1, f.1.1]), "-", "three resolutions");
     }
-    widths(ctx, case, o, window)?;
+    extent(ctx, case, o, window, (1, "widths"))?;
+    extent(ctx, case, o, window, (2, "depths"))?;
     economy(ctx, case, o, window)?;
     fixed(ctx, case, o, window, u)?;
     speeds(ctx, case, o, window, u)?;
     flexibility(ctx, runs, window, (u, v))
 }
 
-/// The width study at the case's dx: peak and impulse at the narrower widths of
-/// `widths` and at the case's own (run `o`), and their change over the last widening
-/// (to the case's).
-fn widths(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64) -> anyhow::Result<()> {
-    let own = water_box(&mut case.clone())?.1[1];
-    let mut by_w = Vec::new();
-    for &w in ctx.checks.params("widths")?.to_vec().iter() {
-        let c = widened(case, w)?;
+/// The width (axis 1) or depth (axis 2) study at the case's dx: peak and impulse with
+/// the SPH box's far side at each of `param`'s places and at the case's own (run `o`),
+/// and their change over the last step (to the case's).
+fn extent(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64, (axis, param): (usize, &str)) -> anyhow::Result<()> {
+    let (tag, own) = if axis == 2 {
+        ("depth", -water_box(&mut case.clone())?.0[2])
+    } else {
+        ("width", water_box(&mut case.clone())?.1[1])
+    };
+    let mut runs = Vec::new();
+    for &w in ctx.checks.params(param)?.to_vec().iter() {
+        let c = resized(case, axis, if axis == 2 { -w } else { w })?;
         let r = go(&c, None, vec![])?;
-        by_w.push((w, Loads::of(&c, &r)?.peak_and_impulse(window), r.particles));
+        runs.push((w, Loads::of(&c, &r)?.peak_and_impulse(window), r.particles));
     }
-    by_w.push((own, Loads::of(case, o)?.peak_and_impulse(window), o.particles));
+    runs.push((own, Loads::of(case, o)?.peak_and_impulse(window), o.particles));
     let c = &mut ctx.checks;
-    for (w, (peak, imp), n) in &by_w {
-        c.metric(&format!("peak_normal_force_width{w}"), *peak, "N", "half width of the SPH box [m]");
-        c.metric(&format!("normal_impulse_width{w}"), *imp, "N s", "half width of the SPH box [m]");
-        c.metric(&format!("particles_width{w}"), *n as f64, "-", "");
+    for (w, (peak, imp), n) in &runs {
+        c.metric(&format!("peak_normal_force_{tag}{w}"), *peak, "N", "the SPH box's far side [m]");
+        c.metric(&format!("normal_impulse_{tag}{w}"), *imp, "N s", "the SPH box's far side [m]");
+        c.metric(&format!("particles_{tag}{w}"), *n as f64, "-", "");
     }
-    if let [.., (_, a, _), (_, b, _)] = by_w[..] {
-        c.metric("width_peak_change", (b.0 / a.0 - 1.0).abs(), "-", "last widening, to the case's width");
-        c.metric("width_impulse_change", (b.1 / a.1 - 1.0).abs(), "-", "last widening, to the case's width");
+    if let [.., (_, a, _), (_, b, _)] = runs[..] {
+        c.metric(&format!("{tag}_peak_change"), (b.0 / a.0 - 1.0).abs(), "-", "last step, to the case's");
+        c.metric(&format!("{tag}_impulse_change"), (b.1 / a.1 - 1.0).abs(), "-", "last step, to the case's");
     }
     Ok(())
 }
@@ -555,13 +564,20 @@ mod tests {
         let guide_v: Vec<f64> =
             fast.structures[0].supports.iter().filter_map(|s| s.velocity.as_ref()).map(|v| v[0]).collect();
         assert_eq!(guide_v, [46.0, 46.0]);
-        assert_eq!(water_box(&mut widened(&base, 0.75).unwrap()).unwrap().1[1], 0.75);
+        let narrow = resized(&base, 1, 0.75).unwrap();
+        assert_eq!(water_box(&mut narrow.clone()).unwrap().1[1], 0.75);
+        assert!(narrow.symmetry.iter().any(|p| p.axis == 1 && p.position == 0.75));
+        let shallow = resized(&base, 2, -0.4).unwrap();
+        assert_eq!(water_box(&mut shallow.clone()).unwrap().0[2], -0.4);
+        assert!(shallow.symmetry.iter().any(|p| p.axis == 2 && p.position == -0.4));
         // the uniform lattice of the graded fill's finest spacing, in the same box
         let flat = uniform(&base).unwrap();
-        let n_flat = ditch_case::estimate::estimate(&flat).unwrap().particles;
-        let n_graded = ditch_filler::particle_count::<DVec3>(&base.fills[0].spec).unwrap();
-        assert_eq!(n_flat, 128 * 40 * 16);
-        assert!(n_flat > 5 * n_graded, "{n_flat} {n_graded}");
+        assert!(flat.fills.is_empty());
+        let b = &flat.blocks[0];
+        let n_flat: f64 = (0..3).map(|a| ((b.max[a] - b.min[a]) / flat.dx).round()).product();
+        let n_graded = ditch_filler::particle_count::<DVec3>(&base.fills[0].spec).unwrap() as f64;
+        assert_eq!(n_flat, 128.0 * 40.0 * 128.0);
+        assert!(n_flat > 5.0 * n_graded, "{n_flat} {n_graded}");
         // refined, the graded sizes scale with dx
         let SizeSpec::Distance { h_surface, .. } = fine.fills[0].spec.size else { panic!() };
         assert!((h_surface - 1.5 * 0.0125).abs() < 1e-15);
