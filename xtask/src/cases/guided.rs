@@ -136,7 +136,8 @@ pub fn run(ctx: &mut Ctx) -> anyhow::Result<Output> {
     let case = ctx.case()?;
     let fraction = if ctx.mode == Mode::Quick { ctx.checks.param("quick_run_fraction")? } else { 1.0 };
     let window = ctx.checks.param("load_cell_window")?;
-    let mut strip = ctx.case_named(STRIP)?;
+    // the strip at the case's spacing, its water as deep as the case's
+    let mut strip = resized(&ctx.case_named(STRIP)?, 1, water_box(&mut case.clone())?.0[2])?;
     strip.dx = case.dx;
     let t_end = Some(fraction * case.t_end);
     let (o3, o2) = (go(&case, t_end, vec![])?, go(&strip, t_end, vec![])?);
@@ -336,12 +337,13 @@ fn scale_sizes(size: &mut SizeSpec, k: f64) {
 }
 
 /// `case` with the far side of its SPH box along `axis` at `at`, the mirror plane there
-/// moved with it: the half width (y, the side away from the symmetry plane) or the depth
-/// (z, the floor).
+/// moved with it: the half width (3D y, the side away from the symmetry plane) or the
+/// depth (the vertical axis, the floor).
 fn resized(case: &Case, axis: usize, at: f64) -> anyhow::Result<Case> {
     let mut c = case.clone();
+    let vertical = axis + 1 == c.dim;
     let (min, max) = water_box(&mut c)?;
-    let far = if axis == 2 { &mut min[axis] } else { &mut max[axis] };
+    let far = if vertical { &mut min[axis] } else { &mut max[axis] };
     let old = std::mem::replace(far, at);
     c.symmetry.iter_mut().filter(|p| p.axis == axis && p.position == old).for_each(|p| p.position = at);
     Ok(c)
