@@ -572,6 +572,12 @@ mod tests {
         let shallow = resized(&base, 2, -0.4).unwrap();
         assert_eq!(water_box(&mut shallow.clone()).unwrap().0[2], -0.4);
         assert!(shallow.symmetry.iter().any(|p| p.axis == 2 && p.position == -0.4));
+        // in 2D the vertical axis is 1: the strip's floor goes down with its water
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let strip = Case::load(&root.join("cases").join(format!("{STRIP}.ron"))).unwrap();
+        let deep = resized(&strip, 1, -3.2).unwrap();
+        assert_eq!(deep.blocks[0].min[1], -3.2);
+        assert!(deep.symmetry.iter().any(|p| p.axis == 1 && p.position == -3.2 && p.side > 0.0));
         // the uniform lattice of the graded fill's finest spacing, in the same box
         let flat = uniform(&base).unwrap();
         assert!(flat.fills.is_empty());
