@@ -187,25 +187,24 @@ fn images<V: FillDim>(domain: &Domain<V>, i: usize, x: V, r: f64, tol: f64, out:
         }
         lo = hi;
     }
-    // Translations by one period along each periodic axis within `r` of one of its faces:
-    // of the particle, its mirror images and the images made along earlier axes.
+    // Translations by one period along each periodic axis, toward each of its faces within
+    // `r` (both, in a period shorter than 2 r): of the particle, its mirror images and the
+    // images made along earlier axes.
     let b = domain.bbox();
     for a in 0..V::DIM {
         let Some(l) = domain.period(a) else { continue };
-        let s: i8 = if x[a] - b.min[a] < r {
-            1
-        } else if b.max[a] - x[a] < r {
-            -1
-        } else {
-            continue;
-        };
         let m0 = m;
-        for q in 0..=m0 {
-            let (mut g, mut map) =
-                if q == m0 { (x, GhostMap { source: i as u32, ..GhostMap::default() }) } else { (pts[q], out[q]) };
-            map.shift[a] = s;
-            g[a] += f64::from(s) * l;
-            add(g, map, &mut pts, out, &mut m);
+        for (s, near) in [(1i8, x[a] - b.min[a] < r), (-1, b.max[a] - x[a] < r)] {
+            if !near {
+                continue;
+            }
+            for q in 0..=m0 {
+                let (mut g, mut map) =
+                    if q == m0 { (x, GhostMap { source: i as u32, ..GhostMap::default() }) } else { (pts[q], out[q]) };
+                map.shift[a] = s;
+                g[a] += f64::from(s) * l;
+                add(g, map, &mut pts, out, &mut m);
+            }
         }
     }
     m
@@ -239,5 +238,17 @@ mod tests {
         let pos = vec![DVec3::new(0.1, 0.15, 0.2)];
         g.regenerate(&d, &pos, &[0.15], 1.0, |h| 2.0 * h);
         assert_eq!(g.maps().len(), 7, "two triangles per box side give one image per side");
+
+        // Periodic in x over 0.3 with reach 0.2: a particle at x = 0.15 is within reach of
+        // both faces and has an image on each side (and their floor mirrors).
+        let spec = DomainSpec::Box { min: vec![0.0, 0.0], max: vec![0.3, 1.0] };
+        let d = Domain::<DVec2>::new(&spec, &[0], 0.5, 0.5).unwrap();
+        g.regenerate(&d, &[DVec2::new(0.15, 0.1)], &[0.1], 1.0, |h| 2.0 * h);
+        let (mut p, mut h) = (vec![DVec2::new(0.15, 0.1)], vec![0.1]);
+        g.place(&d, 1, &mut p, &mut h);
+        let mut img: Vec<[i64; 2]> =
+            p[1..].iter().map(|q| [(q.x * 100.0).round() as i64, (q.y * 100.0).round() as i64]).collect();
+        img.sort();
+        assert_eq!(img, vec![[-15, -10], [-15, 10], [15, -10], [45, -10], [45, 10]]);
     }
 }
