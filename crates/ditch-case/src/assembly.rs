@@ -121,26 +121,34 @@ pub(crate) struct Assembly<'a> {
     pub cells: &'a [LoadCell],
 }
 
-/// What a component left in the builder: its nodes and its beams.
+/// What a component left in the builder: its nodes, its beams, and the counts of shells,
+/// hexes and beams before and after it.
 struct Built {
     nodes: Vec<usize>,
     beams: Vec<usize>,
+    cells: [[usize; 3]; 2],
 }
 
-/// Add the assembly of `components` (joined by `welds`, `links`) to `b`; returns the
-/// load cells as (name, beam id). `mesh` adds one component's `Plate`, `Solid` or
-/// `Gmsh` model.
+/// Built from an assembly: its load cells as (name, beam id), and the index (in the
+/// case's list) of the component each cell of the model's frames belongs to.
+pub(crate) struct AssemblyOut {
+    pub load_cells: Vec<(String, usize)>,
+    pub component: Vec<f64>,
+}
+
+/// Add the assembly of `components` (joined by `welds`, `links`) to `b`. `mesh` adds one
+/// component's `Plate`, `Solid` or `Gmsh` model.
 pub(crate) fn add_assembly(
     part: &str,
     spec: Assembly<'_>,
     dir: &Path,
     b: &mut ModelBuilder,
     mesh: impl Fn(&str, &ModelSpec, &Path, &mut ModelBuilder) -> Result<(), BuildError>,
-) -> Result<Vec<(String, usize)>, BuildError> {
+) -> Result<AssemblyOut, BuildError> {
     let Assembly { components, welds, links, cells } = spec;
     let mut built = Vec::with_capacity(components.len());
     for c in components {
-        let first = b.n_nodes();
+        let (first, before) = (b.n_nodes(), b.n_cells());
         let beams = match &c.model {
             ModelSpec::Beams { lines, elements, section, orientation } => {
                 add_beams(b, lines, *elements, &section.section(), DVec3::from_slice(orientation))
@@ -157,7 +165,7 @@ pub(crate) fn add_assembly(
         if let Some(r) = &c.rigid {
             b.add_rigid_body(RigidBodySpec { nodes: nodes.clone(), mass: r.mass, centre: None, inertia: None });
         }
-        built.push(Built { nodes, beams });
+        built.push(Built { nodes, beams, cells: [before, b.n_cells()] });
     }
     let find = |name: &str| components.iter().position(|c| c.name == name).expect("checked");
     let mut pairs = Vec::new();
@@ -178,7 +186,22 @@ pub(crate) fn add_assembly(
     for j in links {
         add_links(part, b, j, &built[find(&j.between.0)].nodes, &built[find(&j.between.1)].nodes)?;
     }
-    cells.iter().map(|c| load_cell(part, b, c, &built[find(&c.component)].beams)).collect()
+    let load_cells: Result<Vec<_>, _> =
+        cells.iter().map(|c| load_cell(part, b, c, &built[find(&c.component)].beams)).collect();
+    Ok(AssemblyOut { load_cells: load_cells?, component: component_of_cells(&built, b.n_cells()) })
+}
+
+/// The component of each frame cell: shells, then hexes, then beams, `n` of each kind.
+fn component_of_cells(built: &[Built], n: [usize; 3]) -> Vec<f64> {
+    let offset = [0, n[0], n[0] + n[1]];
+    let mut component = vec![0.0; offset[2] + n[2]];
+    for (k, c) in built.iter().enumerate() {
+        for kind in 0..3 {
+            let [lo, hi] = [c.cells[0][kind], c.cells[1][kind]].map(|i| offset[kind] + i);
+            component[lo..hi].fill(k as f64);
+        }
+    }
+    component
 }
 
 /// Beams along `lines`, `elements` each, ends that meet sharing a node; returns their ids.

@@ -228,12 +228,12 @@ impl StructureGeometry for DVec3 {
         for m in &spec.materials {
             b.add_material(m.clone());
         }
-        let (rigid, cells) = match &spec.model {
+        let (rigid, assembly) = match &spec.model {
             ModelSpec::Assembly { components, welds, links, load_cells } => {
                 let parts = Assembly { components, welds, links, cells: load_cells };
-                (None, add_assembly(name, parts, dir, &mut b, |n, m, d, b| mesh_3d(n, m, d, face, b).map(drop))?)
+                (None, Some(add_assembly(name, parts, dir, &mut b, |n, m, d, b| mesh_3d(n, m, d, face, b).map(drop))?))
             }
-            m => (mesh_3d(name, m, dir, face, &mut b)?, Vec::new()),
+            m => (mesh_3d(name, m, dir, face, &mut b)?, None),
         };
         // in the part's own coordinates: what the supports, masses and probes name
         let nodes: Vec<DVec3> = (0..b.n_nodes()).map(|i| b.node(i)).collect();
@@ -260,7 +260,10 @@ impl StructureGeometry for DVec3 {
         }
         support(spec, &nodes, &mut m, |f| Ok(mask_3d(f)), &[(0, dof::X), (1, dof::Y), (2, dof::Z)])?;
         let mut part = finish(spec, FePart::new(name, Box::new(m)));
-        part.load_cells = cells;
+        if let Some(a) = assembly {
+            part.load_cells = a.load_cells;
+            part.cell_labels.push(("component", a.component));
+        }
         probes_3d(spec, &mut part);
         Ok(part)
     }

@@ -143,6 +143,21 @@ fn load_cells_carry_the_weight_of_an_assembly() {
     assert!(mean("centre_uz") < 0.0);
 }
 
+/// Each cell of an assembly's frames names its component: the plate's 16 shells are
+/// component 0, the posts' 8 beams 1 and the base's 12 beams 2, so ParaView's Threshold
+/// on `component` shows one at a time.
+#[test]
+fn an_assembly_frame_labels_each_cell_with_its_component() {
+    let case = Case::parse(Path::new("stand.ron"), STAND).unwrap();
+    let scene = ditch_case::build::build::<ditch_math::DVec3, ditch_kernels::Wendland>(&case).unwrap();
+    let fr = scene.parts[0].frame();
+    let component = fr.cell_field("component").expect("a component field");
+    let count = |k: f64| component.iter().filter(|&&c| c == k).count();
+    assert_eq!((count(0.0), count(1.0), count(2.0), component.len()), (16, 8, 12, 36), "{component:?}");
+    let shells = fr.cells.iter().filter(|c| matches!(c, ditch_fe::CellNodes::Quad(_))).count();
+    assert!(component[..shells].iter().all(|&c| c == 0.0) && shells == 16);
+}
+
 /// An assembly that names a component it lacks, or a load cell off a beam component,
 /// is refused with the field and the line.
 #[test]

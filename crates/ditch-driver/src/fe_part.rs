@@ -40,6 +40,9 @@ pub struct FePart<V: Vector> {
     pub probes: Vec<FeProbe>,
     /// Load cells: (name, beam id) of 3D beams whose section forces are recorded.
     pub load_cells: Vec<(String, usize)>,
+    /// Fixed cell fields added to every frame (an assembly's `component`: the index of
+    /// the component each cell belongs to, for ParaView's Threshold), one value per cell.
+    pub cell_labels: Vec<(&'static str, Vec<f64>)>,
     /// How the part meets the water (set before [`crate::Scene::add_part`]).
     pub interface: Interface,
     /// Subcycling (sliding contact only): within each scene step the structure takes as
@@ -169,6 +172,7 @@ impl<V: Vector> FePart<V> {
             safety: 0.9,
             probes: Vec::new(),
             load_cells: Vec::new(),
+            cell_labels: Vec::new(),
             interface: Interface::Contact,
             subcycle: false,
             loaded,
@@ -527,12 +531,13 @@ impl<V: Vector> Part<V> for FePart<V> {
         }
     }
 
-    /// The structure's fields, the nodal `contact_force` and each cell's net
-    /// `contact_pressure` ([`crate::cell_contact_pressures`]).
+    /// The structure's fields, the nodal `contact_force`, each cell's net
+    /// `contact_pressure` ([`crate::cell_contact_pressures`]) and the cell labels.
     fn frame(&self) -> FieldFrame {
         let mut fr = self.structure.fields();
         let force: Vec<[f64; 3]> = self.surface.node_force.iter().map(|f| f.to_xyz()).collect();
         fr.cell_fields.push(("contact_pressure", crate::cell_contact_pressures(&fr, &force)));
+        fr.cell_fields.extend(self.cell_labels.iter().cloned());
         fr.point_fields.push(("contact_force", force));
         fr
     }

@@ -151,6 +151,11 @@ impl ModelBuilder {
     pub fn add_beam(&mut self, nodes: [usize; 2], section: usize, orientation: DVec3) -> usize {
         push(&mut self.beams, (nodes, section, orientation))
     }
+    /// Shells, hexes and beams added so far: the cells of the model's frames are these in
+    /// this order ([`Model::fields`]).
+    pub fn n_cells(&self) -> [usize; 3] {
+        [self.shells.len(), self.hexes.len(), self.beams.len()]
+    }
     /// The two nodes of beam `b` (an index [`ModelBuilder::add_beam`] returned).
     pub fn beam_nodes(&self, b: usize) -> [usize; 2] {
         self.beams[b].0
