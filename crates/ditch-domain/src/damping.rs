@@ -12,9 +12,13 @@ use serde::{Deserialize, Serialize};
 /// dq/dt = -s (q - q0) / tau, integrated exactly over each step
 /// (q += (1 - exp(-s dt / tau)) (q0 - q)), so the result does not depend on the step.
 /// Coordinates along a translating axis are relative to the domain's t = 0 position and
-/// move with it. Spray (particles above the highest initial particle) is relaxed in
-/// velocity and density only: returned to where it started, it would land on the water
-/// that fills that place now.
+/// move with it. Water that came in through a periodic face is restored whatever its
+/// height, as the paper has it: wake and spray rejoin the rows (initial positions off the
+/// periodic axes) they left; kept at its height, the wake's spray stopped in the zone
+/// fell back as a heap ahead of the structure. Spray that reached the zone from inside
+/// (thrown ahead of the structure; above the highest initial particle) is relaxed in
+/// velocity and density only: it has no row to rejoin there, and pulled down it would be
+/// pushed into the water the flow then receives.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DampingZone {

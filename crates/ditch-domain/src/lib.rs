@@ -43,10 +43,11 @@ use ditch_math::Vector;
 use ditch_neighbours::Periodic;
 use ditch_particles::Particles;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering::Relaxed};
 
 /// Periodic axes and damping zones over a particle store, with the initial state of
 /// every particle (by id) to relax toward.
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Domain<V> {
     /// Periodic axes.
     pub periodic: Vec<PeriodicAxis>,
@@ -54,6 +55,8 @@ pub struct Domain<V> {
     pub zones: Vec<DampingZone>,
     shift: f64,
     surface: f64,
+    // by particle id: came in through a periodic face and not yet out of the zones
+    entered: Vec<AtomicBool>,
     x0: Vec<V>,
     v0: Vec<V>,
     rho0: Vec<f64>,
@@ -70,7 +73,8 @@ impl<V: Vector> Domain<V> {
             (x0[id], v0[id], rho0[id]) = (parts.pos[i], parts.vel[i], parts.rho[i]);
         }
         let surface = x0.iter().map(|x| x.vertical()).fold(f64::NEG_INFINITY, f64::max);
-        Self { periodic, zones, shift: 0.0, surface, x0, v0, rho0, wrapped: 0 }
+        let entered = (0..n).map(|_| AtomicBool::new(false)).collect();
+        Self { periodic, zones, shift: 0.0, surface, entered, x0, v0, rho0, wrapped: 0 }
     }
 
     /// Move the translating faces (and zones on that axis) by `d` [m].
@@ -112,7 +116,7 @@ impl<V: Vector> Domain<V> {
         let boxed = self.periodic_box();
         let (periodic, zones) = (&self.periodic, &self.zones);
         let shifts: [f64; 3] = std::array::from_fn(|a| self.shift_of(a));
-        let (x0, v0, rho0, surface) = (&self.x0, &self.v0, &self.rho0, self.surface);
+        let (x0, v0, rho0, surface, entered) = (&self.x0, &self.v0, &self.rho0, self.surface, &self.entered);
         let p = parts;
         let wrapped: u64 = (&mut p.pos[..n], &mut p.vel[..n], &mut p.vel_n[..n])
             .into_par_iter()
@@ -126,14 +130,20 @@ impl<V: Vector> Domain<V> {
                     *x = w;
                 }
                 let id = id as usize;
+                let mut damped = false;
+                if moved == 1 {
+                    entered[id].store(true, Relaxed);
+                }
                 for z in zones {
                     let b = z.blend(z.strength(x[z.axis], shifts[z.axis]), dt);
                     if b > 0.0 {
+                        damped = true;
                         *v += (v0[id] - *v) * b;
                         *vn += (v0[id] - *vn) * b;
-                        // spray above the initial free surface keeps its place: pulled to where
-                        // it started, it would land on the particles that fill that place now
-                        if z.restore == Restore::Velocity || x.vertical() > surface {
+                        // spray that reached the zone from inside (thrown ahead of the
+                        // structure) keeps its place: it has no row to rejoin here
+                        let ahead = x.vertical() > surface && !entered[id].load(Relaxed);
+                        if z.restore == Restore::Velocity || ahead {
                             continue;
                         }
                         for c in 0..V::DIM {
@@ -144,6 +154,9 @@ impl<V: Vector> Domain<V> {
                         *rho += b * (rho0[id] - *rho);
                         *rho_n += b * (rho0[id] - *rho_n);
                     }
+                }
+                if !damped {
+                    entered[id].store(false, Relaxed);
                 }
                 moved
             })

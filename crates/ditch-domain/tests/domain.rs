@@ -42,11 +42,12 @@ proptest! {
 }
 
 /// The undisturbed state is a fixed point of the damping (to round-off), and a disturbed
-/// particle held in the zone converges to it; spray above the initial free surface
-/// (z = 0.6 here) keeps its position.
+/// particle held in the zone converges to it. Spray above the initial free surface
+/// (z = 0.6 here) that came in through the periodic face rejoins the row it left, as the
+/// wake's other particles do; spray that reached the zone from inside keeps its height.
 #[test]
 fn damping_restores_the_initial_state() {
-    let mut p = cloud(&[(0.9, 0.0, 0.3), (0.5, 0.0, 0.3), (0.1, 0.0, 0.6), (0.95, 0.0, 0.1)]);
+    let mut p = cloud(&[(0.9, 0.0, 0.3), (0.5, 0.0, 0.3), (0.1, 0.0, 0.6), (0.95, 0.0, 0.1), (0.3, 0.0, 0.2)]);
     let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3, restore: Restore::All };
     let axes = vec![PeriodicAxis { axis: 0, lo: 0.0, hi: 1.0, translating: false }];
     let mut d = Domain::new(axes, vec![zone], &p);
@@ -61,6 +62,7 @@ fn damping_restores_the_initial_state() {
     p.pos[1].z = 0.5; // outside the zone: untouched
     p.pos[3].z = 0.7; // spray in the zone
     p.vel[3] = DVec3::new(80.0, 0.0, 5.0);
+    p.pos[4] = DVec3::new(-0.01, 0.0, 0.7); // spray out through the low face: wraps into the zone
     for _ in 0..1000 {
         d.apply(&mut p, 1e-4);
     }
@@ -69,6 +71,7 @@ fn damping_restores_the_initial_state() {
     assert_eq!(p.pos[1].z, 0.5);
     assert_eq!(p.pos[3].z, 0.7);
     assert!((p.vel[3] - DVec3::X).length() < 1e-4);
+    assert!((p.pos[4].x - 0.99).abs() < 1e-12 && (p.pos[4].z - 0.2).abs() < 1e-6, "{}", p.pos[4]);
 }
 
 /// A velocity-only zone (a wave absorber) damps the velocity and leaves position and density.

@@ -7,7 +7,7 @@
 use std::f64::consts::PI;
 
 use anyhow::{Context, bail};
-use ditch_case::case::Shape;
+use ditch_case::case::{Plane, Shape};
 use ditch_case::structure::ModelSpec;
 use ditch_case::{Case, RunOutcome};
 use ditch_filler::{DomainSpec, SizeSpec};
@@ -58,7 +58,9 @@ fn histories(o: &RunOutcome, theta: f64) -> anyhow::Result<Histories> {
 }
 
 /// The same scene in a fixed domain long enough for the whole run: no periodic axis, no
-/// damping zone, the water extended ahead by the distance the plate travels.
+/// damping zone, the water extended ahead by the distance the plate travels, and walls
+/// (symmetry planes) at its ends: open, the end faces fell as dam breaks, and the
+/// rarefaction from them (the whole hydrostatic head at the floor) reached the plate.
 /// A graded fill loses its periodic axis, and the surface its sizes grow from is stretched
 /// with the water.
 pub fn fixed_domain(case: &Case, u: f64) -> anyhow::Result<Case> {
@@ -74,6 +76,7 @@ pub fn fixed_domain(case: &Case, u: f64) -> anyhow::Result<Case> {
             surface.nodes.iter_mut().filter(|n| n[0] >= old).for_each(|n| n[0] += hi - old);
         }
     }
+    c.symmetry.extend([(lo, 1.0), (hi, -1.0)].map(|(position, side)| Plane { axis: 0, position, side }));
     Ok(c)
 }
 
