@@ -297,8 +297,8 @@ fn mesh_3d(
             mesh.add_to(b, s).map_err(fe(name))?;
         }
         ModelSpec::Gmsh { file, shells, solids } => gmsh_3d(name, dir, file, shells, solids, b)?,
-        ModelSpec::Solid { mesh, material, .. } => {
-            let s = b.add_solid_section(material, Hourglass::default());
+        ModelSpec::Solid { mesh, material, hourglass, .. } => {
+            let s = b.add_solid_section(material, *hourglass);
             mesh.add_to(b, s).map_err(fe(name))?;
         }
         ModelSpec::Rigid { shape, mass, guided, .. } => {

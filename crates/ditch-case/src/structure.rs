@@ -5,7 +5,7 @@
 
 use ditch_driver::Interface;
 use ditch_fe::mesh::BoxMesh;
-use ditch_fe::{Material, ShellSection};
+use ditch_fe::{Hourglass, Material, ShellSection};
 use serde::Deserialize;
 
 use crate::assembly::{BeamSectionSpec, Component, Joint, LoadCell};
@@ -134,6 +134,11 @@ pub enum ModelSpec {
         /// far-field block under the case's gravity starts in equilibrium (default unstressed).
         #[serde(default)]
         hydrostatic: Option<f64>,
+        /// Hourglass control of the one-point hexes (default `Stiffness(0.05)`;
+        /// `Viscous(c)` damps the modes instead of storing their energy, as an
+        /// elastic-fluid far field loaded unevenly by the particles above it wants).
+        #[serde(default)]
+        hourglass: Hourglass,
     },
     /// 3D: beams along straight lines (3D co-rotational beams with resultant section
     /// forces: frames, load cells, guides), each line divided into `elements`; lines

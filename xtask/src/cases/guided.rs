@@ -349,6 +349,45 @@ fn resized(case: &Case, axis: usize, at: f64) -> anyhow::Result<Case> {
     Ok(c)
 }
 
+/// `case` with its water below `sph` [m] depth an elastic-fluid far field (Groenenboom
+/// & Siemann 2015, section 4.2): the SPH box cut there, its floor plane dropped, and a
+/// block of hexes `hex` [m] across, K = rho0 c0^2, hydrostatically prestressed, filling
+/// the rest of the depth under the whole path of the window (x from the periodic lo to
+/// hi + U t_end), tied to the particles within `tie` [m] of its top, held in y at the
+/// box's side planes and in z at the floor, frozen outside the window (the driver does
+/// that for a tied part).
+fn with_far_field(case: &Case, (sph, hex, tie): (f64, f64, f64), u: f64) -> anyhow::Result<Case> {
+    let mut c = case.clone();
+    let p = *c.domain.as_ref().and_then(|d| d.periodic.first()).context("a translating domain")?;
+    let (x0, x1) = (p.lo, p.hi + u * c.t_end);
+    let (min, max) = water_box(&mut c)?;
+    let (floor, width, level) = (min[2], max[1] - min[1], max[2]);
+    let y0 = min[1];
+    min[2] = -sph;
+    c.symmetry.retain(|q| !(q.axis == 2 && q.position == floor));
+    let n = |l: f64| (l / hex).round().max(1.0) as usize;
+    let (l, d, rho, c0) = (x1 - x0, -sph - floor, c.water.rho0, c.water.c0);
+    let (nx, ny, nz) = (n(l), n(width), n(d));
+    let (xa, xb, y1, za, zb) = (x0 - 1.0, x1 + 1.0, y0 + width, floor - 1.0, level + 1.0);
+    let held = |axis: usize, at: f64, dof: &str| {
+        let (mut lo, mut hi) = ([xa, y0 - 1.0, za], [xb, y1 + 1.0, zb]);
+        (lo[axis], hi[axis]) = (at - 1e-3, at + 1e-3);
+        format!("(min: {lo:?}, max: {hi:?}, fix: Dofs([{dof}]))")
+    };
+    let supports = [held(1, y0, "Y"), held(1, y1, "Y"), held(2, floor, "Z")].join(", ");
+    let text = format!(
+        "(name: \"far_field\",
+          model: Solid(mesh: (nx: {nx}, ny: {ny}, nz: {nz}, size: ({l}, {width}, {d}), origin: ({x0}, {y0}, {floor})),
+                       material: \"water\", hydrostatic: Some({level})),
+          materials: [(name: \"water\", density: {rho}, young: 0.0, poisson: 0.0,
+                       model: ElasticFluid(sound_speed: {c0}, viscosity: 0.0))],
+          supports: [{supports}],
+          interface: Tied(distance: {tie}))"
+    );
+    c.structures.push(ron::from_str(&text).context("the far field's structure")?);
+    Ok(c)
+}
+
 /// `case` with its graded fill replaced by the uniform lattice of its finest spacing
 /// (`dx`) in the same box, hydrostatic.
 fn uniform(case: &Case) -> anyhow::Result<Case> {
@@ -406,6 +445,7 @@ fn studies(ctx: &mut Ctx, case: &Case, o: &RunOutcome) -> anyhow::Result<()> {
     extent(ctx, case, o, window, (1, "widths"))?;
     extent(ctx, case, o, window, (2, "depths"))?;
     economy(ctx, case, o, window)?;
+    far_field(ctx, case, o, window, u)?;
     fixed(ctx, case, o, window, u)?;
     speeds(ctx, case, o, window, u)?;
     flexibility(ctx, runs, window, (u, v))
@@ -452,6 +492,29 @@ fn economy(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64) -> anyhow::R
     c.metric("graded_peak_difference", (p / pu - 1.0).abs(), "-", "graded against uniform");
     c.metric("graded_impulse_difference", (i / iu - 1.0).abs(), "-", "graded against uniform");
     c.metric("graded_speedup", r.wall_s / o.wall_s, "-", "wall time, uniform over graded");
+    Ok(())
+}
+
+/// The elastic-fluid far field against the case's deep SPH (`far_field`: the SPH depth,
+/// the hexes' size and the tie distance [m], [`with_far_field`]): peak and impulse
+/// differences, the particles and wall time it saves, and its hexes' hourglass energy
+/// over their internal energy at the end.
+fn far_field(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64, u: f64) -> anyhow::Result<()> {
+    let &[sph, hex, tie] = ctx.checks.params("far_field")? else {
+        bail!("far_field: [SPH depth, hex size, tie distance]")
+    };
+    let c = with_far_field(case, (sph, hex, tie), u)?;
+    let r = go(&c, None, vec![])?;
+    let ((p, i), (pf, i_f)) =
+        (Loads::of(case, o)?.peak_and_impulse(window), Loads::of(&c, &r)?.peak_and_impulse(window));
+    let last = |name: &str| col(&r, name).map(|v| v.last().copied().unwrap_or(0.0));
+    let hourglass = last("far_field_hourglass")? / last("far_field_internal")?;
+    let m = &mut ctx.checks;
+    m.metric("far_field_peak_difference", (pf / p - 1.0).abs(), "-", "FE far field against deep SPH");
+    m.metric("far_field_impulse_difference", (i_f / i - 1.0).abs(), "-", "FE far field against deep SPH");
+    m.metric("far_field_particle_ratio", o.particles as f64 / r.particles as f64, "-", "deep SPH over far field");
+    m.metric("far_field_wall_ratio", o.wall_s / r.wall_s, "-", "wall time, deep SPH over far field");
+    m.metric("far_field_hourglass_ratio", hourglass, "-", "the hexes' hourglass over internal energy");
     Ok(())
 }
 
@@ -586,6 +649,15 @@ mod tests {
         let n_graded = ditch_filler::particle_count::<DVec3>(&base.fills[0].spec).unwrap() as f64;
         assert_eq!(n_flat, 128.0 * 40.0 * 128.0);
         assert!(n_flat > 5.0 * n_graded, "{n_flat} {n_graded}");
+        // the far field fills the depth under the SPH along the window's whole path
+        let ff = with_far_field(&base, (0.4, 0.1, 0.1), 40.0).unwrap();
+        assert_eq!(water_box(&mut ff.clone()).unwrap().0[2], -0.4);
+        assert!(!ff.symmetry.iter().any(|p| p.axis == 2));
+        let ModelSpec::Solid { mesh, .. } = &ff.structures[1].model else { panic!() };
+        assert_eq!((mesh.nx, mesh.ny, mesh.nz), (60, 10, 28));
+        assert!((mesh.origin[2] + 3.2).abs() < 1e-12 && (mesh.size[0] - 6.0).abs() < 1e-12);
+        let pool = <DVec3 as StructureGeometry>::fe_part(&ff.structures[1], &ff.dir, 0.5 * ff.dx, ff.gravity).unwrap();
+        assert_eq!(pool.structure.n_nodes(), 61 * 11 * 29);
         // refined, the graded sizes scale with dx
         let SizeSpec::Distance { h_surface, .. } = fine.fills[0].spec.size else { panic!() };
         assert!((h_surface - 1.5 * 0.0125).abs() < 1e-15);
