@@ -57,6 +57,8 @@ pub struct Domain<V> {
     surface: f64,
     // by particle id: came in through a periodic face and not yet out of the zones
     entered: Vec<AtomicBool>,
+    // by particle id: held by something else (tied to a far field), not moved by a zone
+    held: Vec<bool>,
     x0: Vec<V>,
     v0: Vec<V>,
     rho0: Vec<f64>,
@@ -74,7 +76,7 @@ impl<V: Vector> Domain<V> {
         }
         let surface = x0.iter().map(|x| x.vertical()).fold(f64::NEG_INFINITY, f64::max);
         let entered = (0..n).map(|_| AtomicBool::new(false)).collect();
-        Self { periodic, zones, shift: 0.0, surface, entered, x0, v0, rho0, wrapped: 0 }
+        Self { periodic, zones, shift: 0.0, surface, entered, held: Vec::new(), x0, v0, rho0, wrapped: 0 }
     }
 
     /// Move the translating faces (and zones on that axis) by `d` [m].
@@ -100,6 +102,19 @@ impl<V: Vector> Domain<V> {
         Some(Periodic::new(lo, hi, axes))
     }
 
+    /// The particles (by id) something else holds in place, as ties to an elastic-fluid
+    /// far field do: the zones restore their velocity and density but not their position,
+    /// which would pull them against their ties (the ties' springs then ring). Replaces
+    /// the previous set.
+    pub fn hold(&mut self, ids: &[u32]) {
+        if ids.is_empty() && self.held.is_empty() {
+            return;
+        }
+        self.held.clear();
+        self.held.resize(self.x0.len(), false);
+        ids.iter().for_each(|&i| self.held[i as usize] = true);
+    }
+
     /// Particles wrapped across a periodic face so far.
     pub fn n_wrapped(&self) -> u64 {
         self.wrapped
@@ -117,6 +132,7 @@ impl<V: Vector> Domain<V> {
         let (periodic, zones) = (&self.periodic, &self.zones);
         let shifts: [f64; 3] = std::array::from_fn(|a| self.shift_of(a));
         let (x0, v0, rho0, surface, entered) = (&self.x0, &self.v0, &self.rho0, self.surface, &self.entered);
+        let held = |id: usize| self.held.get(id).copied().unwrap_or(false);
         let p = parts;
         let wrapped: u64 = (&mut p.pos[..n], &mut p.vel[..n], &mut p.vel_n[..n])
             .into_par_iter()
@@ -147,7 +163,7 @@ impl<V: Vector> Domain<V> {
                             continue;
                         }
                         for c in 0..V::DIM {
-                            if !periodic.iter().any(|a| a.axis == c) {
+                            if !held(id) && !periodic.iter().any(|a| a.axis == c) {
                                 x[c] += b * (x0[id][c] - x[c]);
                             }
                         }

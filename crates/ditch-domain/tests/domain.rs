@@ -74,6 +74,29 @@ fn damping_restores_the_initial_state() {
     assert!((p.pos[4].x - 0.99).abs() < 1e-12 && (p.pos[4].z - 0.2).abs() < 1e-6, "{}", p.pos[4]);
 }
 
+/// A particle held by something else (tied to a far field) is relaxed in velocity and
+/// density only; released, it is restored in position too.
+#[test]
+fn a_held_particle_keeps_its_position() {
+    let mut p = cloud(&[(0.9, 0.0, 0.3)]);
+    let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3, restore: Restore::All };
+    let mut d = Domain::new(vec![], vec![zone], &p);
+    p.pos[0].z = 0.25;
+    p.rho[0] = 1010.0;
+    p.vel[0] = DVec3::new(0.0, 0.0, 5.0);
+    d.hold(&[0]);
+    for _ in 0..1000 {
+        d.apply(&mut p, 1e-4);
+    }
+    assert!((p.vel[0] - DVec3::X).length() < 1e-5 && (p.rho[0] - 1000.0).abs() < 1e-3);
+    assert_eq!(p.pos[0].z, 0.25);
+    d.hold(&[]);
+    for _ in 0..1000 {
+        d.apply(&mut p, 1e-4);
+    }
+    assert!((p.pos[0].z - 0.3).abs() < 1e-6);
+}
+
 /// A velocity-only zone (a wave absorber) damps the velocity and leaves position and density.
 #[test]
 fn a_velocity_zone_keeps_the_level() {

@@ -23,6 +23,9 @@ pub trait DomainCondition<V: Vector>: Send + Sync {
     /// After the fluid's step `dt`: act on its particles. `follow` is the displacement
     /// since the start of what the scene's [`Follow`] names, if it names one.
     fn apply(&mut self, parts: &mut Particles<V>, dt: f64, follow: Option<V>);
+    /// Before [`DomainCondition::apply`]: the particles (by id) the parts hold in place
+    /// (tied to a far field), which a condition must not move.
+    fn hold(&mut self, _ids: &[u32]) {}
     /// Its history columns, if it has any.
     fn record(&self, _row: &mut Row) {}
     /// The translating window, (axis, lo, hi) now, if it moves one.
@@ -40,6 +43,10 @@ impl<V: Vector> DomainCondition<V> for Domain<V> {
             self.translate(u[axis] - self.shift());
         }
         Domain::apply(self, parts, dt);
+    }
+
+    fn hold(&mut self, ids: &[u32]) {
+        Domain::hold(self, ids);
     }
 
     fn window(&self) -> Option<(usize, f64, f64)> {

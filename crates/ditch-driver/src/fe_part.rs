@@ -506,6 +506,13 @@ impl<V: Vector> Part<V> for FePart<V> {
         }
     }
 
+    /// The particles tied to the part.
+    fn held(&self, ids: &mut Vec<u32>) {
+        if let Some(t) = &self.tied {
+            ids.extend(t.contact.ties().iter().map(|tie| tie.id));
+        }
+    }
+
     /// Particles that crossed the part's shell faces, and hourglass energy above
     /// [`HOURGLASS_WARNING`] of the internal energy.
     fn warnings(&self, out: &mut Vec<String>) {

@@ -155,6 +155,9 @@ pub trait Part<V: Vector>: Any + Send + Sync {
     /// along `axis` (after each step; nothing by default). A far field under the window
     /// freezes what lies outside it.
     fn window(&mut self, _axis: usize, _lo: f64, _hi: f64) {}
+    /// Append the ids of the particles the part holds in place (its ties), which the
+    /// domain's conditions must not move (nothing by default).
+    fn held(&self, _ids: &mut Vec<u32>) {}
     /// Mesh and fields for a frame.
     fn frame(&self) -> FieldFrame;
     /// The part as `Any`, to reach its own type ([`crate::Scene::part`]).

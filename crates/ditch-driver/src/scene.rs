@@ -94,6 +94,8 @@ pub struct Scene<V: Vector, K: Kernel> {
     // steps whose size each of DT_LIMITS set
     dt_by: [u64; DT_LIMITS.len()],
     scratch: Scratch<V>,
+    // ids of the particles the parts hold (ties), for the domain's conditions
+    held: Vec<u32>,
 }
 
 impl<V: Vector, K: Kernel> Scene<V, K> {
@@ -121,6 +123,7 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
             exchange: Vec::new(),
             dt_by: [0; DT_LIMITS.len()],
             scratch: Scratch::default(),
+            held: Vec::new(),
         }
     }
 
@@ -177,7 +180,10 @@ impl<V: Vector, K: Kernel> Scene<V, K> {
         self.advance_fluid(dt);
         let f = &mut self.fluid;
         let follow = self.follow.map(|w| self.parts[w.part].node_displacement(w.node));
+        self.held.clear();
+        self.parts.iter().for_each(|p| p.held(&mut self.held));
         for c in &mut self.conditions {
+            c.hold(&self.held);
             c.apply(&mut f.parts, dt, follow);
         }
 
