@@ -497,8 +497,9 @@ fn economy(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64) -> anyhow::R
 
 /// The elastic-fluid far field against the case's deep SPH (`far_field`: the SPH depth,
 /// the hexes' size and the tie distance [m], [`with_far_field`]): peak and impulse
-/// differences, the particles and wall time it saves, and its hexes' hourglass energy
-/// over their internal energy at the end.
+/// differences, the particles and wall time it saves, its hexes' hourglass energy over
+/// their internal energy, and the water's kinetic energy (particles and hexes) against
+/// the deep particles', at the end: a ringing interface shows there first.
 fn far_field(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64, u: f64) -> anyhow::Result<()> {
     let &[sph, hex, tie] = ctx.checks.params("far_field")? else {
         bail!("far_field: [SPH depth, hex size, tie distance]")
@@ -507,14 +508,16 @@ fn far_field(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64, u: f64) ->
     let r = go(&c, None, vec![])?;
     let ((p, i), (pf, i_f)) =
         (Loads::of(case, o)?.peak_and_impulse(window), Loads::of(&c, &r)?.peak_and_impulse(window));
-    let last = |name: &str| col(&r, name).map(|v| v.last().copied().unwrap_or(0.0));
-    let hourglass = last("far_field_hourglass")? / last("far_field_internal")?;
+    let last = |o: &RunOutcome, name: &str| col(o, name).map(|v| v.last().copied().unwrap_or(0.0));
+    let hourglass = last(&r, "far_field_hourglass")? / last(&r, "far_field_internal")?;
+    let kinetic = (last(&r, "kinetic")? + last(&r, "far_field_kinetic")?) / last(o, "kinetic")?;
     let m = &mut ctx.checks;
     m.metric("far_field_peak_difference", (pf / p - 1.0).abs(), "-", "FE far field against deep SPH");
     m.metric("far_field_impulse_difference", (i_f / i - 1.0).abs(), "-", "FE far field against deep SPH");
     m.metric("far_field_particle_ratio", o.particles as f64 / r.particles as f64, "-", "deep SPH over far field");
     m.metric("far_field_wall_ratio", o.wall_s / r.wall_s, "-", "wall time, deep SPH over far field");
     m.metric("far_field_hourglass_ratio", hourglass, "-", "the hexes' hourglass over internal energy");
+    m.metric("far_field_kinetic_ratio", kinetic, "-", "the water's kinetic energy at the end, against deep SPH");
     Ok(())
 }
 
