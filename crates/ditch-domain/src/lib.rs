@@ -162,9 +162,11 @@ impl<V: Vector> Domain<V> {
                         if z.restore == Restore::Velocity || ahead {
                             continue;
                         }
-                        for c in 0..V::DIM {
-                            if !held(id) && !periodic.iter().any(|a| a.axis == c) {
-                                x[c] += b * (x0[id][c] - x[c]);
+                        if !held(id) {
+                            for c in 0..V::DIM {
+                                if !periodic.iter().any(|a| a.axis == c) {
+                                    x[c] += b * (x0[id][c] - x[c]);
+                                }
                             }
                         }
                         *rho += b * (rho0[id] - *rho);

@@ -74,16 +74,23 @@ fn damping_restores_the_initial_state() {
     assert!((p.pos[4].x - 0.99).abs() < 1e-12 && (p.pos[4].z - 0.2).abs() < 1e-6, "{}", p.pos[4]);
 }
 
+/// One particle at rest at z = 0.3 in a zone restoring `restore`, then moved to `z`,
+/// compressed to 1010 kg/m^3 and given an upward 5 m/s.
+fn disturbed_in_zone(restore: Restore, z: f64) -> (Particles<DVec3>, Domain<DVec3>) {
+    let mut p = cloud(&[(0.9, 0.0, 0.3)]);
+    let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3, restore };
+    let d = Domain::new(vec![], vec![zone], &p);
+    p.pos[0].z = z;
+    p.rho[0] = 1010.0;
+    p.vel[0] = DVec3::new(0.0, 0.0, 5.0);
+    (p, d)
+}
+
 /// A particle held by something else (tied to a far field) is relaxed in velocity and
 /// density only; released, it is restored in position too.
 #[test]
 fn a_held_particle_keeps_its_position() {
-    let mut p = cloud(&[(0.9, 0.0, 0.3)]);
-    let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3, restore: Restore::All };
-    let mut d = Domain::new(vec![], vec![zone], &p);
-    p.pos[0].z = 0.25;
-    p.rho[0] = 1010.0;
-    p.vel[0] = DVec3::new(0.0, 0.0, 5.0);
+    let (mut p, mut d) = disturbed_in_zone(Restore::All, 0.25);
     d.hold(&[0]);
     for _ in 0..1000 {
         d.apply(&mut p, 1e-4);
@@ -100,12 +107,7 @@ fn a_held_particle_keeps_its_position() {
 /// A velocity-only zone (a wave absorber) damps the velocity and leaves position and density.
 #[test]
 fn a_velocity_zone_keeps_the_level() {
-    let mut p = cloud(&[(0.9, 0.0, 0.3)]);
-    let zone = DampingZone { axis: 0, start: 0.6, end: 1.0, relaxation_time: 1e-3, restore: Restore::Velocity };
-    let mut d = Domain::new(vec![], vec![zone], &p);
-    p.pos[0].z = 0.35;
-    p.rho[0] = 1010.0;
-    p.vel[0] = DVec3::new(0.0, 0.0, 5.0);
+    let (mut p, mut d) = disturbed_in_zone(Restore::Velocity, 0.35);
     for _ in 0..1000 {
         d.apply(&mut p, 1e-4);
     }

@@ -508,9 +508,9 @@ fn far_field(ctx: &mut Ctx, case: &Case, o: &RunOutcome, window: f64, u: f64) ->
     let r = go(&c, None, vec![])?;
     let ((p, i), (pf, i_f)) =
         (Loads::of(case, o)?.peak_and_impulse(window), Loads::of(&c, &r)?.peak_and_impulse(window));
-    let last = |o: &RunOutcome, name: &str| col(o, name).map(|v| v.last().copied().unwrap_or(0.0));
-    let hourglass = last(&r, "far_field_hourglass")? / last(&r, "far_field_internal")?;
-    let kinetic = (last(&r, "kinetic")? + last(&r, "far_field_kinetic")?) / last(o, "kinetic")?;
+    let end = |o: &RunOutcome, name: &str| col(o, name).map(|v| last(&v));
+    let hourglass = end(&r, "far_field_hourglass")? / end(&r, "far_field_internal")?;
+    let kinetic = (end(&r, "kinetic")? + end(&r, "far_field_kinetic")?) / end(o, "kinetic")?;
     let m = &mut ctx.checks;
     m.metric("far_field_peak_difference", (pf / p - 1.0).abs(), "-", "FE far field against deep SPH");
     m.metric("far_field_impulse_difference", (i_f / i - 1.0).abs(), "-", "FE far field against deep SPH");
